@@ -1,0 +1,40 @@
+# The friendly face over CMake. `make` builds every rung into build/bin/; see README.md for the rest.
+BUILD      ?= build
+JOBS       ?= $(shell nproc)
+CMAKE_ARGS ?=
+PYTHON     ?= /usr/bin/python3
+VIEW_DIR   ?= $(BUILD)/view
+
+.PHONY: all configure deps deps-plots test view format clean help
+
+all: configure
+	cmake --build $(BUILD) -j $(JOBS)
+
+configure: deps
+	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release $(CMAKE_ARGS) >/dev/null
+
+deps:
+	@bash scripts/deps.sh
+
+deps-plots:
+	@bash scripts/deps.sh --plots
+
+## make test: build everything and run the GoogleTest suite under ctest
+test: all
+	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
+
+## make view: run the default dam break with Naive and draw it as plots/dam_break.png
+view: all deps-plots
+	@mkdir -p $(VIEW_DIR)
+	$(BUILD)/bin/sph-naive -o $(VIEW_DIR)/run.out
+	$(PYTHON) plots/view.py $(VIEW_DIR)/run.out -o plots/dam_break.png --dt 1e-4 --steps-per-frame 100 \
+	  --title "Naive, default dam break (169 particles, 400 frames)"
+
+format:
+	clang-format -i common/*.hpp common/*.cpp variants/*.cpp tests/*.cpp tests/*.hpp
+
+clean:
+	rm -rf $(BUILD)
+
+help:
+	@grep -E '^## ' Makefile | sed 's/^## /  /'

@@ -1,0 +1,219 @@
+#include "driver.hpp"
+
+#include <omp.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "scene.hpp"
+#include "sphview.hpp"
+
+namespace sph {
+
+namespace {
+
+std::string json_string(const std::string& s) {
+  std::string out = "\"";
+  for (const char c : s) {
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\u%04x", c);
+      out += buf;
+    } else {
+      out += c;
+    }
+  }
+  return out + "\"";
+}
+
+std::string json_number(double value) {
+  if (!std::isfinite(value)) return "null";
+  std::ostringstream out;
+  out.precision(9);
+  out << value;
+  return out.str();
+}
+
+std::string program_name(const char* argv0) {
+  const std::string path = argv0 ? argv0 : "sph";
+  const auto slash = path.find_last_of('/');
+  return slash == std::string::npos ? path : path.substr(slash + 1);
+}
+
+/// Shows "frame k/F" on stderr about twice a second.
+class Progress {
+ public:
+  explicit Progress(bool enabled) : enabled_(enabled), last_(WallClock::now()) {}
+  void frame(int done, int total) {
+    if (!enabled_ || (seconds_since(last_) < 0.5 && done != total)) return;
+    last_ = WallClock::now();
+    std::fprintf(stderr, "\rframe %d/%d", done, total);
+    if (done == total) std::fputc('\n', stderr);
+    std::fflush(stderr);
+  }
+
+ private:
+  bool enabled_;
+  WallClock::time_point last_;
+};
+
+}  // namespace
+
+std::string CheckFailure::describe() const {
+  std::ostringstream out;
+  out.precision(9);
+  out << "state check failed at step " << step << " (t = " << time << "): particle " << particle << ", " << field
+      << " = " << value << " (" << reason << ")";
+  if (reason == "outside the box") out << "; allowed [" << -kEscapeTolerance << ", " << 1 + kEscapeTolerance << "]";
+  return out.str();
+}
+
+int threads_for(RungKind kind) { return kind == RungKind::serial ? 1 : omp_get_max_threads(); }
+
+std::string to_json(const RunSummary& s, const Params& p) {
+  std::ostringstream out;
+  const double particle_steps = static_cast<double>(s.n) * static_cast<double>(s.steps);
+  out << "{\"variant\":" << json_string(s.variant) << ",\"precision\":" << json_string(s.precision)
+      << ",\"scene\":" << json_string(scene_name(p.scene)) << ",\"n\":" << s.n << ",\"h\":" << json_number(p.h)
+      << ",\"dt\":" << json_number(p.dt) << ",\"steps\":" << s.steps << ",\"frames\":" << s.frames_written
+      << ",\"steps_per_frame\":" << p.steps_per_frame << ",\"threads\":" << s.threads
+      << ",\"wall_s\":" << json_number(s.wall_s)
+      << ",\"ns_per_particle_step\":" << json_number(particle_steps > 0 ? 1e9 * s.wall_s / particle_steps : 0)
+      << ",\"particle_steps_per_s\":" << json_number(s.wall_s > 0 ? particle_steps / s.wall_s : 0)
+      << ",\"mass\":" << json_number(s.mass) << ",\"output\":" << (p.write_output ? json_string(p.output) : "null")
+      << ",\"phases_s\":{";
+  for (std::size_t i = 0; i < static_cast<std::size_t>(Phase::count); ++i) {
+    out << (i ? "," : "") << json_string(kPhaseNames[i]) << ":" << json_number(s.phases.seconds[i]);
+  }
+  out << "},\"check\":" << json_string(s.failure ? "failed" : "ok");
+  if (s.failure) {
+    out << ",\"failure\":{\"step\":" << s.failure->step << ",\"time\":" << json_number(s.failure->time)
+        << ",\"particle\":" << s.failure->particle << ",\"field\":" << json_string(s.failure->field)
+        << ",\"value\":" << json_number(s.failure->value) << ",\"reason\":" << json_string(s.failure->reason) << "}";
+  }
+  out << "}";
+  return out.str();
+}
+
+template <class Real>
+RunSummary run_simulation(const Params& params, const RungInfo& info, RungFactory<Real> make) {
+  RunSummary summary;
+  summary.variant = info.ident;
+  summary.precision = sizeof(Real) == sizeof(float) ? "float" : "double";
+  summary.threads = threads_for(info.kind);
+
+  // Everything that can refuse the run happens before any work: the rung's own size limits, the output file.
+  std::unique_ptr<Simulation<Real>> sim = make(RungConfig{params});
+  std::unique_ptr<SphViewWriter> writer;
+  if (params.write_output) writer = std::make_unique<SphViewWriter>(params.output);
+  ParticleState<Real> state = initial_state<Real>(params);
+  summary.n = state.n;
+  summary.mass = static_cast<double>(state.mass);
+  sim->load(state);
+
+  const double dt = params.dt;  // the starter passes the float dt to the integrator as a double
+  const bool tty = isatty(STDERR_FILENO) != 0;
+  Progress progress(params.progress || (tty && !params.json));
+  std::vector<float> frame;
+  PhaseTimes& times = summary.phases;
+
+  const auto start = WallClock::now();  // mass normalisation excluded, output included (SPEC section 6)
+  auto write_frame = [&] {
+    const auto t0 = WallClock::now();
+    if (writer) {
+      sim->positions(frame);
+      writer->write_frame(frame);
+    }
+    ++summary.frames_written;
+    times[Phase::output] += seconds_since(t0);
+  };
+  auto one_step = [&](bool first) {
+    sim->compute_forces(times);
+    sim->integrate(first, dt, times);
+    const auto t0 = WallClock::now();
+    auto failure = sim->check();
+    times[Phase::check] += seconds_since(t0);
+    ++summary.steps;
+    if (failure) {
+      failure->step = summary.steps;
+      failure->time = static_cast<double>(summary.steps) * dt;
+      summary.failure = std::move(failure);
+    }
+    return !summary.failure;
+  };
+
+  if (writer) writer->write_header(static_cast<std::uint32_t>(state.n));
+  write_frame();
+  bool ok = one_step(true);
+  for (int f = 1; ok && f < params.frames; ++f) {
+    for (int s = 0; ok && s < params.steps_per_frame; ++s) ok = one_step(false);
+    if (ok) write_frame();
+    progress.frame(f + 1, params.frames);
+  }
+  summary.wall_s = seconds_since(start);
+  if (writer) writer->close();  // every frame was flushed as written; a failed run keeps them whole
+  return summary;
+}
+
+template <class Real>
+int run_driver(int argc, const char* const* argv, const RungInfo& info, RungFactory<Real> make) {
+  const std::string program = program_name(argc > 0 ? argv[0] : nullptr);
+  Params params;
+  try {
+    const CommandLine cl = parse_command_line(argc, argv);
+    if (cl.request == Request::help) {
+      std::cout << usage(program) << "\nThis rung: " << info.report_name << " (" << info.summary << ")\n";
+      return kExitOk;
+    }
+    if (cl.request == Request::list) {
+      std::cout << format_catalogue();
+      return kExitOk;
+    }
+    params = cl.params;
+    if (params.threads > 0) omp_set_num_threads(params.threads);
+  } catch (const BadInput& e) {
+    std::cerr << program << ": error: " << e.what() << "\nRun '" << program << " --help' for the options.\n";
+    return kExitBadInput;
+  }
+
+  RunSummary summary;
+  try {
+    summary = run_simulation<Real>(params, info, make);
+  } catch (const BadInput& e) {
+    std::cerr << program << ": error: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::runtime_error& e) {
+    std::cerr << program << ": error: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+
+  if (summary.failure) {
+    std::cerr << program << ": " << summary.failure->describe() << "\n"
+              << program << ": " << summary.frames_written << " whole frames were written"
+              << (params.write_output ? " to " + params.output : std::string()) << " before it; exit "
+              << kExitCheckFailed << "\n";
+  }
+  if (!params.json) {
+    std::printf("Ran in %g seconds\n", summary.wall_s);
+    const double particle_steps = static_cast<double>(summary.n) * static_cast<double>(summary.steps);
+    std::printf("%s (%s): n = %zu, %lld steps, %d thread(s), %.3g ns per particle-step\n", info.report_name.c_str(),
+                summary.precision.c_str(), summary.n, summary.steps, summary.threads,
+                1e9 * summary.wall_s / particle_steps);
+  } else {
+    std::cout << to_json(summary, params) << std::endl;
+  }
+  return summary.failure ? kExitCheckFailed : kExitOk;
+}
+
+template RunSummary run_simulation<float>(const Params&, const RungInfo&, RungFactory<float>);
+template RunSummary run_simulation<double>(const Params&, const RungInfo&, RungFactory<double>);
+template int run_driver<float>(int, const char* const*, const RungInfo&, RungFactory<float>);
+template int run_driver<double>(int, const char* const*, const RungInfo&, RungFactory<double>);
+
+}  // namespace sph

@@ -1,0 +1,45 @@
+// The main loop every rung's executable runs (SPEC section 6), with validation up front, the state check
+// after every step, wall-clock and per-phase timing, progress and the --json summary.
+#pragma once
+
+#include <cstdio>
+#include <optional>
+#include <string>
+
+#include "registry.hpp"
+
+namespace sph {
+
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitBadInput = 2;
+inline constexpr int kExitCheckFailed = 3;
+
+/// Result of one run, also what --json prints.
+struct RunSummary {
+  std::string variant;
+  std::string precision;
+  std::size_t n = 0;
+  long long steps = 0;
+  int frames_written = 0;
+  int threads = 1;
+  double wall_s = 0;
+  PhaseTimes phases;
+  std::optional<CheckFailure> failure;
+  double mass = 0;
+};
+
+std::string to_json(const RunSummary& summary, const Params& params);
+
+/// Runs rung `info` (built with factory `make`) over argv; returns the process exit status.
+template <class Real>
+int run_driver(int argc, const char* const* argv, const RungInfo& info, RungFactory<Real> make);
+
+/// Runs a parsed, validated parameter set on a rung; writes frames when params.write_output.
+/// Throws BadInput when the rung refuses the size, std::runtime_error when the output cannot be opened.
+template <class Real>
+RunSummary run_simulation(const Params& params, const RungInfo& info, RungFactory<Real> make);
+
+/// The number of threads a rung of this kind runs with.
+int threads_for(RungKind kind);
+
+}  // namespace sph

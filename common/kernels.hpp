@@ -1,0 +1,82 @@
+// The SPH pair formulas every rung calls (SPEC sections 3-4), so the physics cannot drift between rungs.
+//
+// The expressions are written exactly as the starter evaluates them: with Real = float, the groupings,
+// the double-precision constants and the double sqrt below reproduce the starter bit for bit (provided
+// no FMA contraction: the build passes -ffp-contract=off). With Real = double the same code is the
+// accuracy reference. Do not "simplify" an expression here: a regrouping changes the last bit, and the
+// dynamics are chaotic (SPEC section 9).
+#pragma once
+
+#include <cmath>
+#include <numbers>
+
+namespace sph {
+
+/// Constants of the density and acceleration formulas for one mass and one set of parameters.
+template <class Real>
+struct KernelConstants {
+  Real h;
+  Real h2;
+  Real density_scale;       // C = 4 m / (pi h^8)
+  double self_density;      // 4 m / (pi h^2), kept in double: the starter adds it to a float rho in double
+  Real force_scale;         // C0 = m / (pi h^4)
+  Real pressure_scale;      // Cp = 15 k
+  Real viscosity_scale;     // Cv = -40 mu
+  Real twice_rest_density;  // 2 rho0
+  Real gravity;             // g
+
+  KernelConstants(Real mass, float h_in, float rho0, float k, float mu, float g) {
+    constexpr double pi = std::numbers::pi;  // M_PI
+    h = h_in;
+    h2 = h * h;
+    const Real h8 = (h2 * h2) * (h2 * h2);
+    const Real four_m = 4 * mass;
+    density_scale = static_cast<Real>(static_cast<double>(four_m) / pi / static_cast<double>(h8));
+    self_density = static_cast<double>(four_m) / pi / static_cast<double>(h2);
+    force_scale = static_cast<Real>(static_cast<double>(mass) / pi / static_cast<double>(h2 * h2));
+    pressure_scale = 15 * static_cast<Real>(k);
+    viscosity_scale = -40 * static_cast<Real>(mu);
+    twice_rest_density = 2 * static_cast<Real>(rho0);
+    gravity = g;
+  }
+};
+
+/// Adds the self term of particle i to its density (a float + double sum rounded once, as the starter).
+template <class Real>
+inline void add_self_density(Real& rho, const KernelConstants<Real>& K) {
+  rho = static_cast<Real>(static_cast<double>(rho) + K.self_density);
+}
+
+/// Poly6 density contribution of a pair at offset (dx, dy) = x_i - x_j.
+/// Returns false (and leaves rho_ij alone) when the pair is not within h.
+template <class Real>
+inline bool density_contribution(Real dx, Real dy, const KernelConstants<Real>& K, Real& rho_ij) {
+  const Real r2 = dx * dx + dy * dy;
+  const Real z = K.h2 - r2;
+  if (!(z > 0)) return false;
+  rho_ij = K.density_scale * z * z * z;
+  return true;
+}
+
+/// Pressure + viscosity pair term (what is added to a_i and subtracted from a_j), for the pair with
+/// i the outer and j the inner particle: dx = x_i - x_j, dv = v_i - v_j. The expression is not
+/// symmetric in i and j at the bit level (w0 divides by rho_i first), so callers that want the
+/// starter's bits must keep the starter's choice of which particle is "i".
+/// Returns false when the pair is not within h (r2 < h2 strictly).
+/// Known hazard kept for bit-exactness: coincident particles (r = 0) divide by q = 0.
+template <class Real>
+inline bool force_contribution(Real dx, Real dy, Real dvx, Real dvy, Real rho_i, Real rho_j,
+                               const KernelConstants<Real>& K, Real& fx, Real& fy) {
+  const Real r2 = dx * dx + dy * dy;
+  if (!(r2 < K.h2)) return false;
+  const Real q = static_cast<Real>(std::sqrt(static_cast<double>(r2)) / static_cast<double>(K.h));
+  const Real u = 1 - q;
+  const Real w0 = ((K.force_scale * u) / rho_i) / rho_j;
+  const Real wp = (((w0 * K.pressure_scale) * ((rho_i + rho_j) - K.twice_rest_density)) * u) / q;
+  const Real wv = w0 * K.viscosity_scale;
+  fx = wp * dx + wv * dvx;
+  fy = wp * dy + wv * dvy;
+  return true;
+}
+
+}  // namespace sph

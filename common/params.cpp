@@ -1,0 +1,209 @@
+#include "params.hpp"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <functional>
+#include <sstream>
+
+#include "memory.hpp"
+#include "scene.hpp"
+
+namespace sph {
+
+const char* scene_name(Scene scene) {
+  switch (scene) {
+    case Scene::dam:
+      return "dam";
+    case Scene::drop:
+      return "drop";
+  }
+  return "?";
+}
+
+namespace {
+
+[[noreturn]] void refuse(const std::string& flag, const std::string& value, const std::string& accepted) {
+  throw BadInput(flag + " got '" + value + "'; accepted: " + accepted);
+}
+
+std::string format_value(double value) {
+  std::ostringstream out;
+  out << value;
+  return out.str();
+}
+
+Scene parse_scene(const std::string& text) {
+  if (text == "dam") return Scene::dam;
+  if (text == "drop") return Scene::drop;
+  refuse("--scene", text, "dam (the starter's dam break) or drop (the starter's circle)");
+}
+
+}  // namespace
+
+double parse_real(const std::string& flag, const std::string& text) {
+  const char* begin = text.c_str();
+  char* end = nullptr;
+  errno = 0;
+  const double value = std::strtod(begin, &end);
+  if (text.empty() || end == begin || *end != '\0') refuse(flag, text, "a number such as 0.05 or 1e-4");
+  if (errno == ERANGE || !std::isfinite(value)) refuse(flag, text, "a finite number in float range");
+  return value;
+}
+
+long long parse_integer(const std::string& flag, const std::string& text) {
+  const char* begin = text.c_str();
+  char* end = nullptr;
+  errno = 0;
+  const long long value = std::strtoll(begin, &end, 10);
+  if (text.empty() || end == begin || *end != '\0') refuse(flag, text, "a whole number such as 400");
+  if (errno == ERANGE) refuse(flag, text, "a whole number of reasonable size");
+  return value;
+}
+
+void validate(const Params& p) {
+  // Each test names the flag as the user typed it and states the accepted range.
+  if (!(p.h > 0 && p.h <= 1)) refuse("-s (particle size h)", format_value(p.h), "0 < h <= 1");
+  if (!(p.dt > 0)) refuse("-t (time step dt)", format_value(p.dt), "dt > 0");
+  if (p.frames < 1) refuse("-F (frames)", format_value(p.frames), "an integer >= 1");
+  if (p.steps_per_frame < 1) refuse("-f (steps per frame)", format_value(p.steps_per_frame), "an integer >= 1");
+  if (!(p.rho0 > 0)) refuse("-d (reference density rho0)", format_value(p.rho0), "rho0 > 0");
+  if (!(p.k >= 0)) refuse("-k (bulk modulus)", format_value(p.k), "k >= 0");
+  if (!(p.mu >= 0)) refuse("-v (viscosity)", format_value(p.mu), "mu >= 0");
+  if (p.threads < 0) refuse("--threads", format_value(p.threads), "an integer >= 1");
+  if (static_cast<double>(p.frames) * p.steps_per_frame > 1e12)
+    refuse("-F x -f (total steps)", format_value(static_cast<double>(p.frames) * p.steps_per_frame),
+           "at most 1e12 steps");
+
+  // The lattice of SPEC section 2 accumulates x += h/1.3 in float: below a spacing of a few float ulps
+  // of 1.0 the loop would never reach 1. The memory check below refuses such sizes long before that,
+  // but keep the arithmetic limit explicit.
+  const float spacing = static_cast<float>(p.h / 1.3);
+  if (!(spacing > 1e-6f)) refuse("-s (particle size h)", format_value(p.h), "h > 1.3e-6 (lattice spacing in float)");
+
+  const double particles = estimate_particle_count(p.scene, p.h);
+  const double bytes = particles * kBytesPerParticleEstimate;
+  const double budget = memory_budget_bytes();
+  if (particles > 2147483647.0 || bytes > budget) {
+    std::ostringstream accepted;
+    accepted << "a size whose particles fit memory; -s " << p.h << " places about " << particles << " particles, about "
+             << bytes / (1 << 30) << " GiB, over the budget of " << budget / (1 << 30)
+             << " GiB (half the physical memory); use a larger -s";
+    refuse("-s (particle size h)", format_value(p.h), accepted.str());
+  }
+}
+
+CommandLine parse_command_line(int argc, const char* const* argv) {
+  CommandLine cl;
+  Params& p = cl.params;
+
+  struct Option {
+    const char* short_name;  // "-s", or nullptr
+    const char* long_name;   // "--size"
+    bool takes_value;
+    std::function<void(const std::string& flag, const std::string& value)> apply;
+  };
+  auto real_into = [](float& target) {
+    return [&target](const std::string& flag, const std::string& value) {
+      const double parsed = parse_real(flag, value);
+      if (std::fabs(parsed) > 3.0e38) refuse(flag, value, "a number in float range");
+      target = static_cast<float>(parsed);
+    };
+  };
+  auto int_into = [](int& target) {
+    return [&target](const std::string& flag, const std::string& value) {
+      const long long parsed = parse_integer(flag, value);
+      if (parsed < -2147483647LL || parsed > 2147483647LL) refuse(flag, value, "a whole number below 2^31");
+      target = static_cast<int>(parsed);
+    };
+  };
+  auto set_flag = [](bool& target, bool to) {
+    return [&target, to](const std::string&, const std::string&) { target = to; };
+  };
+
+  const std::vector<Option> options = {
+      {"-o", "--output", true,
+       [&](const std::string& flag, const std::string& v) {
+         if (v.empty()) refuse(flag, v, "a file path");
+         p.output = v;
+       }},
+      {"-F", "--frames", true, int_into(p.frames)},
+      {"-f", "--steps-per-frame", true, int_into(p.steps_per_frame)},
+      {"-t", "--dt", true, real_into(p.dt)},
+      {"-s", "--size", true, real_into(p.h)},
+      {"-d", "--rho0", true, real_into(p.rho0)},
+      {"-k", "--bulk-modulus", true, real_into(p.k)},
+      {"-v", "--viscosity", true, real_into(p.mu)},
+      {"-g", "--gravity", true, real_into(p.g)},
+      {nullptr, "--scene", true, [&](const std::string&, const std::string& v) { p.scene = parse_scene(v); }},
+      {nullptr, "--threads", true,
+       [&](const std::string& flag, const std::string& v) {
+         int_into(p.threads)(flag, v);
+         if (p.threads < 1) refuse(flag, v, "an integer >= 1");
+       }},
+      {nullptr, "--json", false, set_flag(p.json, true)},
+      {nullptr, "--no-output", false, set_flag(p.write_output, false)},
+      {nullptr, "--progress", false, set_flag(p.progress, true)},
+      {"-h", "--help", false, [&](const std::string&, const std::string&) { cl.request = Request::help; }},
+      {nullptr, "--list", false, [&](const std::string&, const std::string&) { cl.request = Request::list; }},
+  };
+
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    const Option* match = nullptr;
+    std::string value;
+    bool value_attached = false;
+    for (const Option& option : options) {
+      const std::string long_name = option.long_name;
+      if (arg == long_name || (option.short_name && arg == option.short_name)) {
+        match = &option;
+      } else if (arg.rfind(long_name + "=", 0) == 0) {
+        match = &option, value = arg.substr(long_name.size() + 1), value_attached = true;
+      } else if (option.takes_value && option.short_name && arg.size() > 2 && arg.rfind(option.short_name, 0) == 0) {
+        match = &option, value = arg.substr(2), value_attached = true;  // getopt style: -s0.02
+      }
+      if (match) break;
+    }
+    if (!match) throw BadInput("unknown option '" + arg + "'");
+    const std::string flag = match->short_name ? match->short_name : match->long_name;
+    if (match->takes_value && !value_attached) {
+      if (i + 1 >= argc) throw BadInput(flag + " needs a value");
+      value = argv[++i];
+    } else if (!match->takes_value && value_attached) {
+      throw BadInput(flag + " takes no value");
+    }
+    match->apply(flag, value);
+  }
+  if (cl.request == Request::run) validate(p);
+  return cl;
+}
+
+std::string usage(const std::string& program) {
+  std::ostringstream out;
+  const Params d;
+  out << "Usage: " << program << " [options]\n"
+      << "2D SPH dam break (CS 5220 starter physics), one rung of the optimisation ladder.\n\n"
+      << "Starter flags (defaults as in the starter):\n"
+      << "  -o, --output FILE          output file in SPHView01 format (default " << d.output << ")\n"
+      << "  -F, --frames N             frames written, frame 0 included (default " << d.frames << ")\n"
+      << "  -f, --steps-per-frame N    time steps per frame (default " << d.steps_per_frame << ")\n"
+      << "  -t, --dt DT                time step (default " << d.dt << ")\n"
+      << "  -s, --size H               particle size = interaction radius, 0 < H <= 1 (default " << d.h << ")\n"
+      << "  -d, --rho0 RHO0            reference density (default " << d.rho0 << ")\n"
+      << "  -k, --bulk-modulus K       bulk modulus (default " << d.k << ")\n"
+      << "  -v, --viscosity MU         dynamic viscosity (default " << d.mu << ")\n"
+      << "  -g, --gravity G            gravity strength (default " << d.g << ")\n"
+      << "  -h, --help                 this text\n\n"
+      << "Our options:\n"
+      << "      --scene NAME           dam (default) or drop (the starter's unused circle)\n"
+      << "      --threads N            OpenMP threads for parallel rungs (default: OMP_NUM_THREADS)\n"
+      << "      --json                 print one JSON summary object as the last line of stdout\n"
+      << "      --no-output            write no frames (for timing and Cachegrind)\n"
+      << "      --progress             show frame progress on stderr (on by default when it is a tty)\n"
+      << "      --list                 print the registry of rungs and exit\n\n"
+      << "Stability: the acoustic limit c0*dt/h <= ~0.25 with c0 = sqrt(k); at dt = 1e-4 keep h >= ~0.013.\n"
+      << "Exit status: 0 ok, 2 bad input (nothing run), 3 the state check failed (frames so far kept).\n";
+  return out.str();
+}
+
+}  // namespace sph

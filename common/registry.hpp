@@ -1,0 +1,42 @@
+// The registry of rungs. The one list is variants/registry.cmake; CMake generates from it the catalogue
+// below (linked into every executable, for --list) and the factory table (linked into the tests and the
+// benchmark, which run every rung). Adding a rung is one line there plus its file.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "simulation.hpp"
+
+namespace sph {
+
+enum class RungKind { serial, parallel };
+
+struct RungInfo {
+  std::string ident;        // executable build/bin/sph-<ident>
+  std::string report_name;  // the report's name, e.g. "SingleAlloc"
+  RungKind kind;
+  std::string parent;   // the rung this one changes ("" for Naive)
+  std::string section;  // where the report describes it, or "ours"
+  bool has_double;      // also built as sph-<ident>-f64
+  std::string summary;  // its delta, one line
+};
+
+/// Every registered rung, in ladder order.
+const std::vector<RungInfo>& rung_catalogue();
+
+/// Looks a rung up by ident; throws std::out_of_range naming the known idents.
+const RungInfo& find_rung(const std::string& ident);
+
+/// A rung with its factories (only in binaries that link every rung: tests, benchmark).
+struct RungEntry {
+  const RungInfo* info;
+  RungFactory<float> make_float;
+  RungFactory<double> make_double;  // nullptr when the rung is float-only
+};
+const std::vector<RungEntry>& all_rungs();
+
+/// Text for --list.
+std::string format_catalogue();
+
+}  // namespace sph

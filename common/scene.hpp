@@ -1,0 +1,28 @@
+// Initial conditions (SPEC section 2): the starter's lattice, its two indicators, mass normalisation.
+#pragma once
+
+#include "params.hpp"
+#include "state.hpp"
+
+namespace sph {
+
+/// Upper estimate of the particle count of a scene at size h, without placing anything
+/// (used to refuse a run that would not fit memory before any work).
+double estimate_particle_count(Scene scene, float h);
+
+/// Places the scene's particles on the starter's lattice: spacing hh = (float)(h / 1.3), x outer, y inner,
+/// float accumulation, kept where the scene's indicator holds; velocities zero; mass 1 (not yet normalised).
+template <class Real>
+ParticleState<Real> place_particles(Scene scene, float h);
+
+/// The starter's normalize_mass: m = 1, densities, then m *= rho0 * sum(rho) / sum(rho^2) with float
+/// accumulators in index order. The densities are computed by reference_density (reference.hpp),
+/// bit-identical to the O(n^2) loop, so this costs O(n) at any size.
+template <class Real>
+void normalise_mass(ParticleState<Real>& state, const Params& params);
+
+/// Both of the above: the initial state every rung starts from.
+template <class Real>
+ParticleState<Real> initial_state(const Params& params);
+
+}  // namespace sph

@@ -1,0 +1,71 @@
+// The interface every rung implements, and the macro that registers a rung's factory.
+//
+// The driver calls, per step: compute_forces (density then acceleration, plus whatever binning the rung
+// does), integrate (leapfrog and walls), check. Virtual calls happen a few times per step, never per pair:
+// the pair loops inside a rung are plain inlined code.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "check.hpp"
+#include "params.hpp"
+#include "state.hpp"
+#include "timer.hpp"
+
+namespace sph {
+
+template <class Real>
+class Simulation {
+ public:
+  virtual ~Simulation() = default;
+
+  /// Takes a state in original particle order (positions, velocities, mass; rho and a are outputs).
+  /// Called once before a run, and by tests to evaluate a rung on a chosen state.
+  virtual void load(const ParticleState<Real>& state) = 0;
+
+  /// Densities and accelerations for the current positions and velocities.
+  virtual void compute_forces(PhaseTimes& times) = 0;
+
+  /// Leapfrog (the start step when `first`), then the walls.
+  virtual void integrate(bool first, double dt, PhaseTimes& times) = 0;
+
+  /// The state check over every particle; the failure names the particle by its original index.
+  [[nodiscard]] virtual std::optional<CheckFailure> check() const = 0;
+
+  /// The whole current state in original particle order.
+  virtual void store(ParticleState<Real>& out) const = 0;
+
+  /// Positions as float32 in original particle order (a frame of the output file).
+  virtual void positions(std::vector<float>& xy) const = 0;
+
+  /// Every pair (i < j, original indices) that the rung's own traversal finds within h, for the
+  /// neighbour-set tests: it must equal the brute-force set.
+  [[nodiscard]] virtual std::vector<std::pair<std::uint32_t, std::uint32_t>> interacting_pairs() const = 0;
+};
+
+/// What a rung is given at construction. It may refuse (BadInput) a size it cannot hold.
+struct RungConfig {
+  Params params;
+};
+
+template <class Real>
+using RungFactory = std::unique_ptr<Simulation<Real>> (*)(const RungConfig&);
+
+}  // namespace sph
+
+/// Defines the rung's factories sph_rung_<ident>_f32 (and _f64): the names the generated registry
+/// and the rung's executable link against. Use once per rung file, at global scope.
+#define SPH_RUNG_FLOAT(ident, Template)                                                               \
+  std::unique_ptr<::sph::Simulation<float>> sph_rung_##ident##_f32(const ::sph::RungConfig& config) { \
+    return std::make_unique<Template<float>>(config);                                                 \
+  }
+#define SPH_RUNG_FLOAT_AND_DOUBLE(ident, Template)                                                     \
+  SPH_RUNG_FLOAT(ident, Template)                                                                      \
+  std::unique_ptr<::sph::Simulation<double>> sph_rung_##ident##_f64(const ::sph::RungConfig& config) { \
+    return std::make_unique<Template<double>>(config);                                                 \
+  }

@@ -1,0 +1,45 @@
+// Wall-clock timing (the starter used clock(), CPU time, which is wrong for threads) and per-phase
+// accounting, so a rung's claimed gain shows up in the phase it targets.
+#pragma once
+
+#include <array>
+#include <chrono>
+#include <cstddef>
+
+namespace sph {
+
+using WallClock = std::chrono::steady_clock;
+
+inline double seconds_since(WallClock::time_point start) {
+  return std::chrono::duration<double>(WallClock::now() - start).count();
+}
+
+/// Where a step's time goes. `bin`: building or reshuffling the grid, copies in and out of it;
+/// `density`, `force`: the two pair loops; `integrate`: leapfrog and walls; `check`: the state check;
+/// `output`: frame export and writing.
+enum class Phase : std::size_t { bin, density, force, integrate, check, output, count };
+
+inline constexpr const char* kPhaseNames[] = {"bin", "density", "force", "integrate", "check", "output"};
+
+struct PhaseTimes {
+  std::array<double, static_cast<std::size_t>(Phase::count)> seconds{};
+  double& operator[](Phase p) { return seconds[static_cast<std::size_t>(p)]; }
+  double operator[](Phase p) const { return seconds[static_cast<std::size_t>(p)]; }
+};
+
+/// Charges the time since the previous lap (or construction) to a phase.
+class PhaseStopwatch {
+ public:
+  explicit PhaseStopwatch(PhaseTimes& times) : times_(times), last_(WallClock::now()) {}
+  void lap(Phase phase) {
+    const auto now = WallClock::now();
+    times_[phase] += std::chrono::duration<double>(now - last_).count();
+    last_ = now;
+  }
+
+ private:
+  PhaseTimes& times_;
+  WallClock::time_point last_;
+};
+
+}  // namespace sph

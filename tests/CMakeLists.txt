@@ -1,0 +1,15 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_executable(sph_tests
+  test_check.cpp
+  test_cli.cpp
+  test_physics.cpp
+  test_reference.cpp
+  test_sphview.cpp)
+target_link_libraries(sph_tests PRIVATE sph_all_rungs sph_core GTest::gtest GTest::gtest_main)
+target_compile_definitions(sph_tests PRIVATE
+  SPH_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
+  SPH_REFERENCE_OUTPUT="${CMAKE_SOURCE_DIR}/../shared/reference/run.out")
+# Every test runs in its own process under ctest, so one crash names its test.
+gtest_discover_tests(sph_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

@@ -1,0 +1,126 @@
+// The command line: every starter flag and its default, our long options, and the refusal of bad input
+// by the executable itself (exit 2, a message naming the flag, the value and the accepted range, and no
+// work done: not even the output file is created).
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "common/params.hpp"
+#include "support.hpp"
+
+namespace sph::test {
+namespace {
+
+CommandLine parse(std::vector<const char*> args) {
+  args.insert(args.begin(), "sph-test");
+  return parse_command_line(static_cast<int>(args.size()), args.data());
+}
+
+TEST(CommandLine, DefaultsAreTheStarters) {
+  const Params p = parse({}).params;
+  EXPECT_EQ(p.output, "run.out");
+  EXPECT_EQ(p.frames, 400);
+  EXPECT_EQ(p.steps_per_frame, 100);
+  EXPECT_EQ(p.dt, 1e-4f);
+  EXPECT_EQ(p.h, 5e-2f);
+  EXPECT_EQ(p.rho0, 1000.0f);
+  EXPECT_EQ(p.k, 1e3f);
+  EXPECT_EQ(p.mu, 0.1f);
+  EXPECT_EQ(p.g, 9.8f);
+  EXPECT_EQ(p.scene, Scene::dam);
+  EXPECT_EQ(p.total_steps(), 39901);
+}
+
+TEST(CommandLine, EveryStarterFlagSetsItsParameter) {
+  const Params p = parse({"-o", "x.out", "-F", "7", "-f", "9", "-t", "2e-5", "-s", "0.02", "-d", "998", "-k", "500",
+                          "-v", "0.25", "-g", "1.5"})
+                       .params;
+  EXPECT_EQ(p.output, "x.out");
+  EXPECT_EQ(p.frames, 7);
+  EXPECT_EQ(p.steps_per_frame, 9);
+  EXPECT_EQ(p.dt, 2e-5f);
+  EXPECT_EQ(p.h, 0.02f);
+  EXPECT_EQ(p.rho0, 998.0f);
+  EXPECT_EQ(p.k, 500.0f);
+  EXPECT_EQ(p.mu, 0.25f);
+  EXPECT_EQ(p.g, 1.5f);
+}
+
+TEST(CommandLine, LongOptionsAndAttachedValues) {
+  const Params p = parse({"--output=y.out", "--frames", "3", "--steps-per-frame=4", "--dt", "1e-5", "--size=0.03",
+                          "--scene", "drop", "--threads", "2", "--json", "--no-output", "-s0.04", "--gravity=-2"})
+                       .params;
+  EXPECT_EQ(p.output, "y.out");
+  EXPECT_EQ(p.frames, 3);
+  EXPECT_EQ(p.steps_per_frame, 4);
+  EXPECT_EQ(p.dt, 1e-5f);
+  EXPECT_EQ(p.h, 0.04f);  // the later -s0.04 wins over --size=0.03
+  EXPECT_EQ(p.scene, Scene::drop);
+  EXPECT_EQ(p.threads, 2);
+  EXPECT_TRUE(p.json);
+  EXPECT_FALSE(p.write_output);
+  EXPECT_EQ(p.g, -2.0f);
+  EXPECT_EQ(parse({"-h"}).request, Request::help);
+  EXPECT_EQ(parse({"--list"}).request, Request::list);
+}
+
+TEST(CommandLine, HelpListsEveryFlagAndExitsZero) {
+  const CommandResult r = run_command(bin("sph-naive") + " --help");
+  EXPECT_EQ(r.exit_status, 0);
+  for (const char* flag :
+       {"-o", "-F", "-f", "-t", "-s", "-d", "-k", "-v", "-g", "-h", "--scene", "--threads", "--json", "--no-output"}) {
+    EXPECT_NE(r.output.find(std::string("  ") + flag), std::string::npos) << flag << " missing from --help";
+  }
+}
+
+TEST(CommandLine, ListPrintsTheRegistry) {
+  const CommandResult r = run_command(bin("sph-naive") + " --list");
+  EXPECT_EQ(r.exit_status, 0);
+  for (const RungInfo& info : rung_catalogue())
+    EXPECT_NE(r.output.find(info.ident + "\t" + info.report_name), std::string::npos);
+}
+
+struct BadInputCase {
+  const char* args;
+  const char* must_mention;  // the flag as the message names it
+};
+
+void PrintTo(const BadInputCase& c, std::ostream* os) { *os << "'" << c.args << "'"; }
+
+class BadInputRefused : public ::testing::TestWithParam<BadInputCase> {};
+
+TEST_P(BadInputRefused, ExitTwoWithAMessageAndNoOutputFile) {
+  TempDir dir;
+  const std::string out = dir.file("never.out");
+  const CommandResult r = run_command(bin("sph-naive") + " -o " + out + " " + GetParam().args);
+  EXPECT_EQ(r.exit_status, 2) << r.output;
+  EXPECT_NE(r.output.find("error"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(GetParam().must_mention), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(out)) << "work started before the refusal";
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Spec8, BadInputRefused,
+    ::testing::Values(BadInputCase{"-s 0", "-s (particle size h) got '0'; accepted: 0 < h <= 1"},
+                      BadInputCase{"-s -0.05", "0 < h <= 1"}, BadInputCase{"-s 1.5", "0 < h <= 1"},
+                      BadInputCase{"-s abc", "-s got 'abc'"}, BadInputCase{"-s 0.05x", "-s got '0.05x'"},
+                      BadInputCase{"-s ''", "-s got ''"}, BadInputCase{"-s nan", "finite"},
+                      BadInputCase{"-s inf", "finite"}, BadInputCase{"-t 0", "dt > 0"},
+                      BadInputCase{"-t -1e-4", "dt > 0"}, BadInputCase{"-t 1e-4junk", "-t got '1e-4junk'"},
+                      BadInputCase{"-F 0", "-F (frames) got '0'"}, BadInputCase{"-F 1.5", "-F got '1.5'"},
+                      BadInputCase{"-F 99999999999", "below 2^31"}, BadInputCase{"-f 0", "-f (steps per frame)"},
+                      BadInputCase{"-f -3", "-f (steps per frame)"}, BadInputCase{"-d 0", "rho0 > 0"},
+                      BadInputCase{"-d -1000", "rho0 > 0"}, BadInputCase{"-k -1", "k >= 0"},
+                      BadInputCase{"-v -0.1", "mu >= 0"}, BadInputCase{"-g 1e39", "float range"},
+                      BadInputCase{"-s 1e-5", "fit memory"}, BadInputCase{"--threads 0", "--threads"},
+                      BadInputCase{"--scene lake", "--scene got 'lake'"}, BadInputCase{"--bogus", "unknown option"},
+                      BadInputCase{"-s", "-s needs a value"}, BadInputCase{"--json=yes", "takes no value"}));
+
+TEST(CommandLine, UnopenableOutputFileIsRefusedWithExitTwo) {
+  const CommandResult r = run_command(bin("sph-naive") + " -o /nonexistent-dir/sub/run.out");
+  EXPECT_EQ(r.exit_status, 2) << r.output;
+  EXPECT_NE(r.output.find("cannot open output file '/nonexistent-dir/sub/run.out'"), std::string::npos) << r.output;
+}
+
+}  // namespace
+}  // namespace sph::test
