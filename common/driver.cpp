@@ -108,11 +108,13 @@ RunSummary run_simulation(const Params& params, const RungInfo& info, RungFactor
   summary.precision = sizeof(Real) == sizeof(float) ? "float" : "double";
   summary.threads = threads_for(info.kind);
 
-  // Everything that can refuse the run happens before any work: the rung's own size limits, the output file.
-  std::unique_ptr<Simulation<Real>> sim = make(RungConfig{params});
+  // Everything that can refuse the run happens before any work: the rung's own size limit (it knows n
+  // once the particles are placed), then the output file; only then the O(n) mass normalisation.
+  ParticleState<Real> state = place_particles<Real>(params.scene, params.h);
+  std::unique_ptr<Simulation<Real>> sim = make(RungConfig{params, state.n});
   std::unique_ptr<SphViewWriter> writer;
   if (params.write_output) writer = std::make_unique<SphViewWriter>(params.output);
-  ParticleState<Real> state = initial_state<Real>(params);
+  normalise_mass(state, params);
   summary.n = state.n;
   summary.mass = static_cast<double>(state.mass);
   sim->load(state);

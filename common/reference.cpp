@@ -83,19 +83,10 @@ void densities_from_lists(ParticleState<Real>& state, const NeighbourLists& list
   }
 }
 
-}  // namespace
-
+// Naive's accelerations of particle i for the densities in state.rho: gravity, then the pair terms of
+// every j < i (as Naive met them, from j's side, subtracted), then those of every j > i (added).
 template <class Real>
-void reference_density(ParticleState<Real>& state, const Params& params) {
-  const NeighbourLists lists = find_neighbours(state, params.h);
-  densities_from_lists(state, lists, constants_for(state, params));
-}
-
-template <class Real>
-void reference_forces(ParticleState<Real>& state, const Params& params) {
-  const NeighbourLists lists = find_neighbours(state, params.h);
-  const KernelConstants<Real> K = constants_for(state, params);
-  densities_from_lists(state, lists, K);
+void accelerations_from_lists(ParticleState<Real>& state, const NeighbourLists& lists, const KernelConstants<Real>& K) {
   const Real* x = state.x.data();
   const Real* v = state.v.data();
   const Real* rho = state.rho.data();
@@ -123,11 +114,34 @@ void reference_forces(ParticleState<Real>& state, const Params& params) {
   }
 }
 
+}  // namespace
+
+template <class Real>
+void reference_density(ParticleState<Real>& state, const Params& params) {
+  const NeighbourLists lists = find_neighbours(state, params.h);
+  densities_from_lists(state, lists, constants_for(state, params));
+}
+
+template <class Real>
+void reference_forces(ParticleState<Real>& state, const Params& params) {
+  const NeighbourLists lists = find_neighbours(state, params.h);
+  const KernelConstants<Real> K = constants_for(state, params);
+  densities_from_lists(state, lists, K);
+  accelerations_from_lists(state, lists, K);
+}
+
+template <class Real>
+void reference_accelerations(ParticleState<Real>& state, const Params& params) {
+  accelerations_from_lists(state, find_neighbours(state, params.h), constants_for(state, params));
+}
+
 template NeighbourLists find_neighbours<float>(const ParticleState<float>&, float);
 template NeighbourLists find_neighbours<double>(const ParticleState<double>&, float);
 template void reference_density<float>(ParticleState<float>&, const Params&);
 template void reference_density<double>(ParticleState<double>&, const Params&);
 template void reference_forces<float>(ParticleState<float>&, const Params&);
 template void reference_forces<double>(ParticleState<double>&, const Params&);
+template void reference_accelerations<float>(ParticleState<float>&, const Params&);
+template void reference_accelerations<double>(ParticleState<double>&, const Params&);
 
 }  // namespace sph

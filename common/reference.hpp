@@ -38,4 +38,11 @@ void reference_density(ParticleState<Real>& state, const Params& params);
 template <class Real>
 void reference_forces(ParticleState<Real>& state, const Params& params);
 
+/// state.a = Naive's accelerations for the densities already in state.rho (whatever computed them).
+/// Lets a test judge a rung's force loop apart from its densities: the pressure factor
+/// rho_i + rho_j - 2 rho0 cancels, so a one-ulp difference in a density moves a pair force by ~1e-5
+/// relative in a 1%-compressed fluid, whatever the force loop does.
+template <class Real>
+void reference_accelerations(ParticleState<Real>& state, const Params& params);
+
 }  // namespace sph

@@ -44,13 +44,15 @@ class Simulation {
   virtual void positions(std::vector<float>& xy) const = 0;
 
   /// Every pair (i < j, original indices) that the rung's own traversal finds within h, for the
-  /// neighbour-set tests: it must equal the brute-force set.
-  [[nodiscard]] virtual std::vector<std::pair<std::uint32_t, std::uint32_t>> interacting_pairs() const = 0;
+  /// neighbour-set tests: it must equal the brute-force set. May rebuild the rung's grid.
+  [[nodiscard]] virtual std::vector<std::pair<std::uint32_t, std::uint32_t>> interacting_pairs() = 0;
 };
 
-/// What a rung is given at construction. It may refuse (BadInput) a size it cannot hold.
+/// What a rung is given at construction. It may refuse (BadInput) a size it cannot hold: the driver
+/// constructs it after placing the particles and before opening the output file or doing any work.
 struct RungConfig {
   Params params;
+  std::size_t n = 0;  // the particle count it will be loaded with (0: unknown, as in some tests)
 };
 
 template <class Real>

@@ -4,6 +4,7 @@ include(GoogleTest)
 add_executable(sph_tests
   test_check.cpp
   test_cli.cpp
+  test_ladder.cpp
   test_physics.cpp
   test_reference.cpp
   test_sphview.cpp)

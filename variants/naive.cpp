@@ -2,60 +2,39 @@
 //
 // Delta: none; this is the starter. Density and acceleration are O(n^2) upper-triangle loops over all
 // pairs (j > i), each pair evaluated once and applied to both particles with opposite signs; leapfrog and
-// walls run over the starter's structure-of-arrays state. Arithmetic order and precision are the
-// starter's (SPEC sections 3-5): the default run reproduces ../shared/reference/run.out byte for byte.
-// Instantiated in float (sph-naive, the study) and double (sph-naive-f64, the accuracy reference).
+// walls run over the starter's structure-of-arrays state (common/state_rung.hpp). Arithmetic order and precision are
+// the starter's (SPEC sections 3-5): the default run reproduces ../shared/reference/run.out byte for byte. Instantiated
+// in float (sph-naive, the study) and double (sph-naive-f64, the accuracy reference).
 //
 // Report: the reference point of Figs. 2-3; its time per step grows as n^2.
 // Expect: fastest of the ladder at 169 particles except the well-tuned binned rungs, then hopeless at
 // large n (16900 particles: ~1.4e8 pair tests per evaluation, two evaluations per step).
 
-#include "common/check.hpp"
-#include "common/integrate.hpp"
 #include "common/kernels.hpp"
-#include "common/simulation.hpp"
+#include "common/state_rung.hpp"
 
 namespace sph {
 
 template <class Real>
-class Naive final : public Simulation<Real> {
- public:
-  explicit Naive(const RungConfig& config) : params_(config.params) {}
+class Naive final : public StateVectorRung<Real> {
+  using Base = StateVectorRung<Real>;
+  using Base::s_;
 
-  void load(const ParticleState<Real>& state) override { s_ = state; }
+ public:
+  explicit Naive(const RungConfig& config) : Base(config) {}
 
   void compute_forces(PhaseTimes& times) override {
     PhaseStopwatch watch(times);
-    const KernelConstants<Real> K(s_.mass, params_.h, params_.rho0, params_.k, params_.mu, params_.g);
+    const KernelConstants<Real> K = this->constants();
     compute_density(K);
     watch.lap(Phase::density);
     compute_accel(K);
     watch.lap(Phase::force);
   }
 
-  void integrate(bool first, double dt, PhaseTimes& times) override {
-    PhaseStopwatch watch(times);
-    const std::size_t components = 2 * s_.n;
-    if (first) {
-      leapfrog_start_arrays(components, s_.x.data(), s_.vh.data(), s_.v.data(), s_.a.data(), dt);
-    } else {
-      leapfrog_step_arrays(components, s_.x.data(), s_.vh.data(), s_.v.data(), s_.a.data(), dt);
-    }
-    reflect_walls_arrays(s_.n, s_.x.data(), s_.v.data(), s_.vh.data());
-    watch.lap(Phase::integrate);
-  }
-
-  [[nodiscard]] std::optional<CheckFailure> check() const override {
-    return check_arrays(s_.n, s_.rho.data(), s_.x.data(), s_.v.data(), s_.vh.data(), s_.a.data());
-  }
-
-  void store(ParticleState<Real>& out) const override { out = s_; }
-
-  void positions(std::vector<float>& xy) const override { xy.assign(s_.x.begin(), s_.x.end()); }
-
-  [[nodiscard]] std::vector<std::pair<std::uint32_t, std::uint32_t>> interacting_pairs() const override {
+  [[nodiscard]] std::vector<std::pair<std::uint32_t, std::uint32_t>> interacting_pairs() override {
     std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
-    const Real h2 = static_cast<Real>(params_.h) * static_cast<Real>(params_.h);
+    const Real h2 = this->h2();
     for (std::size_t i = 0; i < s_.n; ++i) {
       for (std::size_t j = i + 1; j < s_.n; ++j) {
         const Real dx = s_.x[2 * i] - s_.x[2 * j];
@@ -110,9 +89,6 @@ class Naive final : public Simulation<Real> {
       }
     }
   }
-
-  Params params_;
-  ParticleState<Real> s_;
 };
 
 }  // namespace sph

@@ -7,3 +7,9 @@
 # SPH_RUNG_FLOAT_AND_DOUBLE(<ident>, Template) to match the precisions given here.
 
 sph_rung(naive Naive serial - III float,double "the starter: O(n^2) triangle loops over the state vector")
+sph_rung(binned Binned serial naive IV float,double "grid of h-boxes, half-shell pairs; grid allocated every step, O(n*boxes) nested assignment, copies in and out")
+sph_rung(singlealloc SingleAlloc serial binned V-A float,double "grid allocated once with room for n in every box; count and assign in one loop")
+sph_rung(struct Struct serial singlealloc V-A float,double "one array of 36-byte particle_t sorted by box, per-box offsets; O(n) memory")
+sph_rung(ptrmath PtrMath serial struct V-B float,double "grid build and copy back through incremented pointers instead of nested indexing")
+sph_rung(binnedlf BinnedLF serial ptrmath VI float,double "leapfrog and walls run over the binned particles, then one copy back")
+sph_rung(nostate NoState serial binnedlf VI float,double "no state vector: two grids, reshuffle one into the other each step and swap")

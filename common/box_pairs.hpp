@@ -1,0 +1,128 @@
+// The binned pair traversal of report section IV (Fig. 1), shared by every binned rung.
+//
+// Symmetric half-shell: box b = (column c, row r) interacts with itself (each pair once, i < j) and with
+// its neighbours of higher index only, (c, r+1), (c+1, r-1), (c+1, r), (c+1, r+1); every pair is
+// evaluated once and updates both particles. Boxes of lower index have already met b.
+//
+// The traversal is written per column, because the parallel rungs hand whole columns to threads: a
+// column writes only to itself and to the column on its right, which is what makes even/odd striping
+// race-free (report VII-A).
+//
+// A rung describes its storage with a Boxes type:
+//   std::size_t count(std::size_t box) const;      particles in the box
+//   item(std::size_t box, std::size_t k);          the k-th particle: a Particle& or a proxy with the same
+//                                                  field names (rho, x, y, vxh, vyh, vx, vy, ax, ay)
+//   std::uint32_t id(std::size_t box, std::size_t k) const;   its original index
+// and the kernels below do the rest.
+#pragma once
+
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+#include "grid.hpp"
+#include "kernels.hpp"
+
+namespace sph {
+
+/// Calls visit(neighbour_box) for the (up to four) neighbours of (c, r) with a higher box index.
+template <class Visit>
+inline void for_each_higher_neighbour(const GridGeometry& grid, int c, int r, Visit&& visit) {
+  if (r + 1 < grid.rows()) visit(grid.box_index(c, r + 1));
+  if (c + 1 < grid.columns()) {
+    if (r > 0) visit(grid.box_index(c + 1, r - 1));
+    visit(grid.box_index(c + 1, r));
+    if (r + 1 < grid.rows()) visit(grid.box_index(c + 1, r + 1));
+  }
+}
+
+/// The half-shell traversal of one column: self(b, i) once per particle, pair(b, i, q, j) once per
+/// candidate pair (same box or a higher neighbour).
+template <class Boxes, class Self, class Pair>
+inline void visit_column(const GridGeometry& grid, const Boxes& boxes, int c, Self&& self, Pair&& pair) {
+  for (int r = 0; r < grid.rows(); ++r) {
+    const std::size_t b = grid.box_index(c, r);
+    const std::size_t nb = boxes.count(b);
+    for (std::size_t i = 0; i < nb; ++i) {
+      self(b, i);
+      for (std::size_t j = i + 1; j < nb; ++j) pair(b, i, b, j);
+    }
+    for_each_higher_neighbour(grid, c, r, [&](std::size_t q) {
+      const std::size_t nq = boxes.count(q);
+      for (std::size_t i = 0; i < nb; ++i)
+        for (std::size_t j = 0; j < nq; ++j) pair(b, i, q, j);
+    });
+  }
+}
+
+/// Densities of one column's pairs (rho must have been zeroed). Adds the self term of each particle of
+/// the column, and each pair's poly6 term to both particles.
+template <class Boxes, class Real>
+inline void density_column(const GridGeometry& grid, Boxes& boxes, int c, const KernelConstants<Real>& K) {
+  visit_column(
+      grid, boxes, c, [&](std::size_t b, std::size_t i) { add_self_density(boxes.item(b, i).rho, K); },
+      [&](std::size_t b, std::size_t i, std::size_t q, std::size_t j) {
+        auto&& pi = boxes.item(b, i);
+        auto&& pj = boxes.item(q, j);
+        Real rho_ij;
+        if (density_contribution(pi.x - pj.x, pi.y - pj.y, K, rho_ij)) {
+          pi.rho += rho_ij;
+          pj.rho += rho_ij;
+        }
+      });
+}
+
+/// Pressure and viscosity terms of one column's pairs (a must hold gravity already).
+template <class Boxes, class Real>
+inline void force_column(const GridGeometry& grid, Boxes& boxes, int c, const KernelConstants<Real>& K) {
+  visit_column(
+      grid, boxes, c, [](std::size_t, std::size_t) {},
+      [&](std::size_t b, std::size_t i, std::size_t q, std::size_t j) {
+        auto&& pi = boxes.item(b, i);
+        auto&& pj = boxes.item(q, j);
+        Real fx, fy;
+        if (force_contribution(pi.x - pj.x, pi.y - pj.y, pi.vx - pj.vx, pi.vy - pj.vy, pi.rho, pj.rho, K, fx, fy)) {
+          pi.ax += fx;
+          pi.ay += fy;
+          pj.ax -= fx;
+          pj.ay -= fy;
+        }
+      });
+}
+
+/// The pairs within h that the traversal meets, as (smaller id, larger id), for the neighbour-set tests.
+template <class Boxes, class Real>
+inline void collect_pairs_column(const GridGeometry& grid, const Boxes& boxes, int c, Real h2,
+                                 std::vector<std::pair<std::uint32_t, std::uint32_t>>& out) {
+  visit_column(
+      grid, boxes, c, [](std::size_t, std::size_t) {},
+      [&](std::size_t b, std::size_t i, std::size_t q, std::size_t j) {
+        const auto& pi = boxes.item(b, i);
+        const auto& pj = boxes.item(q, j);
+        const Real dx = pi.x - pj.x;
+        const Real dy = pi.y - pj.y;
+        if (dx * dx + dy * dy < h2) {
+          const std::uint32_t a = boxes.id(b, i), z = boxes.id(q, j);
+          out.emplace_back(std::min(a, z), std::max(a, z));
+        }
+      });
+}
+
+/// The serial sweep over all columns, left to right.
+template <class Boxes, class Real>
+inline void density_all(const GridGeometry& grid, Boxes& boxes, const KernelConstants<Real>& K) {
+  for (int c = 0; c < grid.columns(); ++c) density_column(grid, boxes, c, K);
+}
+template <class Boxes, class Real>
+inline void force_all(const GridGeometry& grid, Boxes& boxes, const KernelConstants<Real>& K) {
+  for (int c = 0; c < grid.columns(); ++c) force_column(grid, boxes, c, K);
+}
+template <class Boxes, class Real>
+inline std::vector<std::pair<std::uint32_t, std::uint32_t>> collect_pairs(const GridGeometry& grid, const Boxes& boxes,
+                                                                          Real h2) {
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> out;
+  for (int c = 0; c < grid.columns(); ++c) collect_pairs_column(grid, boxes, c, h2, out);
+  return out;
+}
+
+}  // namespace sph

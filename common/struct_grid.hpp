@@ -1,0 +1,73 @@
+// The grid of the rungs from Struct on (report V-A onward): one array of n particles (particle_t or a
+// padded variant), sorted by box, with per-box offsets; box b holds particles[box_start[b] ..
+// box_start[b+1]). Each slot also carries the particle's original index, so that frames and copies back
+// to the state vector put it where it belongs.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "box_pairs.hpp"
+#include "grid.hpp"
+#include "timer.hpp"
+
+namespace sph {
+
+template <class P>
+struct ParticleGrid {
+  std::vector<P> particles;              // n, grouped by box in box order
+  std::vector<std::uint32_t> ids;        // n: original index of each slot
+  std::vector<std::uint32_t> box_start;  // boxes + 1 offsets
+
+  void resize(std::size_t n, std::size_t boxes) {
+    particles.resize(n);
+    ids.resize(n);
+    box_start.assign(boxes + 1, 0);
+  }
+};
+
+/// The Boxes view of box_pairs.hpp over a ParticleGrid.
+template <class P>
+struct ContiguousBoxes {
+  P* particles;
+  const std::uint32_t* box_start;
+  const std::uint32_t* ids;
+
+  explicit ContiguousBoxes(ParticleGrid<P>& g)
+      : particles(g.particles.data()), box_start(g.box_start.data()), ids(g.ids.data()) {}
+
+  [[nodiscard]] std::size_t count(std::size_t b) const { return box_start[b + 1] - box_start[b]; }
+  [[nodiscard]] P& item(std::size_t b, std::size_t k) const { return particles[box_start[b] + k]; }
+  [[nodiscard]] std::uint32_t id(std::size_t b, std::size_t k) const { return ids[box_start[b] + k]; }
+};
+
+/// The counting pass of the per-step counting sort: box_start[b] = first slot of box b for the n
+/// particles whose positions position(i) returns (an {x, y} pair).
+template <class Position>
+inline void count_box_starts(const GridGeometry& grid, std::size_t n, Position&& position,
+                             std::vector<std::uint32_t>& box_start) {
+  box_start.assign(grid.boxes() + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto [x, y] = position(i);
+    ++box_start[grid.box_of(x, y) + 1];
+  }
+  for (std::size_t b = 0; b < grid.boxes(); ++b) box_start[b + 1] += box_start[b];
+}
+
+/// Density then acceleration over the grid's particles.
+template <class P, class Real>
+inline void struct_grid_forces(const GridGeometry& grid, ParticleGrid<P>& g, const KernelConstants<Real>& K,
+                               PhaseStopwatch& watch) {
+  ContiguousBoxes<P> view(g);
+  for (P& p : g.particles) p.rho = 0;
+  density_all(grid, view, K);
+  watch.lap(Phase::density);
+  for (P& p : g.particles) {
+    p.ax = 0;
+    p.ay = -K.gravity;
+  }
+  force_all(grid, view, K);
+  watch.lap(Phase::force);
+}
+
+}  // namespace sph

@@ -1,0 +1,116 @@
+// NoState (report section VI): no state vector after the first grid; two grids, swapped every step.
+//
+// Delta against BinnedLF: the grid is the state. After the first build from the initial state, every step
+// reshuffles the particles from the current grid into the other one (a counting sort: counting pass,
+// offsets, scatter with incremented end pointers, each particle_t moved whole with its original index),
+// swaps the two, then computes forces and integrates in place. The state check and the frames read the
+// grid, naming particles by their carried index. The copy into and out of the state vector each step is
+// gone; one grid-to-grid copy remains. This is the serial baseline of the parallel ladder.
+//
+// Report: slightly behind BinnedLF, "much to our surprise", attributed to noise (Fig. 4); the copy saved
+// was judged negligible.
+// Expect: a little faster than BinnedLF (one copy per step instead of two, no scattered state writes).
+
+#include <utility>
+#include <vector>
+
+#include "common/simulation.hpp"
+#include "variants/ptrmath_build.hpp"
+
+namespace sph {
+
+template <class Real>
+class NoState final : public Simulation<Real> {
+  using P = Particle<Real>;
+
+ public:
+  explicit NoState(const RungConfig& config) : params_(config.params), grid_(config.params.h) {}
+
+  void load(const ParticleState<Real>& state) override {
+    mass_ = state.mass;
+    build_grid_ptrmath(grid_, state, current_, box_end_);  // the first and only grid built from a state
+    stale_ = false;
+  }
+
+  void compute_forces(PhaseTimes& times) override {
+    PhaseStopwatch watch(times);
+    rebin_if_moved();
+    watch.lap(Phase::bin);
+    struct_grid_forces(grid_, current_, constants(), watch);
+  }
+
+  void integrate(bool first, double dt, PhaseTimes& times) override {
+    PhaseStopwatch watch(times);
+    for (P& p : current_.particles) integrate_particle(p, first, dt);
+    stale_ = true;  // particles may have crossed boxes: reshuffle before the next forces
+    watch.lap(Phase::integrate);
+  }
+
+  [[nodiscard]] std::optional<CheckFailure> check() const override {
+    for (std::size_t k = 0; k < current_.particles.size(); ++k) {
+      if (auto failure = check_struct_particle(current_.ids[k], current_.particles[k])) return failure;
+    }
+    return std::nullopt;
+  }
+
+  void store(ParticleState<Real>& out) const override {
+    out.resize(current_.particles.size());
+    out.mass = mass_;
+    for (std::size_t k = 0; k < current_.particles.size(); ++k)
+      store_particle(current_.particles[k], out, current_.ids[k]);
+  }
+
+  void positions(std::vector<float>& xy) const override {
+    xy.resize(2 * current_.particles.size());
+    for (std::size_t k = 0; k < current_.particles.size(); ++k) {
+      xy[2 * current_.ids[k]] = static_cast<float>(current_.particles[k].x);
+      xy[2 * current_.ids[k] + 1] = static_cast<float>(current_.particles[k].y);
+    }
+  }
+
+  [[nodiscard]] std::vector<std::pair<std::uint32_t, std::uint32_t>> interacting_pairs() override {
+    rebin_if_moved();
+    const Real h2 = static_cast<Real>(params_.h) * static_cast<Real>(params_.h);
+    return collect_pairs(grid_, ContiguousBoxes<P>(current_), h2);
+  }
+
+ private:
+  // Reads the current grid, writes the other in box order, swaps: no in-place sort is needed.
+  void rebin_if_moved() {
+    if (!stale_) return;
+    const std::size_t n = current_.particles.size();
+    next_.resize(n, grid_.boxes());
+    count_box_starts(
+        grid_, n,
+        [&](std::size_t k) {
+          return std::pair{current_.particles[k].x, current_.particles[k].y};
+        },
+        next_.box_start);
+    P* const base = next_.particles.data();
+    box_end_.resize(grid_.boxes());
+    for (std::size_t b = 0; b < grid_.boxes(); ++b) box_end_[b] = base + next_.box_start[b];
+    const std::uint32_t* id = current_.ids.data();
+    for (const P *p = current_.particles.data(), *end = p + n; p != end; ++p, ++id) {
+      P* dst = box_end_[grid_.box_of(p->x, p->y)]++;
+      *dst = *p;
+      next_.ids[dst - base] = *id;
+    }
+    std::swap(current_, next_);
+    stale_ = false;
+  }
+
+  [[nodiscard]] KernelConstants<Real> constants() const {
+    return KernelConstants<Real>(mass_, params_.h, params_.rho0, params_.k, params_.mu, params_.g);
+  }
+
+  Params params_;
+  GridGeometry grid_;
+  Real mass_ = 1;
+  ParticleGrid<P> current_, next_;
+  std::vector<P*> box_end_;
+  bool stale_ = false;
+};
+
+}  // namespace sph
+
+SPH_RUNG_FLOAT_AND_DOUBLE(nostate, sph::NoState)
