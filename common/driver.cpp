@@ -136,11 +136,7 @@ RunSummary run_simulation(const Params& params, const RungInfo& info, RungFactor
     times[Phase::output] += seconds_since(t0);
   };
   auto one_step = [&](bool first) {
-    sim->compute_forces(times);
-    sim->integrate(first, dt, times);
-    const auto t0 = WallClock::now();
-    auto failure = sim->check();
-    times[Phase::check] += seconds_since(t0);
+    auto failure = timed_step(*sim, first, dt, times);
     ++summary.steps;
     if (failure) {
       failure->step = summary.steps;

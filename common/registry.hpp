@@ -35,6 +35,8 @@ struct RungEntry {
   RungFactory<double> make_double;  // nullptr when the rung is float-only
 };
 const std::vector<RungEntry>& all_rungs();
+/// all_rungs() entry by ident; throws std::out_of_range naming the known idents.
+const RungEntry& find_rung_entry(const std::string& ident);
 
 /// Text for --list.
 std::string format_catalogue();

@@ -48,6 +48,18 @@ class Simulation {
   [[nodiscard]] virtual std::vector<std::pair<std::uint32_t, std::uint32_t>> interacting_pairs() = 0;
 };
 
+/// One time step as the driver runs it: forces, leapfrog and walls, then the state check (timed as its
+/// own phase). The benchmark and the sweep time exactly this.
+template <class Real>
+std::optional<CheckFailure> timed_step(Simulation<Real>& sim, bool first, double dt, PhaseTimes& times) {
+  sim.compute_forces(times);
+  sim.integrate(first, dt, times);
+  const auto t0 = WallClock::now();
+  std::optional<CheckFailure> failure = sim.check();
+  times[Phase::check] += seconds_since(t0);
+  return failure;
+}
+
 /// What a rung is given at construction. It may refuse (BadInput) a size it cannot hold: the driver
 /// constructs it after placing the particles and before opening the output file or doing any work.
 struct RungConfig {

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "box_pairs.hpp"
@@ -52,6 +53,31 @@ inline void count_box_starts(const GridGeometry& grid, std::size_t n, Position&&
     ++box_start[grid.box_of(x, y) + 1];
   }
   for (std::size_t b = 0; b < grid.boxes(); ++b) box_start[b + 1] += box_start[b];
+}
+
+/// NoState's reshuffle: reads grid `from`, writes grid `to` in box order (a counting sort: counting pass,
+/// offsets, then a scatter through each box's incremented end pointer, every particle moved whole with
+/// its original index). No in-place sort is needed; the caller swaps the two.
+template <class P>
+inline void reshuffle(const GridGeometry& grid, const ParticleGrid<P>& from, ParticleGrid<P>& to,
+                      std::vector<P*>& box_end) {
+  const std::size_t n = from.particles.size();
+  to.resize(n, grid.boxes());
+  count_box_starts(
+      grid, n,
+      [&](std::size_t k) {
+        return std::pair{from.particles[k].x, from.particles[k].y};
+      },
+      to.box_start);
+  P* const base = to.particles.data();
+  box_end.resize(grid.boxes());
+  for (std::size_t b = 0; b < grid.boxes(); ++b) box_end[b] = base + to.box_start[b];
+  const std::uint32_t* id = from.ids.data();
+  for (const P *p = from.particles.data(), *end = p + n; p != end; ++p, ++id) {
+    P* dst = box_end[grid.box_of(p->x, p->y)]++;
+    *dst = *p;
+    to.ids[dst - base] = *id;
+  }
 }
 
 /// Density then acceleration over the grid's particles.

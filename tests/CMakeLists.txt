@@ -5,6 +5,7 @@ add_executable(sph_tests
   test_check.cpp
   test_cli.cpp
   test_ladder.cpp
+  test_parallel.cpp
   test_physics.cpp
   test_reference.cpp
   test_sphview.cpp)
@@ -12,5 +13,7 @@ target_link_libraries(sph_tests PRIVATE sph_all_rungs sph_core GTest::gtest GTes
 target_compile_definitions(sph_tests PRIVATE
   SPH_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
   SPH_REFERENCE_OUTPUT="${CMAKE_SOURCE_DIR}/../shared/reference/run.out")
-# Every test runs in its own process under ctest, so one crash names its test.
-gtest_discover_tests(sph_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+# Every test runs in its own process under ctest, so one crash names its test. ctest -j2 runs two tests at
+# once on a 2-core machine, and parallel rungs start their own threads: passive waiting keeps an
+# oversubscribed OpenMP barrier from spinning away the other test's time slice.
+gtest_discover_tests(sph_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 ENVIRONMENT "OMP_WAIT_POLICY=passive")

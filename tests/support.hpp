@@ -11,6 +11,7 @@
 #include <type_traits>
 
 #include "common/registry.hpp"
+#include "common/scene.hpp"
 
 namespace sph::test {
 
@@ -34,11 +35,7 @@ inline CommandResult run_command(const std::string& command) {
   return result;
 }
 
-inline const RungEntry& rung_entry(const std::string& ident) {
-  for (const RungEntry& entry : all_rungs())
-    if (entry.info->ident == ident) return entry;
-  throw std::out_of_range("no rung " + ident);
-}
+inline const RungEntry& rung_entry(const std::string& ident) { return find_rung_entry(ident); }
 
 /// A rung's simulation in the requested precision.
 template <class Real>
@@ -49,6 +46,21 @@ std::unique_ptr<Simulation<Real>> make_rung(const RungEntry& entry, const Params
     if (!entry.make_double) throw std::logic_error(entry.info->ident + " has no double build");
     return entry.make_double(RungConfig{params});
   }
+}
+
+/// A fallen dam: the default scene after `steps` Naive steps, disordered, moving, touching the walls.
+template <class Real>
+ParticleState<Real> fallen_dam(const Params& params, int steps = 3000) {
+  auto naive = make_rung<Real>(rung_entry("naive"), params);
+  naive->load(initial_state<Real>(params));
+  PhaseTimes times;
+  for (int step = 0; step < steps; ++step) {
+    naive->compute_forces(times);
+    naive->integrate(step == 0, params.dt, times);
+  }
+  ParticleState<Real> state;
+  naive->store(state);
+  return state;
 }
 
 inline std::string bin(const std::string& name) { return std::string(SPH_BIN_DIR) + "/" + name; }

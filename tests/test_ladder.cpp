@@ -13,6 +13,7 @@
 #include "common/reference.hpp"
 #include "common/scene.hpp"
 #include "common/sphview.hpp"
+#include "common/validate.hpp"
 #include "support.hpp"
 
 namespace sph::test {
@@ -109,68 +110,6 @@ TEST_P(Ladder, NeighbourSetsEqualBruteForce) {
 
 // ---- same state, one evaluation -----------------------------------------------------------------------
 
-/// Per particle, the sum over its neighbours of the pair-force magnitudes: the scale an acceleration
-/// error is measured against (a sum of terms of both signs can cancel to far less than its terms).
-template <class Real>
-std::vector<double> pair_force_scale(const ParticleState<Real>& s, const Params& p) {
-  const NeighbourLists lists = find_neighbours(s, p.h);
-  const KernelConstants<Real> K(s.mass, p.h, p.rho0, p.k, p.mu, p.g);
-  std::vector<double> scale(s.n, 0.0);
-  for (std::size_t i = 0; i < s.n; ++i) {
-    for (std::uint32_t k = lists.offsets[i]; k < lists.offsets[i + 1]; ++k) {
-      const std::uint32_t j = lists.neighbours[k];
-      Real fx, fy;
-      if (force_contribution(s.x[2 * i] - s.x[2 * j], s.x[2 * i + 1] - s.x[2 * j + 1], s.v[2 * i] - s.v[2 * j],
-                             s.v[2 * i + 1] - s.v[2 * j + 1], s.rho[i], s.rho[j], K, fx, fy))
-        scale[i] += std::hypot(static_cast<double>(fx), static_cast<double>(fy));
-    }
-  }
-  return scale;
-}
-
-struct SameStateErrors {
-  double density = 0;       // max |rho - rho_naive| / rho_naive
-  double acceleration = 0;  // max |a - a_naive| / (sum of pair-force magnitudes + g)
-};
-
-/// Errors of `got` against `want` (Naive's densities and accelerations for the same state).
-template <class Real>
-SameStateErrors compare_same_state(const ParticleState<Real>& got, const ParticleState<Real>& want, const Params& p) {
-  const std::vector<double> scale = pair_force_scale(want, p);
-  SameStateErrors e;
-  for (std::size_t i = 0; i < want.n; ++i) {
-    e.density = std::max(e.density, std::abs(double(got.rho[i]) - double(want.rho[i])) / double(want.rho[i]));
-    const double da =
-        std::hypot(double(got.a[2 * i]) - double(want.a[2 * i]), double(got.a[2 * i + 1]) - double(want.a[2 * i + 1]));
-    e.acceleration = std::max(e.acceleration, da / (scale[i] + std::abs(double(p.g))));
-  }
-  return e;
-}
-
-/// The rung's densities against Naive's for the state; its accelerations against Naive's for the
-/// densities the rung computed (reference.hpp: bit-identical to the Naive rung). Judging accelerations
-/// with the rung's own densities keeps the force check about the force loop: the pressure factor
-/// rho_i + rho_j - 2 rho0 cancels, and a one-ulp density difference (6e-8 relative, legitimately within
-/// the density tolerance) moves a pair force by up to ~1.3e-5 of its magnitude in a fallen dam.
-template <class Real>
-SameStateErrors same_state_errors(const RungEntry& entry, const ParticleState<Real>& state, const Params& p) {
-  auto sim = make_rung<Real>(entry, p);
-  sim->load(state);
-  PhaseTimes times;
-  sim->compute_forces(times);
-  ParticleState<Real> got;
-  sim->store(got);
-
-  ParticleState<Real> want = state;
-  reference_density(want, p);
-  SameStateErrors e;
-  e.density = compare_same_state(got, want, p).density;
-  want.rho = got.rho;
-  reference_accelerations(want, p);
-  e.acceleration = compare_same_state(got, want, p).acceleration;
-  return e;
-}
-
 template <class Real>
 std::map<std::string, ParticleState<Real>> same_state_cases() {
   std::map<std::string, ParticleState<Real>> cases;
@@ -178,16 +117,7 @@ std::map<std::string, ParticleState<Real>> same_state_cases() {
   cases["lattice h=0.05"] = initial_state<Real>(p);
   p.h = 0.01f;
   cases["lattice h=0.01"] = initial_state<Real>(p);
-  // A fallen dam: the default scene after 3000 Naive steps, disordered, moving, touching the walls.
-  Params d;
-  auto naive = make_rung<Real>(rung_entry("naive"), d);
-  naive->load(initial_state<Real>(d));
-  PhaseTimes times;
-  for (int step = 0; step < 3000; ++step) {
-    naive->compute_forces(times);
-    naive->integrate(step == 0, d.dt, times);
-  }
-  naive->store(cases["fallen dam"]);
+  cases["fallen dam"] = fallen_dam<Real>(Params{});
   return cases;
 }
 
@@ -197,9 +127,11 @@ void expect_same_state_agreement(const RungEntry& entry) {
   for (const auto& [name, state] : cases) {
     Params p;
     if (name == "lattice h=0.01") p.h = 0.01f;
-    const SameStateErrors e = same_state_errors(entry, state, p);
+    auto sim = make_rung<Real>(entry, p);
+    const SameStateErrors e = same_state_errors(*sim, state, p);
     EXPECT_LE(e.density, 1e-6) << name;
     EXPECT_LE(e.acceleration, 1e-5) << name;
+    EXPECT_TRUE(e.pass()) << name << ": " << e.describe();
   }
 }
 
@@ -223,6 +155,11 @@ TEST(LadderTolerances, TheSameStateComparisonRejectsSmallErrors) {
   ParticleState<float> bad_force = want;
   bad_force.a[2 * 17] += static_cast<float>(1e-4 * (pair_force_scale(want, p)[17] + p.g));
   EXPECT_GT(compare_same_state(bad_force, want, p).acceleration, 1e-5);
+  EXPECT_FALSE(compare_same_state(bad_force, want, p).pass());
+
+  ParticleState<float> nan_force = want;
+  nan_force.a[2 * 17 + 1] = std::nanf("");
+  EXPECT_FALSE(compare_same_state(nan_force, want, p).pass()) << "a NaN acceleration passed";
 }
 
 // ---- trajectories -------------------------------------------------------------------------------------

@@ -120,18 +120,8 @@ TEST(Reference, ForcesEqualNaiveBitwiseOnRandomStates) {
 }
 
 TEST(Reference, ForcesEqualNaiveBitwiseOnAFallenDamBreak) {
-  Params p;
-  p.frames = 3;
-  auto sim = make_rung<float>(rung_entry("naive"), p);
-  sim->load(initial_state<float>(p));
-  PhaseTimes times;
-  for (int step = 0; step < 3000; ++step) {
-    sim->compute_forces(times);
-    sim->integrate(step == 0, p.dt, times);
-  }
-  ParticleState<float> fallen;
-  sim->store(fallen);
-  expect_reference_equals_naive(fallen, p);
+  const Params p;
+  expect_reference_equals_naive(fallen_dam<float>(p), p);
 }
 
 }  // namespace

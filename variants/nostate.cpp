@@ -75,26 +75,10 @@ class NoState final : public Simulation<Real> {
   }
 
  private:
-  // Reads the current grid, writes the other in box order, swaps: no in-place sort is needed.
+  // Reads the current grid, writes the other in box order, swaps.
   void rebin_if_moved() {
     if (!stale_) return;
-    const std::size_t n = current_.particles.size();
-    next_.resize(n, grid_.boxes());
-    count_box_starts(
-        grid_, n,
-        [&](std::size_t k) {
-          return std::pair{current_.particles[k].x, current_.particles[k].y};
-        },
-        next_.box_start);
-    P* const base = next_.particles.data();
-    box_end_.resize(grid_.boxes());
-    for (std::size_t b = 0; b < grid_.boxes(); ++b) box_end_[b] = base + next_.box_start[b];
-    const std::uint32_t* id = current_.ids.data();
-    for (const P *p = current_.particles.data(), *end = p + n; p != end; ++p, ++id) {
-      P* dst = box_end_[grid_.box_of(p->x, p->y)]++;
-      *dst = *p;
-      next_.ids[dst - base] = *id;
-    }
+    reshuffle(grid_, current_, next_, box_end_);
     std::swap(current_, next_);
     stale_ = false;
   }

@@ -17,7 +17,12 @@ void build_grid_ptrmath(const GridGeometry& grid, const ParticleState<Real>& s, 
                         std::vector<P*>& box_end) {
   const std::size_t n = s.n;
   g.resize(n, grid.boxes());
-  count_box_starts(grid, n, [&](std::size_t i) { return std::pair{s.x[2 * i], s.x[2 * i + 1]}; }, g.box_start);
+  count_box_starts(
+      grid, n,
+      [&](std::size_t i) {
+        return std::pair{s.x[2 * i], s.x[2 * i + 1]};
+      },
+      g.box_start);
   P* const base = g.particles.data();
   box_end.resize(grid.boxes());
   for (std::size_t b = 0; b < grid.boxes(); ++b) box_end[b] = base + g.box_start[b];

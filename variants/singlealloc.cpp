@@ -41,9 +41,10 @@ class SingleAlloc final : public StateVectorRung<Real> {
   void load(const ParticleState<Real>& state) override {
     Base::load(state);
     refuse_if_over_budget(grid_.boxes(), state.n);  // tests may construct without knowing n
+    if (boxes_.size() == grid_.boxes() && !boxes_.empty() && boxes_.front().capacity == state.n) return;
     boxes_.clear();
     boxes_.resize(grid_.boxes());
-    for (SoaBox<Real>& box : boxes_) box.allocate(state.n);  // once, for the whole run
+    for (SoaBox<Real>& box : boxes_) box.allocate(state.n);  // once, for the whole run (and kept across loads)
   }
 
   void compute_forces(PhaseTimes& times) override {

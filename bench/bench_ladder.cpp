@@ -1,0 +1,212 @@
+// Google Benchmark over every registered rung x particle count (x threads, for parallel rungs).
+//
+// Workload (common/workload.hpp): the default dam break at size h with dt scaled to keep c0 dt / h at
+// or below its h = 1e-2 value, warmed up for 0.1 simulated seconds by NoState so the column is
+// falling; every rung is then validated on that state against Naive (same-state densities and
+// accelerations, common/validate.hpp) and a failure stops the run with a non-zero exit before anything
+// is timed. Each iteration loads the warm state (untimed) and runs a window of steps (forces,
+// leapfrog, walls, state check; no output), timed in wall-clock time.
+//
+//   build/bin/sph_bench [--sizes=0.05,0.02,0.01,0.005] [--rungs=naive,nostate] [--window=10]
+//                       [--max-threads=N] [Google Benchmark flags]
+#include <benchmark/benchmark.h>
+#include <omp.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstring>
+#include <map>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "build_info.hpp"
+#include "common/registry.hpp"
+#include "common/scene.hpp"
+#include "common/validate.hpp"
+#include "common/workload.hpp"
+
+namespace {
+
+using namespace sph;
+
+struct Options {
+  std::vector<float> sizes = {5e-2f, 2e-2f, 1e-2f, 5e-3f};
+  std::vector<std::string> rungs;  // empty: all
+  int window = 10;
+  int max_threads = 0;  // 0: the number of processors
+};
+
+bool validation_failed = false;
+
+struct Workload {
+  Params params;
+  ParticleState<float> start;
+};
+
+const Workload& workload(float h) {
+  static std::map<float, std::unique_ptr<Workload>> cache;
+  auto& slot = cache[h];
+  if (!slot) {
+    slot = std::make_unique<Workload>();
+    slot->params = workload_params(h);
+    std::unique_ptr<Simulation<float>> warm = find_rung_entry("nostate").make_float(RungConfig{slot->params, 0});
+    warm->load(initial_state<float>(slot->params));
+    PhaseTimes ignored;
+    const long long steps = warmup_steps(slot->params);
+    for (long long s = 0; s < steps; ++s) {
+      warm->compute_forces(ignored);
+      warm->integrate(s == 0, slot->params.dt, ignored);
+    }
+    if (auto failure = warm->check()) {
+      std::fprintf(stderr, "warm-up at h = %g failed: %s\n", h, failure->describe().c_str());
+      std::exit(3);
+    }
+    warm->store(slot->start);
+  }
+  return *slot;
+}
+
+void run_window(benchmark::State& bench, const RungEntry& entry, float h, int threads, int window) {
+  const Workload& w = workload(h);
+  omp_set_num_threads(threads);
+  std::unique_ptr<Simulation<float>> sim;
+  try {
+    sim = entry.make_float(RungConfig{w.params, w.start.n});
+  } catch (const BadInput& e) {
+    bench.SkipWithError((std::string("skipped: ") + e.what()).c_str());
+    return;
+  }
+  const SameStateErrors errors = same_state_errors(*sim, w.start, w.params);
+  if (!errors.pass()) {
+    validation_failed = true;
+    bench.SkipWithError(("VALIDATION FAILED against Naive: " + errors.describe()).c_str());
+    return;
+  }
+
+  PhaseTimes phases;
+  for (auto _ : bench) {
+    bench.PauseTiming();
+    sim->load(w.start);
+    bench.ResumeTiming();
+    for (int s = 0; s < window; ++s) {
+      if (auto failure = timed_step(*sim, false, w.params.dt, phases)) {
+        bench.SkipWithError(("state check failed: " + failure->describe()).c_str());
+        return;
+      }
+    }
+  }
+  const double steps = static_cast<double>(bench.iterations()) * window;
+  const double particle_steps = steps * static_cast<double>(w.start.n);
+  bench.counters["n"] = static_cast<double>(w.start.n);
+  bench.counters["threads"] = threads;
+  bench.counters["h"] = h;
+  bench.counters["dt"] = w.params.dt;
+  bench.counters["steps_per_iteration"] = window;
+  bench.counters["particle_steps_per_s"] = benchmark::Counter(particle_steps, benchmark::Counter::kIsRate);
+  bench.counters["density_error"] = errors.density;
+  bench.counters["acceleration_error"] = errors.acceleration;
+  for (std::size_t p = 0; p < static_cast<std::size_t>(Phase::count); ++p)
+    bench.counters[std::string("s_per_step_") + kPhaseNames[p]] = phases.seconds[p] / steps;
+}
+
+std::string command_output(const char* command) {
+  std::string out;
+  if (std::FILE* pipe = popen(command, "r")) {
+    char buf[256];
+    while (std::fgets(buf, sizeof buf, pipe)) out += buf;
+    pclose(pipe);
+  }
+  while (!out.empty() && (out.back() == '\n' || out.back() == ' ')) out.pop_back();
+  return out.empty() ? "unknown" : out;
+}
+
+std::vector<std::string> split(const std::string& text) {
+  std::vector<std::string> parts;
+  std::stringstream in(text);
+  for (std::string part; std::getline(in, part, ',');)
+    if (!part.empty()) parts.push_back(part);
+  return parts;
+}
+
+Options parse_options(int& argc, char** argv) {
+  Options o;
+  int kept = 1;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    auto value = [&](const char* name) { return arg.substr(std::strlen(name)); };
+    try {
+      if (arg.rfind("--sizes=", 0) == 0) {
+        o.sizes.clear();
+        for (const std::string& s : split(value("--sizes=")))
+          o.sizes.push_back(static_cast<float>(parse_real("--sizes", s)));
+      } else if (arg.rfind("--rungs=", 0) == 0) {
+        o.rungs = split(value("--rungs="));
+        for (const std::string& r : o.rungs) find_rung(r);
+      } else if (arg.rfind("--window=", 0) == 0) {
+        o.window = static_cast<int>(parse_integer("--window", value("--window=")));
+      } else if (arg.rfind("--max-threads=", 0) == 0) {
+        o.max_threads = static_cast<int>(parse_integer("--max-threads", value("--max-threads=")));
+      } else {
+        argv[kept++] = argv[i];
+      }
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "sph_bench: error: %s\n", e.what());
+      std::exit(2);
+    }
+  }
+  argc = kept;
+  if (o.window < 1) {
+    std::fprintf(stderr, "sph_bench: error: --window must be >= 1\n");
+    std::exit(2);
+  }
+  return o;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const Options options = parse_options(argc, argv);
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 2;
+
+  const int processors = omp_get_num_procs();
+  const int max_threads = options.max_threads > 0 ? options.max_threads : processors;
+  for (const RungEntry& entry : all_rungs()) {
+    const RungInfo& info = *entry.info;
+    if (!options.rungs.empty() &&
+        std::find(options.rungs.begin(), options.rungs.end(), info.ident) == options.rungs.end())
+      continue;
+    const int top = info.kind == RungKind::serial ? 1 : max_threads;
+    for (float h : options.sizes) {
+      for (int threads = 1; threads <= top; ++threads) {
+        std::ostringstream name;
+        name << info.ident << "/h:" << h << "/threads:" << threads;
+        benchmark::RegisterBenchmark(
+            name.str().c_str(),
+            [&entry, h, threads, &options](benchmark::State& s) { run_window(s, entry, h, threads, options.window); })
+            ->UseRealTime()
+            ->Unit(benchmark::kMillisecond);
+      }
+    }
+  }
+
+  benchmark::AddCustomContext("git_commit", command_output("git rev-parse --short HEAD 2>/dev/null"));
+  benchmark::AddCustomContext("git_dirty", command_output("git status --porcelain 2>/dev/null | head -c1 | wc -c"));
+  benchmark::AddCustomContext("compiler", std::string("g++ ") + __VERSION__);
+  benchmark::AddCustomContext("flags", SPH_BUILD_FLAGS);
+  benchmark::AddCustomContext("cpu_model", command_output("grep -m1 'model name' /proc/cpuinfo | cut -d: -f2"));
+  benchmark::AddCustomContext("cores", std::to_string(processors));
+  benchmark::AddCustomContext("workload",
+                              "dam break, dt = 1e-4 * min(1, h / 1e-2), warmed 0.1 s by NoState, window of " +
+                                  std::to_string(options.window) + " steps, no output");
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  if (validation_failed) {
+    std::fprintf(stderr, "sph_bench: a rung failed validation against Naive; its timings were not taken\n");
+    return 3;
+  }
+  return 0;
+}

@@ -1,0 +1,226 @@
+#!/usr/bin/env python3
+"""Turn a Google Benchmark JSON file from build/bin/sph_bench into the curated results.
+
+    bench/summarise.py results/bench_ladder.json --csv results/serial_ladder.csv \
+        --readme README.md --plots plots
+
+Writes one CSV row per rung x n x threads x statistic (median, mean, stddev, cv) with the provenance
+of the run (commit, compiler, flags, host, CPU, cores, date), rewrites the README's ladder table
+between its markers, and draws the report's serial figures (2: time per step against n, 3: speedup
+over Naive, 4: speedup over SingleAlloc). Skipped points (a rung refusing a size) are kept as rows
+with their reason and left out of the figures, never extrapolated.
+"""
+import argparse
+import csv
+import json
+import re
+import sys
+from collections import defaultdict
+
+TABLE_BEGIN = "<!-- ladder-table:begin (bench/summarise.py rewrites this table) -->"
+TABLE_END = "<!-- ladder-table:end -->"
+PHASES = ["bin", "density", "force", "integrate", "check"]
+NAME = re.compile(r"^(?P<rung>[a-z0-9_]+)/h:(?P<h>[0-9.e-]+)/threads:(?P<threads>\d+)/real_time(?:_(?P<stat>\w+))?$")
+
+
+def load(path):
+    with open(path) as f:
+        data = json.load(f)
+    ctx = data.get("context", {})
+    points = defaultdict(dict)  # (rung, h, threads) -> stat -> record
+    for b in data.get("benchmarks", []):
+        m = NAME.match(b["name"])
+        if not m:
+            continue
+        key = (m["rung"], float(m["h"]), int(m["threads"]))
+        if b.get("error_occurred"):
+            points[key]["skipped"] = b
+            continue
+        stat = b.get("aggregate_name") or "single"
+        if b.get("run_type") == "iteration" and stat == "single":
+            points[key].setdefault("runs", []).append(b)
+        else:
+            points[key][stat] = b
+    return ctx, points
+
+
+def statistic(rec, name):
+    """The median aggregate if present, else the median of the repetitions."""
+    if name in rec:
+        return rec[name]
+    runs = rec.get("runs", [])
+    if not runs:
+        return None
+    runs = sorted(runs, key=lambda r: r["real_time"])
+    return runs[len(runs) // 2]
+
+
+def ms_per_step(b):
+    return b["real_time"] / b["steps_per_iteration"]  # real_time is per iteration, in ms
+
+
+def write_csv(path, ctx, points, order):
+    cols = ["rung", "n", "h", "dt", "threads", "statistic", "ms_per_step", "ns_per_particle_step",
+            "particle_steps_per_s"] + [f"{p}_ms_per_step" for p in PHASES] + [
+            "density_error", "acceleration_error", "status", "git_commit", "compiler", "flags", "host", "cpu",
+            "cores", "date"]
+    prov = {"git_commit": ctx.get("git_commit", ""), "compiler": ctx.get("compiler", ""),
+            "flags": ctx.get("flags", ""), "host": ctx.get("host_name", ""), "cpu": ctx.get("cpu_model", ""),
+            "cores": ctx.get("cores", ctx.get("num_cpus", "")), "date": ctx.get("date", "")}
+    with open(path, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=cols)
+        w.writeheader()
+        for key in sorted(points, key=lambda k: (order.get(k[0], 99), -k[1], k[2])):
+            rung, h, threads = key
+            rec = points[key]
+            if "skipped" in rec:
+                w.writerow(dict(prov, rung=rung, h=h, threads=threads, statistic="skipped",
+                                status=rec["skipped"].get("error_message", "skipped")))
+                continue
+            base = statistic(rec, "median") or statistic(rec, "mean")
+            steps, n = base["steps_per_iteration"], base.get("n", 0)  # stddev/cv aggregates hold 0 for these
+            for stat in ["median", "mean", "stddev", "cv", "single"]:
+                b = rec.get(stat)
+                if b is None:
+                    continue
+                row = dict(prov, rung=rung, n=int(n), h=h, dt=base.get("dt", ""), threads=threads, statistic=stat,
+                           status="ok")
+                if stat == "cv":
+                    row["ms_per_step"] = b["real_time"]  # a ratio, not a time
+                else:
+                    row["ms_per_step"] = b["real_time"] / steps
+                    if n:
+                        row["ns_per_particle_step"] = 1e6 * b["real_time"] / steps / n
+                    row["particle_steps_per_s"] = b.get("particle_steps_per_s", "")
+                    for p in PHASES:
+                        row[f"{p}_ms_per_step"] = 1e3 * b.get(f"s_per_step_{p}", 0.0)
+                if stat not in ("stddev", "cv"):
+                    row["density_error"] = b.get("density_error", "")
+                    row["acceleration_error"] = b.get("acceleration_error", "")
+                w.writerow(row)
+
+
+def medians(points):
+    """(rung, threads) -> sorted [(n, ms_per_step, record)] of the median statistic."""
+    out = defaultdict(list)
+    for (rung, h, threads), rec in points.items():
+        b = statistic(rec, "median")
+        if b is not None and "skipped" not in rec:
+            out[(rung, threads)].append((int(b["n"]), ms_per_step(b), b))
+    for v in out.values():
+        v.sort()
+    return out
+
+
+def table(ctx, points, order):
+    med = medians(points)
+    sizes = sorted({n for v in med.values() for n, _, _ in v})
+    skipped = {(r, t): rec["skipped"].get("error_message", "") for (r, h, t), rec in points.items() if "skipped" in rec}
+    naive = {n: ms for n, ms, _ in med.get(("naive", 1), [])}
+    lines = ["| rung | " + " | ".join(f"n = {n}: ms/step (x Naive)" for n in sizes) + " | max density / accel. error |",
+             "|---" * (len(sizes) + 2) + "|"]
+    for rung in sorted({r for r, _ in med} | {r for r, _ in skipped}, key=lambda r: order.get(r, 99)):
+        cells = []
+        by_n = {n: (ms, b) for n, ms, b in med.get((rung, 1), [])}
+        worst_rho = worst_acc = 0.0
+        for n in sizes:
+            if n in by_n:
+                ms, b = by_n[n]
+                speed = f" (x{naive[n] / ms:.3g})" if n in naive else ""
+                cells.append(f"{ms:.3g}{speed}")
+                worst_rho = max(worst_rho, b.get("density_error", 0))
+                worst_acc = max(worst_acc, b.get("acceleration_error", 0))
+            else:
+                cells.append("skipped")
+        lines.append(f"| `{rung}` | " + " | ".join(cells) + f" | {worst_rho:.2g} / {worst_acc:.2g} |")
+    lines.append("")
+    lines.append(f"Median of {ctx.get('repetitions', 'the')} repetitions, one thread, "
+                 f"`{ctx.get('cpu_model', '?').strip()}` ({ctx.get('cores', '?')} cores), commit "
+                 f"`{ctx.get('git_commit', '?')}`, {ctx.get('date', '')}; workload: {ctx.get('workload', '')}. "
+                 "Errors: same-state comparison with Naive on the timed state (tolerances 1e-6 and 1e-5).")
+    return "\n".join(lines)
+
+
+def splice_readme(path, text):
+    with open(path) as f:
+        readme = f.read()
+    if TABLE_BEGIN not in readme or TABLE_END not in readme:
+        sys.exit(f"{path}: markers {TABLE_BEGIN!r} ... {TABLE_END!r} not found")
+    head, rest = readme.split(TABLE_BEGIN, 1)
+    _, tail = rest.split(TABLE_END, 1)
+    with open(path, "w") as f:
+        f.write(head + TABLE_BEGIN + "\n" + text + "\n" + TABLE_END + tail)
+
+
+def plots(points, order, outdir, serial):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    med = medians(points)
+    rungs = [r for r in sorted({r for r, t in med if t == 1}, key=lambda r: order.get(r, 99)) if r in serial]
+
+    def figure(name, title, ylabel, series, logy=True):
+        fig, ax = plt.subplots(figsize=(6.4, 4.2))
+        for rung, xs, ys in series:
+            ax.plot(xs, ys, marker="o", label=rung)
+        ax.set_xscale("log")
+        if logy:
+            ax.set_yscale("log")
+        ax.set_xlabel("particles n")
+        ax.set_ylabel(ylabel)
+        ax.set_title(title, fontsize=10)
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize=8)
+        fig.tight_layout()
+        fig.savefig(f"{outdir}/{name}", dpi=110)
+        plt.close(fig)
+        print(f"wrote {outdir}/{name}")
+
+    figure("fig2_serial_time.png", "Fig. 2: time per step, serial rungs (1 thread)", "ms per step",
+           [(r, [n for n, _, _ in med[(r, 1)]], [ms for _, ms, _ in med[(r, 1)]]) for r in rungs])
+    for base, fname, label in [("naive", "fig3_speedup_naive.png", "Fig. 3: speedup over Naive"),
+                               ("singlealloc", "fig4_speedup_singlealloc.png", "Fig. 4: speedup over SingleAlloc")]:
+        ref = {n: ms for n, ms, _ in med.get((base, 1), [])}
+        series = []
+        for r in rungs:
+            pts = [(n, ref[n] / ms) for n, ms, _ in med[(r, 1)] if n in ref]
+            if pts:
+                series.append((r, [p[0] for p in pts], [p[1] for p in pts]))
+        if series:
+            figure(fname, label + " (1 thread; points the baseline skipped are absent)", "speedup", series)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("json", help="Google Benchmark JSON output of sph_bench")
+    ap.add_argument("--csv", required=True, help="CSV to write")
+    ap.add_argument("--readme", help="README whose ladder table to rewrite")
+    ap.add_argument("--plots", help="folder for the figures")
+    ap.add_argument("--registry", default=None, help="output of `sph-naive --list` (ladder order and kinds)")
+    args = ap.parse_args()
+
+    order, serial = {}, set()
+    if args.registry:
+        with open(args.registry) as f:
+            for i, line in enumerate(l for l in f if not l.startswith("#")):
+                fields = line.rstrip("\n").split("\t")
+                order[fields[0]] = i
+                if fields[2] == "serial":
+                    serial.add(fields[0])
+    ctx, points = load(args.json)
+    if not points:
+        sys.exit(f"{args.json}: no sph_bench results in it")
+    serial = serial or {r for r, _, _ in points}
+    write_csv(args.csv, ctx, points, order)
+    print(f"wrote {args.csv}")
+    if args.readme:
+        splice_readme(args.readme, table(ctx, points, order))
+        print(f"rewrote the ladder table in {args.readme}")
+    if args.plots:
+        plots(points, order, args.plots, serial)
+
+
+if __name__ == "__main__":
+    main()
