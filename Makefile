@@ -19,8 +19,8 @@ deps:
 deps-plots:
 	@bash scripts/deps.sh --plots
 
-## make test: build everything and run the GoogleTest suite under ctest
-test: all
+## make test: build everything and run the GoogleTest suite (and the benchmark pipeline test) under ctest
+test: all deps-plots
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
 
 ## make view: run the default dam break with Naive and draw it as plots/dam_break.png
@@ -38,7 +38,7 @@ bench: all deps-plots
 	@mkdir -p results
 	$(BUILD)/bin/sph-naive --list > $(BUILD)/registry.tsv
 	$(BUILD)/bin/sph_bench --sizes=$(BENCH_SIZES) --benchmark_repetitions=$(BENCH_REPS) \
-	  --benchmark_report_aggregates_only=true --benchmark_min_time=0.2 \
+	  --benchmark_report_aggregates_only=true --benchmark_min_time=0.2 --benchmark_enable_random_interleaving=true \
 	  --benchmark_context=repetitions=$(BENCH_REPS) \
 	  --benchmark_out=$(BENCH_OUT).json --benchmark_out_format=json
 	$(PYTHON) bench/summarise.py $(BENCH_OUT).json --csv $(BENCH_OUT).csv --readme README.md --plots plots \

@@ -19,6 +19,8 @@ from collections import defaultdict
 
 TABLE_BEGIN = "<!-- ladder-table:begin (bench/summarise.py rewrites this table) -->"
 TABLE_END = "<!-- ladder-table:end -->"
+PARALLEL_BEGIN = "<!-- parallel-table:begin (bench/summarise.py rewrites this table) -->"
+PARALLEL_END = "<!-- parallel-table:end -->"
 PHASES = ["bin", "density", "force", "integrate", "check"]
 NAME = re.compile(r"^(?P<rung>[a-z0-9_]+)/h:(?P<h>[0-9.e-]+)/threads:(?P<threads>\d+)/real_time(?:_(?P<stat>\w+))?$")
 
@@ -141,18 +143,121 @@ def table(ctx, points, order):
     return "\n".join(lines)
 
 
-def splice_readme(path, text):
+def splice_readme(path, text, begin=TABLE_BEGIN, end=TABLE_END):
     with open(path) as f:
         readme = f.read()
-    if TABLE_BEGIN not in readme or TABLE_END not in readme:
-        sys.exit(f"{path}: markers {TABLE_BEGIN!r} ... {TABLE_END!r} not found")
-    head, rest = readme.split(TABLE_BEGIN, 1)
-    _, tail = rest.split(TABLE_END, 1)
+    if begin not in readme or end not in readme:
+        sys.exit(f"{path}: markers {begin!r} ... {end!r} not found")
+    head, rest = readme.split(begin, 1)
+    _, tail = rest.split(end, 1)
     with open(path, "w") as f:
-        f.write(head + TABLE_BEGIN + "\n" + text + "\n" + TABLE_END + tail)
+        f.write(head + begin + "\n" + text + "\n" + end + tail)
+
+
+def parallel_table(ctx, points, order, parallel):
+    """ms/step at the highest thread count measured, with speedups over NoState (1 thread) and over
+    the rung itself at 1 thread, per n."""
+    med = medians(points)
+    top = max((t for (r, t) in med if r in parallel), default=1)
+    sizes = sorted({n for (r, t), v in med.items() if r in parallel for n, _, _ in v})
+    nostate = {n: ms for n, ms, _ in med.get(("nostate", 1), [])}
+    head = " | ".join(f"n = {n}: ms/step (x NoState, x own 1 thread)" for n in sizes)
+    lines = [f"| rung ({top} threads) | {head} |", "|---" * (len(sizes) + 1) + "|"]
+    for rung in sorted(parallel, key=lambda r: order.get(r, 99)):
+        one = {n: ms for n, ms, _ in med.get((rung, 1), [])}
+        cells = []
+        for n, ms, _ in med.get((rung, top), []):
+            vs_nostate = f"x{nostate[n] / ms:.2f}" if n in nostate else "-"
+            vs_own = f"x{one[n] / ms:.2f}" if n in one else "-"
+            cells.append(f"{ms:.3g} ({vs_nostate}, {vs_own})")
+        if cells:
+            lines.append(f"| `{rung}` | " + " | ".join(cells) + " |")
+    lines.append("")
+    lines.append(f"Median of {ctx.get('repetitions', 'the')} repetitions on `{ctx.get('cpu_model', '?').strip()}` "
+                 f"({ctx.get('cores', '?')} cores, so {top} threads is the most that is not oversubscribed), commit "
+                 f"`{ctx.get('git_commit', '?')}`, {ctx.get('date', '')}. Every point was validated against Naive "
+                 "before it was timed; all parallel rungs compute the same bits at every thread count.")
+    return "\n".join(lines)
 
 
 def plots(points, order, outdir, serial):
+    serial_plots(points, order, outdir, serial)
+    parallel_plots(points, order, outdir, serial)
+
+
+def parallel_plots(points, order, outdir, serial):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    med = medians(points)
+    parallel = sorted({r for r, _ in med if r not in serial}, key=lambda r: order.get(r, 99))
+    if not parallel:
+        return
+    by = {(r, t): {n: ms for n, ms, _ in v} for (r, t), v in med.items()}
+    sizes = sorted({n for (r, t), v in by.items() for n in v})
+    n_report = min(sizes, key=lambda n: abs(n - 4225))  # the report's Figs. 5 and 7 are at h = 1e-2
+    threads = sorted({t for (r, t) in by if r in parallel})
+
+    def save(fig, name):
+        fig.tight_layout()
+        fig.savefig(f"{outdir}/{name}", dpi=110)
+        plt.close(fig)
+        print(f"wrote {outdir}/{name}")
+
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4), sharey=True)
+    for ax, n in zip(axes, [n_report, max(sizes)]):
+        base = by.get(("nostate", 1), {}).get(n)
+        for r in parallel:
+            pts = [(t, base / by[(r, t)][n]) for t in threads if base and n in by.get((r, t), {})]
+            if pts:
+                ax.plot(*zip(*pts), marker="o", label=r)
+        ax.plot(threads, threads, "k:", label="ideal")
+        ax.set_title(f"n = {n}", fontsize=10)
+        ax.set_xlabel("threads")
+        ax.set_xticks(threads)
+        ax.grid(True, alpha=0.3)
+    axes[0].set_ylabel("speedup over NoState (1 thread)")
+    axes[0].legend(fontsize=8)
+    fig.suptitle("Fig. 5: parallel speedup over the serial NoState", fontsize=10)
+    save(fig, "fig5_parallel_speedup_nostate.png")
+
+    fig, ax = plt.subplots(figsize=(6.4, 4.2))
+    top = max(threads)
+    for r in ["nostate"] + parallel:
+        t = 1 if r == "nostate" else top
+        pts = sorted(by.get((r, t), {}).items())
+        if pts:
+            ax.plot(*zip(*pts), marker="o", label=f"{r} ({t} thread{'s' if t > 1 else ''})")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("particles n")
+    ax.set_ylabel("ms per step")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+    ax.set_title(f"Fig. 6: time per step, parallel rungs at {top} threads", fontsize=10)
+    save(fig, "fig6_parallel_time.png")
+
+    fig, ax = plt.subplots(figsize=(6.4, 4.2))
+    for r in parallel:
+        if r == "static":
+            continue
+        pts = [(t, by[("static", t)][n_report] / by[(r, t)][n_report]) for t in threads
+               if n_report in by.get((r, t), {}) and n_report in by.get(("static", t), {})]
+        if pts:
+            ax.plot(*zip(*pts), marker="o", label=r)
+    ax.axhline(1.0, color="k", linestyle=":")
+    ax.set_xlabel("threads")
+    ax.set_xticks(threads)
+    ax.set_ylabel("speedup over Static at the same thread count")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8)
+    ax.set_title(f"Fig. 7: speedup over Static, n = {n_report}", fontsize=10)
+    save(fig, "fig7_speedup_static.png")
+
+
+def serial_plots(points, order, outdir, serial):
     import matplotlib
 
     matplotlib.use("Agg")
@@ -216,8 +321,11 @@ def main():
     write_csv(args.csv, ctx, points, order)
     print(f"wrote {args.csv}")
     if args.readme:
-        splice_readme(args.readme, table(ctx, points, order))
-        print(f"rewrote the ladder table in {args.readme}")
+        splice_readme(args.readme, table(ctx, {k: v for k, v in points.items() if k[0] in serial}, order))
+        parallel = {r for r, _, _ in points} - serial
+        if parallel:
+            splice_readme(args.readme, parallel_table(ctx, points, order, parallel), PARALLEL_BEGIN, PARALLEL_END)
+        print(f"rewrote the ladder tables in {args.readme}")
     if args.plots:
         plots(points, order, args.plots, serial)
 

@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# The benchmark pipeline end to end at a tiny size, so it cannot rot: sph_bench -> JSON -> CSV, README
+# tables and figures. Usage: bench_pipeline.sh BUILD_DIR SOURCE_DIR
+set -euo pipefail
+build=$1
+src=$2
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+
+"$build/bin/sph-naive" --list > "$work/registry.tsv"
+"$build/bin/sph_bench" --sizes=0.1,0.07 --rungs=naive,singlealloc,nostate,loadbal --window=2 \
+  --benchmark_min_time=0.01 --benchmark_repetitions=2 --benchmark_report_aggregates_only=true \
+  --benchmark_out="$work/bench.json" --benchmark_out_format=json > "$work/bench.log"
+grep -q '"git_commit"' "$work/bench.json"
+grep -q '"flags"' "$work/bench.json"
+
+sed -n '/ladder-table:begin/,$p' "$src/README.md" > "$work/README.md"
+mkdir -p "$work/plots"
+/usr/bin/python3 "$src/bench/summarise.py" "$work/bench.json" --csv "$work/bench.csv" --readme "$work/README.md" \
+  --plots "$work/plots" --registry "$work/registry.tsv"
+
+# every rung and size has a median row; the parallel rung has rows at 1 and 2 threads
+for rung in naive singlealloc nostate loadbal; do
+  grep -q "^$rung,.*,median," "$work/bench.csv" || { echo "no median row for $rung"; exit 1; }
+done
+grep -q "^loadbal,[0-9]*,0.1,[^,]*,2,median," "$work/bench.csv" || { echo "no 2-thread row for loadbal"; exit 1; }
+grep -q '| `nostate` |' "$work/README.md" || { echo "README table lacks nostate"; exit 1; }
+for fig in fig2_serial_time fig3_speedup_naive fig4_speedup_singlealloc fig5_parallel_speedup_nostate \
+           fig6_parallel_time fig7_speedup_static; do
+  [ -s "$work/plots/$fig.png" ] || { echo "missing $fig.png"; exit 1; }
+done
+echo "bench pipeline ok"
