@@ -6,6 +6,7 @@
 #include <cmath>
 #include <iostream>
 #include <memory>
+#include <new>
 #include <sstream>
 
 #include "scene.hpp"
@@ -188,6 +189,10 @@ int run_driver(int argc, const char* const* argv, const RungInfo& info, RungFact
     return kExitBadInput;
   } catch (const std::runtime_error& e) {
     std::cerr << program << ": error: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::bad_alloc&) {
+    std::cerr << program << ": error: out of memory for " << params.scene_description()
+              << "; use a larger -s (fewer particles)\n";
     return kExitBadInput;
   }
 

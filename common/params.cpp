@@ -21,6 +21,12 @@ const char* scene_name(Scene scene) {
   return "?";
 }
 
+std::string Params::scene_description() const {
+  std::ostringstream out;
+  out << scene_name(scene) << " at h = " << h;
+  return out.str();
+}
+
 namespace {
 
 [[noreturn]] void refuse(const std::string& flag, const std::string& value, const std::string& accepted) {

@@ -34,6 +34,9 @@ struct Params {
   bool write_output = true;  // --no-output turns frame writing off (timing, Cachegrind)
   bool progress = false;     // --progress: frame counter on stderr (also on when stderr is a tty)
 
+  /// "dam at h = 0.05", for messages.
+  [[nodiscard]] std::string scene_description() const;
+
   /// Total steps of the run: the start step, then steps_per_frame for every frame after frame 0.
   [[nodiscard]] long long total_steps() const { return 1 + static_cast<long long>(frames - 1) * steps_per_frame; }
 };
