@@ -1,14 +1,16 @@
 // Google Benchmark over every registered rung x particle count (x threads, for parallel rungs).
 //
 // Workload (common/workload.hpp): the default dam break at size h with dt scaled to keep c0 dt / h at
-// or below its h = 1e-2 value, warmed up for 0.1 simulated seconds by NoState so the column is
+// or below its h = 1e-2 value, warmed up for 0.1 simulated seconds by Static so the column is
 // falling; every rung is then validated on that state against Naive (same-state densities and
 // accelerations, common/validate.hpp) and a failure stops the run with a non-zero exit before anything
 // is timed. Each iteration loads the warm state (untimed) and runs a window of steps (forces,
 // leapfrog, walls, state check; no output), timed in wall-clock time.
 //
 //   build/bin/sph_bench [--sizes=0.05,0.02,0.01,0.005] [--rungs=naive,nostate] [--window=10]
-//                       [--max-threads=N] [Google Benchmark flags]
+//                       [--max-threads=N] [--max-step-seconds=S] [--progress] [Google Benchmark flags]
+// --max-step-seconds: a point whose validation step took longer is skipped (with its measured step
+// time as the reason), never extrapolated: how the sweep keeps Naive to the sizes it can afford.
 #include <benchmark/benchmark.h>
 #include <omp.h>
 #include <unistd.h>
@@ -32,14 +34,32 @@ namespace {
 
 using namespace sph;
 
+std::size_t& benchmark_point_count();
+
 struct Options {
   std::vector<float> sizes = {5e-2f, 2e-2f, 1e-2f, 5e-3f};
   std::vector<std::string> rungs;  // empty: all
   int window = 10;
-  int max_threads = 0;  // 0: the number of processors
+  int max_threads = 0;          // 0: the number of processors
+  double max_step_seconds = 0;  // 0: no limit
+  bool progress = false;
 };
 
+/// "which rung, which n, how far" on stderr, once per point and repetition.
+void report_progress(const std::string& name, std::size_t n) {
+  static std::map<std::string, int> runs;
+  static int points = 0;
+  const int run = ++runs[name];
+  if (run == 1) ++points;
+  std::fprintf(stderr, "sph_bench: %s (n = %zu), run %d; %d of %d points started\n", name.c_str(), n, run, points,
+               static_cast<int>(benchmark_point_count()));
+}
+
 bool validation_failed = false;
+std::size_t& benchmark_point_count() {
+  static std::size_t count = 0;
+  return count;
+}
 
 struct Workload {
   Params params;
@@ -52,7 +72,10 @@ const Workload& workload(float h) {
   if (!slot) {
     slot = std::make_unique<Workload>();
     slot->params = workload_params(h);
-    std::unique_ptr<Simulation<float>> warm = find_rung_entry("nostate").make_float(RungConfig{slot->params, 0});
+    // Static on every core: all parallel rungs give the same bits at any thread count, so the warm state
+    // is the same on every machine, and large sizes warm up in parallel.
+    omp_set_num_threads(omp_get_num_procs());
+    std::unique_ptr<Simulation<float>> warm = find_rung_entry("static").make_float(RungConfig{slot->params, 0});
     warm->load(initial_state<float>(slot->params));
     PhaseTimes ignored;
     const long long steps = warmup_steps(slot->params);
@@ -69,8 +92,14 @@ const Workload& workload(float h) {
   return *slot;
 }
 
-void run_window(benchmark::State& bench, const RungEntry& entry, float h, int threads, int window) {
+void run_window(benchmark::State& bench, const RungEntry& entry, float h, int threads, const Options& options) {
+  const int window = options.window;
   const Workload& w = workload(h);
+  if (options.progress) {
+    std::ostringstream name;
+    name << entry.info->ident << " h = " << h << " threads = " << threads;
+    report_progress(name.str(), w.start.n);
+  }
   omp_set_num_threads(threads);
   std::unique_ptr<Simulation<float>> sim;
   try {
@@ -79,10 +108,23 @@ void run_window(benchmark::State& bench, const RungEntry& entry, float h, int th
     bench.SkipWithError((std::string("skipped: ") + e.what()).c_str());
     return;
   }
+  // One untimed force evaluation, for the affordability limit (and to touch the rung's memory once).
+  sim->load(w.start);
+  PhaseTimes untimed;
+  const auto probe_start = WallClock::now();
+  sim->compute_forces(untimed);
+  const double step_seconds = seconds_since(probe_start);
   const SameStateErrors errors = same_state_errors(*sim, w.start, w.params);
   if (!errors.pass()) {
     validation_failed = true;
     bench.SkipWithError(("VALIDATION FAILED against Naive: " + errors.describe()).c_str());
+    return;
+  }
+  if (options.max_step_seconds > 0 && step_seconds > options.max_step_seconds) {
+    std::ostringstream why;
+    why << "skipped: one force evaluation took " << step_seconds << " s, over the limit of "
+        << options.max_step_seconds << " s per step (not extrapolated)";
+    bench.SkipWithError(why.str().c_str());
     return;
   }
 
@@ -147,6 +189,10 @@ Options parse_options(int& argc, char** argv) {
         for (const std::string& r : o.rungs) find_rung(r);
       } else if (arg.rfind("--window=", 0) == 0) {
         o.window = static_cast<int>(parse_integer("--window", value("--window=")));
+      } else if (arg.rfind("--max-step-seconds=", 0) == 0) {
+        o.max_step_seconds = parse_real("--max-step-seconds", value("--max-step-seconds="));
+      } else if (arg == "--progress") {
+        o.progress = true;
       } else if (arg.rfind("--max-threads=", 0) == 0) {
         o.max_threads = static_cast<int>(parse_integer("--max-threads", value("--max-threads=")));
       } else {
@@ -186,9 +232,10 @@ int main(int argc, char** argv) {
         name << info.ident << "/h:" << h << "/threads:" << threads;
         benchmark::RegisterBenchmark(
             name.str().c_str(),
-            [&entry, h, threads, &options](benchmark::State& s) { run_window(s, entry, h, threads, options.window); })
+            [&entry, h, threads, &options](benchmark::State& s) { run_window(s, entry, h, threads, options); })
             ->UseRealTime()
             ->Unit(benchmark::kMillisecond);
+        ++benchmark_point_count();
       }
     }
   }
@@ -200,7 +247,7 @@ int main(int argc, char** argv) {
   benchmark::AddCustomContext("cpu_model", command_output("grep -m1 'model name' /proc/cpuinfo | cut -d: -f2"));
   benchmark::AddCustomContext("cores", std::to_string(processors));
   benchmark::AddCustomContext("workload",
-                              "dam break, dt = 1e-4 * min(1, h / 1e-2), warmed 0.1 s by NoState, window of " +
+                              "dam break, dt = 1e-4 * min(1, h / 1e-2), warmed 0.1 s by Static, window of " +
                                   std::to_string(options.window) + " steps, no output");
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();

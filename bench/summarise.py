@@ -62,7 +62,7 @@ def ms_per_step(b):
 
 
 def write_csv(path, ctx, points, order):
-    cols = ["rung", "n", "h", "dt", "threads", "statistic", "ms_per_step", "ns_per_particle_step",
+    cols = ["rung", "n", "h", "dt", "threads", "steps", "statistic", "ms_per_step", "ns_per_particle_step",
             "particle_steps_per_s"] + [f"{p}_ms_per_step" for p in PHASES] + [
             "density_error", "acceleration_error", "status", "git_commit", "compiler", "flags", "host", "cpu",
             "cores", "date"]
@@ -85,8 +85,8 @@ def write_csv(path, ctx, points, order):
                 b = rec.get(stat)
                 if b is None:
                     continue
-                row = dict(prov, rung=rung, n=int(n), h=h, dt=base.get("dt", ""), threads=threads, statistic=stat,
-                           status="ok")
+                row = dict(prov, rung=rung, n=int(n), h=h, dt=base.get("dt", ""), threads=threads, steps=int(steps),
+                           statistic=stat, status="ok")
                 if stat == "cv":
                     row["ms_per_step"] = b["real_time"]  # a ratio, not a time
                 else:
@@ -183,6 +183,65 @@ def parallel_table(ctx, points, order, parallel):
 def plots(points, order, outdir, serial):
     serial_plots(points, order, outdir, serial)
     parallel_plots(points, order, outdir, serial)
+    scaling_and_phase_plots(points, order, outdir, serial)
+
+
+def scaling_and_phase_plots(points, order, outdir, serial):
+    """scaling: ns per particle-step against n, every rung (serial at 1 thread, parallel at the most
+    threads measured): flat means O(n). phases: where each rung's step goes, at the largest n that every
+    rung that ran reached."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    med = medians(points)
+    rungs = sorted({r for r, _ in med}, key=lambda r: order.get(r, 99))
+    top = max(t for _, t in med)
+    fig, ax = plt.subplots(figsize=(7.5, 4.5))
+    for r in rungs:
+        t = 1 if r in serial else top
+        pts = [(n, 1e6 * ms / n) for n, ms, _ in med.get((r, t), [])]
+        if pts:
+            ax.plot(*zip(*pts), marker="o", linestyle="-" if r in serial else "--",
+                    label=f"{r}" + ("" if r in serial else f" ({t} threads)"))
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("particles n")
+    ax.set_ylabel("ns per particle-step")
+    ax.set_title("Scaling: cost per particle-step (flat = O(n))", fontsize=10)
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=7, ncol=2)
+    fig.tight_layout()
+    fig.savefig(f"{outdir}/scaling.png", dpi=110)
+    plt.close(fig)
+    print(f"wrote {outdir}/scaling.png")
+
+    common = None
+    for r in rungs:
+        ns = {n for n, _, _ in med.get((r, 1), [])}
+        common = ns if common is None else common & ns
+    n_phase = max(common) if common else max(n for v in med.values() for n, _, _ in v)
+    fig, ax = plt.subplots(figsize=(max(7, 0.6 * len(rungs) + 2), 4.5))
+    bottoms = [0.0] * len(rungs)
+    for phase in PHASES:
+        heights = []
+        for r in rungs:
+            b = next((b for n, _, b in med.get((r, 1), []) if n == n_phase), None)
+            heights.append(1e3 * b.get(f"s_per_step_{phase}", 0.0) if b else 0.0)
+        ax.bar(rungs, heights, bottom=bottoms, label=phase)
+        bottoms = [x + y for x, y in zip(bottoms, heights)]
+    ax.set_yscale("log")
+    ax.set_ylim(bottom=max(1e-4, min(b for b in bottoms if b > 0) / 20))
+    ax.set_ylabel("ms per step (stacked by phase, log scale)")
+    ax.set_title(f"Phases: where a step goes, n = {n_phase}, one thread", fontsize=10)
+    ax.tick_params(axis="x", rotation=60, labelsize=8)
+    ax.legend(fontsize=8)
+    ax.grid(True, axis="y", alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(f"{outdir}/phases.png", dpi=110)
+    plt.close(fig)
+    print(f"wrote {outdir}/phases.png")
 
 
 def parallel_plots(points, order, outdir, serial):

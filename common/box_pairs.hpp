@@ -13,7 +13,8 @@
 //   item(std::size_t box, std::size_t k);          the k-th particle: a Particle& or a proxy with the same
 //                                                  field names (rho, x, y, vxh, vyh, vx, vy, ax, ay)
 //   std::uint32_t id(std::size_t box, std::size_t k) const;   its original index
-// and the kernels below do the rest.
+// and the kernels below do the rest. Grid is GridGeometry (column-major numbering, the report's) or any
+// type with its interface (columns, rows, boxes, box_index, box_of, column_of, row_of), e.g. Morton's.
 #pragma once
 
 #include <cstdint>
@@ -26,8 +27,8 @@
 namespace sph {
 
 /// Calls visit(neighbour_box) for the (up to four) neighbours of (c, r) with a higher box index.
-template <class Visit>
-inline void for_each_higher_neighbour(const GridGeometry& grid, int c, int r, Visit&& visit) {
+template <class Grid, class Visit>
+inline void for_each_higher_neighbour(const Grid& grid, int c, int r, Visit&& visit) {
   if (r + 1 < grid.rows()) visit(grid.box_index(c, r + 1));
   if (c + 1 < grid.columns()) {
     if (r > 0) visit(grid.box_index(c + 1, r - 1));
@@ -38,8 +39,8 @@ inline void for_each_higher_neighbour(const GridGeometry& grid, int c, int r, Vi
 
 /// The half-shell traversal of one column: self(b, i) once per particle, pair(b, i, q, j) once per
 /// candidate pair (same box or a higher neighbour).
-template <class Boxes, class Self, class Pair>
-inline void visit_column(const GridGeometry& grid, const Boxes& boxes, int c, Self&& self, Pair&& pair) {
+template <class Grid, class Boxes, class Self, class Pair>
+inline void visit_column(const Grid& grid, const Boxes& boxes, int c, Self&& self, Pair&& pair) {
   for (int r = 0; r < grid.rows(); ++r) {
     const std::size_t b = grid.box_index(c, r);
     const std::size_t nb = boxes.count(b);
@@ -57,8 +58,8 @@ inline void visit_column(const GridGeometry& grid, const Boxes& boxes, int c, Se
 
 /// Densities of one column's pairs (rho must have been zeroed). Adds the self term of each particle of
 /// the column, and each pair's poly6 term to both particles.
-template <class Boxes, class Real>
-inline void density_column(const GridGeometry& grid, Boxes& boxes, int c, const KernelConstants<Real>& K) {
+template <class Grid, class Boxes, class Real>
+inline void density_column(const Grid& grid, Boxes& boxes, int c, const KernelConstants<Real>& K) {
   visit_column(
       grid, boxes, c, [&](std::size_t b, std::size_t i) { add_self_density(boxes.item(b, i).rho, K); },
       [&](std::size_t b, std::size_t i, std::size_t q, std::size_t j) {
@@ -73,8 +74,8 @@ inline void density_column(const GridGeometry& grid, Boxes& boxes, int c, const 
 }
 
 /// Pressure and viscosity terms of one column's pairs (a must hold gravity already).
-template <class Boxes, class Real>
-inline void force_column(const GridGeometry& grid, Boxes& boxes, int c, const KernelConstants<Real>& K) {
+template <class Grid, class Boxes, class Real>
+inline void force_column(const Grid& grid, Boxes& boxes, int c, const KernelConstants<Real>& K) {
   visit_column(
       grid, boxes, c, [](std::size_t, std::size_t) {},
       [&](std::size_t b, std::size_t i, std::size_t q, std::size_t j) {
@@ -91,8 +92,8 @@ inline void force_column(const GridGeometry& grid, Boxes& boxes, int c, const Ke
 }
 
 /// The pairs within h that the traversal meets, as (smaller id, larger id), for the neighbour-set tests.
-template <class Boxes, class Real>
-inline void collect_pairs_column(const GridGeometry& grid, const Boxes& boxes, int c, Real h2,
+template <class Grid, class Boxes, class Real>
+inline void collect_pairs_column(const Grid& grid, const Boxes& boxes, int c, Real h2,
                                  std::vector<std::pair<std::uint32_t, std::uint32_t>>& out) {
   visit_column(
       grid, boxes, c, [](std::size_t, std::size_t) {},
@@ -109,16 +110,16 @@ inline void collect_pairs_column(const GridGeometry& grid, const Boxes& boxes, i
 }
 
 /// The serial sweep over all columns, left to right.
-template <class Boxes, class Real>
-inline void density_all(const GridGeometry& grid, Boxes& boxes, const KernelConstants<Real>& K) {
+template <class Grid, class Boxes, class Real>
+inline void density_all(const Grid& grid, Boxes& boxes, const KernelConstants<Real>& K) {
   for (int c = 0; c < grid.columns(); ++c) density_column(grid, boxes, c, K);
 }
-template <class Boxes, class Real>
-inline void force_all(const GridGeometry& grid, Boxes& boxes, const KernelConstants<Real>& K) {
+template <class Grid, class Boxes, class Real>
+inline void force_all(const Grid& grid, Boxes& boxes, const KernelConstants<Real>& K) {
   for (int c = 0; c < grid.columns(); ++c) force_column(grid, boxes, c, K);
 }
-template <class Boxes, class Real>
-inline std::vector<std::pair<std::uint32_t, std::uint32_t>> collect_pairs(const GridGeometry& grid, const Boxes& boxes,
+template <class Grid, class Boxes, class Real>
+inline std::vector<std::pair<std::uint32_t, std::uint32_t>> collect_pairs(const Grid& grid, const Boxes& boxes,
                                                                           Real h2) {
   std::vector<std::pair<std::uint32_t, std::uint32_t>> out;
   for (int c = 0; c < grid.columns(); ++c) collect_pairs_column(grid, boxes, c, h2, out);

@@ -44,8 +44,8 @@ struct ContiguousBoxes {
 
 /// The counting pass of the per-step counting sort: box_start[b] = first slot of box b for the n
 /// particles whose positions position(i) returns (an {x, y} pair).
-template <class Position>
-inline void count_box_starts(const GridGeometry& grid, std::size_t n, Position&& position,
+template <class Grid, class Position>
+inline void count_box_starts(const Grid& grid, std::size_t n, Position&& position,
                              std::vector<std::uint32_t>& box_start) {
   box_start.assign(grid.boxes() + 1, 0);
   for (std::size_t i = 0; i < n; ++i) {
@@ -58,9 +58,8 @@ inline void count_box_starts(const GridGeometry& grid, std::size_t n, Position&&
 /// NoState's reshuffle: reads grid `from`, writes grid `to` in box order (a counting sort: counting pass,
 /// offsets, then a scatter through each box's incremented end pointer, every particle moved whole with
 /// its original index). No in-place sort is needed; the caller swaps the two.
-template <class P>
-inline void reshuffle(const GridGeometry& grid, const ParticleGrid<P>& from, ParticleGrid<P>& to,
-                      std::vector<P*>& box_end) {
+template <class Grid, class P>
+inline void reshuffle(const Grid& grid, const ParticleGrid<P>& from, ParticleGrid<P>& to, std::vector<P*>& box_end) {
   const std::size_t n = from.particles.size();
   to.resize(n, grid.boxes());
   count_box_starts(
@@ -81,8 +80,8 @@ inline void reshuffle(const GridGeometry& grid, const ParticleGrid<P>& from, Par
 }
 
 /// Density then acceleration over the grid's particles.
-template <class P, class Real>
-inline void struct_grid_forces(const GridGeometry& grid, ParticleGrid<P>& g, const KernelConstants<Real>& K,
+template <class Grid, class P, class Real>
+inline void struct_grid_forces(const Grid& grid, ParticleGrid<P>& g, const KernelConstants<Real>& K,
                                PhaseStopwatch& watch) {
   ContiguousBoxes<P> view(g);
   for (P& p : g.particles) p.rho = 0;

@@ -21,3 +21,11 @@ gtest_discover_tests(sph_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 ENVIR
 add_test(NAME BenchPipeline.JsonCsvTablesAndFigures
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench_pipeline.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
 set_tests_properties(BenchPipeline.JsonCsvTablesAndFigures PROPERTIES TIMEOUT 300 ENVIRONMENT "OMP_WAIT_POLICY=passive")
+
+# Cachegrind on the plain executable, tiny: per-step numbers, the summary row and the annotate report.
+# Not in the sanitizer build: Valgrind cannot run AddressSanitizer binaries.
+if(NOT SPH_SANITIZE)
+add_test(NAME Cachegrind.OneRungTiny
+         COMMAND bash -c "cd \"$(mktemp -d)\" && /usr/bin/python3 ${CMAKE_SOURCE_DIR}/bench/cachegrind.py ${CMAKE_BINARY_DIR} nostate 0.1 2 && grep -q '^nostate,49,0.1,' results/cachegrind/summary.csv && test -s results/cachegrind/nostate-h0.1.annotate.txt && ! /usr/bin/python3 ${CMAKE_SOURCE_DIR}/bench/cachegrind.py ${CMAKE_BINARY_DIR} no-such-rung 0.1 2")
+set_tests_properties(Cachegrind.OneRungTiny PROPERTIES TIMEOUT 300)
+endif()

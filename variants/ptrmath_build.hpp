@@ -12,9 +12,8 @@ namespace sph {
 
 /// Counting sort of the state vector into the grid: counting pass, offsets, then one pass that writes
 /// each particle through its box's incremented end pointer, reading the state through advancing pointers.
-template <class P, class Real>
-void build_grid_ptrmath(const GridGeometry& grid, const ParticleState<Real>& s, ParticleGrid<P>& g,
-                        std::vector<P*>& box_end) {
+template <class Grid, class P, class Real>
+void build_grid_ptrmath(const Grid& grid, const ParticleState<Real>& s, ParticleGrid<P>& g, std::vector<P*>& box_end) {
   const std::size_t n = s.n;
   g.resize(n, grid.boxes());
   count_box_starts(

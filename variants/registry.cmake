@@ -19,3 +19,6 @@ sph_rung(padbox PadBox parallel static VII-C float,double "36-byte particles, ev
 sph_rung(chunk Chunk parallel padpart VIII-A float,double "schedule(static): one contiguous block of columns per thread")
 sph_rung(dynamic Dynamic parallel padpart VIII-A float,double "schedule(dynamic): columns to the next free thread")
 sph_rung(loadbal LoadBal parallel padpart VIII-B float,double "contiguous column ranges balanced by particle count each step (partitionJobs)")
+
+# After the report (section IX, future work).
+sph_rung(morton Morton serial nostate IX float,double "NoState with boxes numbered along a Z-order (Morton) curve instead of column-major")

@@ -1,0 +1,99 @@
+#!/usr/bin/env python3
+"""One rung under Cachegrind with the report's cache geometry (Table I), per-step numbers.
+
+    bench/cachegrind.py BUILD_DIR RUNG H STEPS
+
+Runs build/bin/sph-RUNG twice on one thread with output off (the plain executable, a fixed step count,
+never the benchmark binary): frames 2 and 3 of STEPS steps each, i.e. 1 + STEPS and 1 + 2 STEPS steps.
+The difference between the two runs is exactly STEPS steps of the timed loop, with set-up (placement,
+mass normalisation, allocation, the start step) subtracted. Keeps the raw Cachegrind files and the
+cg_annotate report of the longer run under results/cachegrind/, and appends a summary row to
+results/cachegrind/summary.csv.
+"""
+import csv
+import datetime
+import json
+import os
+import subprocess
+import sys
+
+GEOMETRY = ["--I1=32768,4,64", "--D1=32768,8,64", "--LL=4194304,16,64"]  # report Table I, 64-byte lines
+OUT = "results/cachegrind"
+
+
+def totals(path):
+    events, summary = None, None
+    with open(path) as f:
+        for line in f:
+            if line.startswith("events:"):
+                events = line.split()[1:]
+            elif line.startswith("summary:"):
+                summary = [int(x) for x in line.split()[1:]]
+    if not events or not summary:
+        sys.exit(f"{path}: no events/summary lines; is this a Cachegrind output file?")
+    return dict(zip(events, summary))
+
+
+def run(exe, h, dt, frames, steps, out_file):
+    cmd = ["valgrind", "--tool=cachegrind", "--cache-sim=yes", *GEOMETRY, f"--cachegrind-out-file={out_file}", exe,
+           "--no-output", "--json", "--threads", "1", "-s", h, "-t", dt, "-F", str(frames), "-f", str(steps)]
+    env = dict(os.environ, OMP_NUM_THREADS="1")
+    p = subprocess.run(cmd, capture_output=True, text=True, env=env)
+    if p.returncode != 0:
+        sys.exit(f"cachegrind run failed ({p.returncode}): {' '.join(cmd)}\n{p.stderr[-2000:]}")
+    return json.loads(p.stdout.strip().splitlines()[-1])
+
+
+def main():
+    if len(sys.argv) != 5:
+        sys.exit(__doc__)
+    build, rung, h, steps = sys.argv[1], sys.argv[2], sys.argv[3], int(sys.argv[4])
+    exe = os.path.join(build, "bin", f"sph-{rung}")
+    if not os.access(exe, os.X_OK):
+        listing = subprocess.run([os.path.join(build, "bin", "sph-naive"), "--list"], capture_output=True, text=True)
+        names = [l.split("\t")[0] for l in listing.stdout.splitlines() if l and not l.startswith("#")]
+        sys.exit(f"no executable {exe}; VARIANT must be one of: {' '.join(names)}")
+    if steps < 1:
+        sys.exit("STEPS must be >= 1")
+    dt = f"{1e-4 * min(1.0, float(h) / 1e-2):.9g}"  # the sweep's rule (common/workload.hpp)
+    os.makedirs(OUT, exist_ok=True)
+    stem = f"{OUT}/{rung}-h{h}"
+    print(f"cachegrind: {rung} at h = {h}, {steps} steps (two runs under valgrind)", file=sys.stderr)
+    short = run(exe, h, dt, 2, steps, f"{stem}.short.cg")
+    run(exe, h, dt, 3, steps, f"{stem}.long.cg")
+    a, b = totals(f"{stem}.short.cg"), totals(f"{stem}.long.cg")
+    d = {k: b[k] - a[k] for k in b}
+    with open(f"{stem}.annotate.txt", "w") as f:
+        subprocess.run(["cg_annotate", f"{stem}.long.cg"], stdout=f, check=True)
+
+    n = short["n"]
+    refs = d["Dr"] + d["Dw"]
+    d1 = d["D1mr"] + d["D1mw"]
+    ll = d["DLmr"] + d["DLmw"]
+    row = {
+        "rung": rung, "n": n, "h": h, "dt": dt, "steps": steps,
+        "instructions_per_step": d["Ir"] / steps,
+        "data_refs_per_step": refs / steps,
+        "d1_miss_rate": d1 / refs if refs else 0.0,
+        "ll_miss_rate": ll / refs if refs else 0.0,
+        "d1_misses_per_particle_step": d1 / steps / n,
+        "ll_misses_per_particle_step": ll / steps / n,
+        "instructions_per_particle_step": d["Ir"] / steps / n,
+        "cache_geometry": " ".join(GEOMETRY),
+        "date": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
+        "git_commit": subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True).stdout.strip(),
+    }
+    summary = f"{OUT}/summary.csv"
+    new = not os.path.exists(summary)
+    with open(summary, "a", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(row))
+        if new:
+            w.writeheader()
+        w.writerow(row)
+    print(f"{rung}: n = {n}, {row['instructions_per_particle_step']:.0f} instructions per particle-step, "
+          f"D1 miss rate {100 * row['d1_miss_rate']:.2f}%, LL miss rate {100 * row['ll_miss_rate']:.3f}%, "
+          f"{row['d1_misses_per_particle_step']:.2f} D1 misses per particle-step; appended to {summary}")
+
+
+if __name__ == "__main__":
+    main()
