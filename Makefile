@@ -72,9 +72,10 @@ cachegrind: all
 	$(PYTHON) bench/cachegrind.py $(BUILD) $(VARIANT) $(H) $(STEPS)
 
 cachegrind-all: all deps-plots
+	rm -f results/cachegrind/summary.csv
 	for r in $$($(BUILD)/bin/sph-naive --list | grep -v '^#' | cut -f1); do \
 	  $(PYTHON) bench/cachegrind.py $(BUILD) $$r $(H) $(STEPS) || exit 1; done
-	$(PYTHON) bench/cachegrind_plot.py results/cachegrind/summary.csv -o plots/cachegrind.png
+	$(PYTHON) bench/cachegrind_plot.py results/cachegrind/summary.csv -o plots/cachegrind.png --readme README.md
 
 format:
 	clang-format -i common/*.hpp common/*.cpp variants/*.cpp variants/*.hpp tests/*.cpp tests/*.hpp bench/*.cpp

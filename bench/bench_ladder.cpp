@@ -16,8 +16,10 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <functional>
 #include <map>
 #include <memory>
 #include <sstream>
@@ -92,6 +94,70 @@ const Workload& workload(float h) {
   return *slot;
 }
 
+std::string point_key(const RungEntry& entry, float h) { return entry.info->ident + "/" + std::to_string(h); }
+
+/// Points skipped for cost, with their reasons (filled by plan_affordability before any timing).
+std::map<std::string, std::string>& unaffordable() {
+  static std::map<std::string, std::string> skips;
+  return skips;
+}
+
+/// With --max-step-seconds, decides before timing which points are affordable, rung by rung in order
+/// of increasing n: one untimed force evaluation (at one thread) measures a step; a step over the limit
+/// is skipped with its measured time. Once a rung has been measured, a step predicted from its measured
+/// growth (t ~ n^p, p from its last two sizes, 2 after one) to exceed four times the limit is not run at
+/// all: Naive at 1e6 particles would take minutes for its one probe. Skipped points are recorded with
+/// their reason; no time is ever extrapolated into the results.
+void plan_affordability(const Options& options, const std::vector<const RungEntry*>& rungs) {
+  if (options.max_step_seconds <= 0) return;
+  std::vector<float> sizes = options.sizes;
+  std::sort(sizes.begin(), sizes.end(), std::greater<>());  // larger h first: increasing n
+  omp_set_num_threads(1);
+  for (const RungEntry* entry : rungs) {
+    std::vector<std::pair<double, double>> probes;  // (n, seconds per force evaluation)
+    for (float h : sizes) {
+      const Workload& w = workload(h);
+      omp_set_num_threads(1);
+      const double n = static_cast<double>(w.start.n);
+      std::ostringstream why;
+      why.precision(3);
+      std::unique_ptr<Simulation<float>> sim;
+      try {
+        sim = entry->make_float(RungConfig{w.params, w.start.n});
+      } catch (const BadInput&) {
+        continue;  // the rung refuses the size itself; run_window records its own message
+      }
+      if (!probes.empty()) {
+        const auto [n1, t1] = probes.back();
+        double p = 2;
+        if (probes.size() >= 2 && n1 > probes[probes.size() - 2].first) {
+          const auto [n0, t0] = probes[probes.size() - 2];
+          p = std::clamp(std::log(t1 / t0) / std::log(n1 / n0), 1.0, 3.0);
+        }
+        const double predicted = t1 * std::pow(n / n1, p);
+        if (predicted > 4 * options.max_step_seconds) {
+          why << "skipped: a step would take about " << predicted << " s (measured " << t1 << " s at n = " << n1
+              << ", growth n^" << p << "), over the limit of " << options.max_step_seconds
+              << " s per step; not run, not extrapolated";
+          unaffordable()[point_key(*entry, h)] = why.str();
+          continue;
+        }
+      }
+      sim->load(w.start);
+      PhaseTimes untimed;
+      const auto start = WallClock::now();
+      sim->compute_forces(untimed);
+      const double seconds = seconds_since(start);
+      probes.emplace_back(n, seconds);
+      if (seconds > options.max_step_seconds) {
+        why << "skipped: one force evaluation took " << seconds << " s, over the limit of " << options.max_step_seconds
+            << " s per step (not extrapolated)";
+        unaffordable()[point_key(*entry, h)] = why.str();
+      }
+    }
+  }
+}
+
 void run_window(benchmark::State& bench, const RungEntry& entry, float h, int threads, const Options& options) {
   const int window = options.window;
   const Workload& w = workload(h);
@@ -99,6 +165,10 @@ void run_window(benchmark::State& bench, const RungEntry& entry, float h, int th
     std::ostringstream name;
     name << entry.info->ident << " h = " << h << " threads = " << threads;
     report_progress(name.str(), w.start.n);
+  }
+  if (const auto skip = unaffordable().find(point_key(entry, h)); skip != unaffordable().end()) {
+    bench.SkipWithError(skip->second.c_str());
+    return;
   }
   omp_set_num_threads(threads);
   std::unique_ptr<Simulation<float>> sim;
@@ -108,23 +178,10 @@ void run_window(benchmark::State& bench, const RungEntry& entry, float h, int th
     bench.SkipWithError((std::string("skipped: ") + e.what()).c_str());
     return;
   }
-  // One untimed force evaluation, for the affordability limit (and to touch the rung's memory once).
-  sim->load(w.start);
-  PhaseTimes untimed;
-  const auto probe_start = WallClock::now();
-  sim->compute_forces(untimed);
-  const double step_seconds = seconds_since(probe_start);
   const SameStateErrors errors = same_state_errors(*sim, w.start, w.params);
   if (!errors.pass()) {
     validation_failed = true;
     bench.SkipWithError(("VALIDATION FAILED against Naive: " + errors.describe()).c_str());
-    return;
-  }
-  if (options.max_step_seconds > 0 && step_seconds > options.max_step_seconds) {
-    std::ostringstream why;
-    why << "skipped: one force evaluation took " << step_seconds << " s, over the limit of "
-        << options.max_step_seconds << " s per step (not extrapolated)";
-    bench.SkipWithError(why.str().c_str());
     return;
   }
 
@@ -220,11 +277,16 @@ int main(int argc, char** argv) {
 
   const int processors = omp_get_num_procs();
   const int max_threads = options.max_threads > 0 ? options.max_threads : processors;
+  std::vector<const RungEntry*> selected;
   for (const RungEntry& entry : all_rungs()) {
+    if (options.rungs.empty() ||
+        std::find(options.rungs.begin(), options.rungs.end(), entry.info->ident) != options.rungs.end())
+      selected.push_back(&entry);
+  }
+  plan_affordability(options, selected);
+  for (const RungEntry* selected_entry : selected) {
+    const RungEntry& entry = *selected_entry;
     const RungInfo& info = *entry.info;
-    if (!options.rungs.empty() &&
-        std::find(options.rungs.begin(), options.rungs.end(), info.ident) == options.rungs.end())
-      continue;
     const int top = info.kind == RungKind::serial ? 1 : max_threads;
     for (float h : options.sizes) {
       for (int threads = 1; threads <= top; ++threads) {

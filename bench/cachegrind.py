@@ -6,7 +6,7 @@
 Runs build/bin/sph-RUNG twice on one thread with output off (the plain executable, a fixed step count,
 never the benchmark binary): frames 2 and 3 of STEPS steps each, i.e. 1 + STEPS and 1 + 2 STEPS steps.
 The difference between the two runs is exactly STEPS steps of the timed loop, with set-up (placement,
-mass normalisation, allocation, the start step) subtracted. Keeps the raw Cachegrind files and the
+mass normalisation, allocation, the start step) subtracted. Keeps the raw Cachegrind file and the
 cg_annotate report of the longer run under results/cachegrind/, and appends a summary row to
 results/cachegrind/summary.csv.
 """
@@ -63,6 +63,7 @@ def main():
     run(exe, h, dt, 3, steps, f"{stem}.long.cg")
     a, b = totals(f"{stem}.short.cg"), totals(f"{stem}.long.cg")
     d = {k: b[k] - a[k] for k in b}
+    os.remove(f"{stem}.short.cg")  # only its totals are needed: the set-up baseline
     with open(f"{stem}.annotate.txt", "w") as f:
         subprocess.run(["cg_annotate", f"{stem}.long.cg"], stdout=f, check=True)
 

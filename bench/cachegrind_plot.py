@@ -13,6 +13,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("summary")
     ap.add_argument("-o", "--output", default="plots/cachegrind.png")
+    ap.add_argument("--readme", help="README whose cachegrind table to rewrite")
     args = ap.parse_args()
     latest = {}
     with open(args.summary) as f:
@@ -36,6 +37,27 @@ def main():
     fig.tight_layout()
     fig.savefig(args.output, dpi=110)
     print(f"wrote {args.output}")
+    if args.readme:
+        begin, end = "<!-- cachegrind-table:begin -->", "<!-- cachegrind-table:end -->"
+        lines = ["| rung | n | instructions / particle-step | D1 miss rate | LL miss rate | D1 misses / particle-step |"
+                 " LL misses / particle-step |", "|---|---|---|---|---|---|---|"]
+        for r in rows:
+            lines.append(f"| `{r['rung']}` | {r['n']} | {float(r['instructions_per_particle_step']):.0f} | "
+                         f"{100 * float(r['d1_miss_rate']):.2f}% | {100 * float(r['ll_miss_rate']):.3f}% | "
+                         f"{float(r['d1_misses_per_particle_step']):.2f} | {float(r['ll_misses_per_particle_step']):.3f} |")
+        r0 = rows[0]
+        lines.append("")
+        lines.append(f"`make cachegrind-all` at h = {r0['h']}, {r0['steps']} steps (set-up subtracted), commit "
+                     f"`{r0['git_commit']}`, {r0['date']}; caches {r0['cache_geometry']}.")
+        with open(args.readme) as f:
+            text = f.read()
+        if begin not in text or end not in text:
+            raise SystemExit(f"{args.readme}: cachegrind table markers not found")
+        head, rest = text.split(begin, 1)
+        _, tail = rest.split(end, 1)
+        with open(args.readme, "w") as f:
+            f.write(head + begin + "\n" + "\n".join(lines) + "\n" + end + tail)
+        print(f"rewrote the cachegrind table in {args.readme}")
 
 
 if __name__ == "__main__":

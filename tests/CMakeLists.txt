@@ -26,6 +26,6 @@ set_tests_properties(BenchPipeline.JsonCsvTablesAndFigures PROPERTIES TIMEOUT 30
 # Not in the sanitizer build: Valgrind cannot run AddressSanitizer binaries.
 if(NOT SPH_SANITIZE)
 add_test(NAME Cachegrind.OneRungTiny
-         COMMAND bash -c "cd \"$(mktemp -d)\" && /usr/bin/python3 ${CMAKE_SOURCE_DIR}/bench/cachegrind.py ${CMAKE_BINARY_DIR} nostate 0.1 2 && grep -q '^nostate,49,0.1,' results/cachegrind/summary.csv && test -s results/cachegrind/nostate-h0.1.annotate.txt && ! /usr/bin/python3 ${CMAKE_SOURCE_DIR}/bench/cachegrind.py ${CMAKE_BINARY_DIR} no-such-rung 0.1 2")
+         COMMAND bash -c "cd \"$(mktemp -d)\" && /usr/bin/python3 ${CMAKE_SOURCE_DIR}/bench/cachegrind.py ${CMAKE_BINARY_DIR} nostate 0.1 2 && grep -q '^nostate,49,0.1,' results/cachegrind/summary.csv && test -s results/cachegrind/nostate-h0.1.long.cg && test ! -e results/cachegrind/nostate-h0.1.short.cg && test -s results/cachegrind/nostate-h0.1.annotate.txt && ! /usr/bin/python3 ${CMAKE_SOURCE_DIR}/bench/cachegrind.py ${CMAKE_BINARY_DIR} no-such-rung 0.1 2")
 set_tests_properties(Cachegrind.OneRungTiny PROPERTIES TIMEOUT 300)
 endif()
