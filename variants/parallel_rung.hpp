@@ -6,7 +6,8 @@
 // to columns c and c+1 (common/box_pairs.hpp). Density and acceleration therefore run in two phases,
 // every even column, a barrier, then every odd column (report VII-A): within a phase no two columns that
 // run concurrently touch the same column, whatever thread gets which column. Zeroing, gravity and
-// leapfrog touch only a column's own particles. Rebinning and the state check run on one thread.
+// leapfrog touch only a column's own particles. Rebinning and the state check run on one thread (the
+// report's rungs), or in parallel in a layout that says so (ParBin, after the report).
 //
 // A side effect worth knowing: each particle receives its pair terms in an order fixed by the phases and
 // by the within-column order, not by which thread ran which column. Every parallel rung therefore gives
@@ -72,8 +73,14 @@ class ContiguousLayout {
   void for_each(F&& f) const {
     for (std::size_t k = 0; k < current_.particles.size(); ++k) f(current_.ids[k], current_.particles[k]);
   }
+  /// The state check: the first failure in storage order, on one thread.
+  std::optional<CheckFailure> first_failure() const {
+    for (std::size_t k = 0; k < current_.particles.size(); ++k)
+      if (auto failure = check_struct_particle(current_.ids[k], current_.particles[k])) return failure;
+    return std::nullopt;
+  }
 
- private:
+ protected:
   ParticleGrid<P> current_, next_;
   std::vector<P*> box_end_;
 };
@@ -159,6 +166,14 @@ class PaddedBoxLayout {
     for (std::size_t b = 0; b < current_.count.size(); ++b)
       for (std::uint32_t k = 0; k < current_.count[b]; ++k)
         f(current_.ids[current_.id_start[b] + k], current_.head[b][k]);
+  }
+  /// The state check: the first failure in storage order, on one thread.
+  std::optional<CheckFailure> first_failure() const {
+    std::optional<CheckFailure> failure;
+    for_each([&](std::uint32_t id, const P& p) {
+      if (!failure) failure = check_struct_particle(id, p);
+    });
+    return failure;
   }
 
  private:
@@ -257,13 +272,7 @@ class ParallelNoState final : public Simulation<Real> {
     watch.lap(Phase::integrate);
   }
 
-  [[nodiscard]] std::optional<CheckFailure> check() const override {
-    std::optional<CheckFailure> failure;
-    layout_.for_each([&](std::uint32_t id, const P& p) {
-      if (!failure) failure = check_struct_particle(id, p);
-    });
-    return failure;
-  }
+  [[nodiscard]] std::optional<CheckFailure> check() const override { return layout_.first_failure(); }
 
   void store(ParticleState<Real>& out) const override {
     out.resize(layout_.size());
