@@ -15,6 +15,8 @@
 //
 // Report: not built. Expect: closer to the 2-core bound than LoadBal at n >= 16,900; the even/odd
 // column order's cache penalty (15% at one thread) remains.
+// Measured (README): a few percent over LoadBal; the check halves, the rebin does not beat the serial one
+// (zeroing and scanning a boxes x threads histogram costs as much as the sort at 2.3 boxes per particle).
 
 #include <omp.h>
 
