@@ -39,7 +39,7 @@ SWEEP_SIZES       ?= $(SWEEP_SIZES_$(SWEEP))
 SWEEP_REPS        ?= 5
 SWEEP_OUT         ?= results/sweep
 SWEEP_MAX_STEP_S  ?= 0.5
-sweep: all deps-plots
+sweep: all deps-plots view
 	@[ -n "$(SWEEP_SIZES)" ] || { echo "SWEEP must be default or full (got '$(SWEEP)')"; exit 2; }
 	@mkdir -p results
 	$(BUILD)/bin/sph-naive --list > $(BUILD)/registry.tsv
