@@ -178,6 +178,8 @@ void run_window(benchmark::State& bench, const RungEntry& entry, float h, int th
     bench.SkipWithError((std::string("skipped: ") + e.what()).c_str());
     return;
   }
+  // Validated on every invocation (Google Benchmark calls this once per repetition): cheap next to
+  // the timing, and it is also what first touches a fresh rung's memory outside the timed loop.
   const SameStateErrors errors = same_state_errors(*sim, w.start, w.params);
   if (!errors.pass()) {
     validation_failed = true;

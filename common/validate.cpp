@@ -33,20 +33,39 @@ std::vector<double> pair_force_scale(const ParticleState<Real>& s, const Params&
   return scale;
 }
 
+namespace {
+
+// The largest of a per-particle error; NaN must fail, so compare with !(x <= max) rather than std::max.
+void keep_largest(double error, double& largest) {
+  if (!(error <= largest)) largest = std::isnan(error) ? INFINITY : error;
+}
+
 template <class Real>
-SameStateErrors compare_same_state(const ParticleState<Real>& got, const ParticleState<Real>& want, const Params& p) {
+double density_error(const ParticleState<Real>& got, const std::vector<Real>& want_rho) {
+  double largest = 0;
+  for (std::size_t i = 0; i < want_rho.size(); ++i)
+    keep_largest(std::abs(double(got.rho[i]) - double(want_rho[i])) / double(want_rho[i]), largest);
+  return largest;
+}
+
+template <class Real>
+double acceleration_error(const ParticleState<Real>& got, const ParticleState<Real>& want, const Params& p) {
   const std::vector<double> scale = pair_force_scale(want, p);
-  SameStateErrors e;
+  double largest = 0;
   for (std::size_t i = 0; i < want.n; ++i) {
-    const double rho_error = std::abs(double(got.rho[i]) - double(want.rho[i])) / double(want.rho[i]);
     const double da =
         std::hypot(double(got.a[2 * i]) - double(want.a[2 * i]), double(got.a[2 * i + 1]) - double(want.a[2 * i + 1]));
-    const double a_error = da / (scale[i] + std::abs(double(p.g)));
-    // NaN must fail, so compare with !(x <= max) rather than std::max.
-    if (!(rho_error <= e.density)) e.density = std::isnan(rho_error) ? INFINITY : rho_error;
-    if (!(a_error <= e.acceleration)) e.acceleration = std::isnan(a_error) ? INFINITY : a_error;
+    keep_largest(da / (scale[i] + std::abs(double(p.g))), largest);
   }
-  return e;
+  return largest;
+}
+
+}  // namespace
+
+template <class Real>
+SameStateErrors compare_same_state(const ParticleState<Real>& got, const ParticleState<Real>& want, const Params& p) {
+  if (got.n != want.n) return {INFINITY, INFINITY};
+  return {density_error(got, want.rho), acceleration_error(got, want, p)};
 }
 
 template <class Real>
@@ -56,15 +75,15 @@ SameStateErrors same_state_errors(Simulation<Real>& sim, const ParticleState<Rea
   sim.compute_forces(times);
   ParticleState<Real> got;
   sim.store(got);
+  if (got.n != state.n) return {INFINITY, INFINITY};
 
   ParticleState<Real> want = state;
   reference_density(want, p);
   SameStateErrors e;
-  e.density = compare_same_state(got, want, p).density;
-  want.rho = got.rho;
+  e.density = density_error(got, want.rho);
+  want.rho = got.rho;  // Naive's accelerations for the rung's own densities (see validate.hpp)
   reference_accelerations(want, p);
-  e.acceleration = compare_same_state(got, want, p).acceleration;
-  if (got.n != state.n) e.density = e.acceleration = INFINITY;
+  e.acceleration = acceleration_error(got, want, p);
   return e;
 }
 
