@@ -118,31 +118,26 @@ class PaddedBoxLayout {
 
   template <class Real>
   void build(const GridGeometry& grid, const ParticleState<Real>& state) {
-    const std::size_t n = state.n;
-    lay_out(grid, current_, n, [&](std::size_t i) { return grid.box_of(state.x[2 * i], state.x[2 * i + 1]); });
-    std::vector<std::uint32_t> fill(grid.boxes(), 0);
-    for (std::size_t i = 0; i < n; ++i) {
-      const std::size_t b = grid.box_of(state.x[2 * i], state.x[2 * i + 1]);
-      const std::uint32_t k = fill[b]++;
-      load_particle(current_.head[b][k], state, i);
-      current_.ids[current_.id_start[b] + k] = static_cast<std::uint32_t>(i);
-    }
+    fill_boxes(
+        grid, current_, state.n, [&](std::size_t i) { return grid.box_of(state.x[2 * i], state.x[2 * i + 1]); },
+        [&](P& p, std::uint32_t& id, std::size_t i) {
+          load_particle(p, state, i);
+          id = static_cast<std::uint32_t>(i);
+        });
   }
 
   void reshuffle(const GridGeometry& grid) {
     const std::size_t n = current_.ids.size();
-    std::vector<const P*> order(n);  // current particles in storage order
-    std::vector<std::uint32_t> order_id(n);
+    order_.resize(n);  // current particles in storage order (kept across steps: no allocation per step)
+    order_id_.resize(n);
     std::size_t k = 0;
-    for_each([&](std::uint32_t id, const P& p) { order[k] = &p, order_id[k] = id, ++k; });
-    lay_out(grid, next_, n, [&](std::size_t i) { return grid.box_of(order[i]->x, order[i]->y); });
-    fill_.assign(grid.boxes(), 0);
-    for (std::size_t i = 0; i < n; ++i) {
-      const std::size_t b = grid.box_of(order[i]->x, order[i]->y);
-      const std::uint32_t slot = fill_[b]++;
-      next_.head[b][slot] = *order[i];
-      next_.ids[next_.id_start[b] + slot] = order_id[i];
-    }
+    for_each([&](std::uint32_t id, const P& p) { order_[k] = &p, order_id_[k] = id, ++k; });
+    fill_boxes(
+        grid, next_, n, [&](std::size_t i) { return grid.box_of(order_[i]->x, order_[i]->y); },
+        [&](P& p, std::uint32_t& id, std::size_t i) {
+          p = *order_[i];
+          id = order_id_[i];
+        });
     std::swap(current_, next_);
   }
 
@@ -177,6 +172,19 @@ class PaddedBoxLayout {
   }
 
  private:
+  /// Lays out storage s for the n source particles, then puts source particle i in the next slot of its
+  /// box, in source order: put(particle slot, id slot, i).
+  template <class BoxOf, class Put>
+  void fill_boxes(const GridGeometry& grid, Storage& s, std::size_t n, BoxOf&& box_of, Put&& put) {
+    lay_out(grid, s, n, box_of);
+    fill_.assign(grid.boxes(), 0);
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::size_t b = box_of(i);
+      const std::uint32_t slot = fill_[b]++;
+      put(s.head[b][slot], s.ids[s.id_start[b] + slot], i);
+    }
+  }
+
   /// Counts particles per box, then places every box at the next cache-line boundary.
   template <class BoxOf>
   static void lay_out(const GridGeometry& grid, Storage& s, std::size_t n, BoxOf&& box_of) {
@@ -202,6 +210,8 @@ class PaddedBoxLayout {
 
   Storage current_, next_;
   std::vector<std::uint32_t> fill_;
+  std::vector<const P*> order_;
+  std::vector<std::uint32_t> order_id_;
 };
 
 // ---- the rung ---------------------------------------------------------------------------------------
