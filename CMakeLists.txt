@@ -36,8 +36,10 @@ find_package(OpenMP REQUIRED)
 
 # ---- the shared core ---------------------------------------------------------------------------------
 add_library(sph_core STATIC
+  common/compare.cpp
   common/driver.cpp
   common/memory.cpp
+  common/observables.cpp
   common/params.cpp
   common/reference.cpp
   common/registry.cpp
@@ -138,10 +140,24 @@ foreach(ident IN LISTS SPH_RUNG_IDENTS)
 endforeach()
 target_link_libraries(sph_all_rungs PUBLIC sph_core)
 
+# ---- tools -------------------------------------------------------------------------------------------
+# sph-compare: the frame-by-frame distance between two runs of one scene (common/compare.hpp).
+# sph-reference(-f64): Naive's bits at O(n), the accuracy reference (tools/reference_main.cpp).
+add_executable(sph-reference tools/reference_main.cpp)
+target_link_libraries(sph-reference PRIVATE sph_core)
+target_compile_definitions(sph-reference PRIVATE SPH_REFERENCE_REAL=float)
+add_executable(sph-reference-f64 tools/reference_main.cpp)
+target_link_libraries(sph-reference-f64 PRIVATE sph_core)
+target_compile_definitions(sph-reference-f64 PRIVATE SPH_REFERENCE_REAL=double)
+add_executable(sph-compare tools/compare.cpp)
+target_link_libraries(sph-compare PRIVATE sph_core)
+
 # ---- benchmark ---------------------------------------------------------------------------------------
 find_package(benchmark REQUIRED)
 add_executable(sph_bench bench/bench_ladder.cpp)
 target_link_libraries(sph_bench PRIVATE sph_all_rungs sph_core benchmark::benchmark)
+add_executable(sph_bench_physics bench/bench_physics.cpp)
+target_link_libraries(sph_bench_physics PRIVATE sph_all_rungs sph_core benchmark::benchmark)
 string(JOIN " " SPH_FP_FLAGS_TEXT ${SPH_FP_FLAGS})
 string(TOUPPER "${CMAKE_BUILD_TYPE}" SPH_BUILD_TYPE_UPPER)
 set(SPH_BUILD_FLAGS_TEXT "${CMAKE_BUILD_TYPE}: ${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${SPH_BUILD_TYPE_UPPER}} ${SPH_FP_FLAGS_TEXT}")
@@ -151,6 +167,7 @@ file(CONFIGURE OUTPUT ${SPH_GENERATED}/build_info.hpp CONTENT [=[
 #define SPH_BUILD_FLAGS "@SPH_BUILD_FLAGS_TEXT@"
 ]=] @ONLY)
 target_include_directories(sph_bench PRIVATE ${SPH_GENERATED})
+target_include_directories(sph_bench_physics PRIVATE ${SPH_GENERATED})
 
 # ---- tests --------------------------------------------------------------------------------------------
 if(SPH_BUILD_TESTS)

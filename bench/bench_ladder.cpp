@@ -8,7 +8,10 @@
 // leapfrog, walls, state check; no output), timed in wall-clock time.
 //
 //   build/bin/sph_bench [--sizes=0.05,0.02,0.01,0.005] [--rungs=naive,nostate] [--window=10]
-//                       [--max-threads=N] [--max-step-seconds=S] [--progress] [Google Benchmark flags]
+//                       [--max-threads=N] [--max-step-seconds=S] [--scene=dam] [--progress]
+//                       [Google Benchmark flags]
+// --scene: any scene of --help (default dam, the report's workload); e.g. dam-mm, a small fluid body,
+// for BBox against NoState.
 // --max-step-seconds: a point whose validation step took longer is skipped (with its measured step
 // time as the reason), never extrapolated: how the sweep keeps Naive to the sizes it can afford.
 #include <benchmark/benchmark.h>
@@ -45,7 +48,13 @@ struct Options {
   int max_threads = 0;          // 0: the number of processors
   double max_step_seconds = 0;  // 0: no limit
   bool progress = false;
+  Scene scene = Scene::dam;
 };
+
+Scene& workload_scene() {
+  static Scene scene = Scene::dam;
+  return scene;
+}
 
 /// "which rung, which n, how far" on stderr, once per point and repetition.
 void report_progress(const std::string& name, std::size_t n) {
@@ -74,6 +83,7 @@ const Workload& workload(float h) {
   if (!slot) {
     slot = std::make_unique<Workload>();
     slot->params = workload_params(h);
+    slot->params.scene = workload_scene();
     // Static on every core: all parallel rungs give the same bits at any thread count, so the warm state
     // is the same on every machine, and large sizes warm up in parallel.
     omp_set_num_threads(omp_get_num_procs());
@@ -250,6 +260,14 @@ Options parse_options(int& argc, char** argv) {
         o.window = static_cast<int>(parse_integer("--window", value("--window=")));
       } else if (arg.rfind("--max-step-seconds=", 0) == 0) {
         o.max_step_seconds = parse_real("--max-step-seconds", value("--max-step-seconds="));
+      } else if (arg.rfind("--scene=", 0) == 0) {
+        const auto scene = find_scene(value("--scene="));
+        if (!scene) {
+          std::fprintf(stderr, "sph_bench: error: --scene got '%s'; see sph-naive --help for the scenes\n",
+                       value("--scene=").c_str());
+          std::exit(2);
+        }
+        o.scene = *scene;
       } else if (arg == "--progress") {
         o.progress = true;
       } else if (arg.rfind("--max-threads=", 0) == 0) {
@@ -274,6 +292,7 @@ Options parse_options(int& argc, char** argv) {
 
 int main(int argc, char** argv) {
   const Options options = parse_options(argc, argv);
+  workload_scene() = options.scene;
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 2;
 
@@ -310,9 +329,9 @@ int main(int argc, char** argv) {
   benchmark::AddCustomContext("flags", SPH_BUILD_FLAGS);
   benchmark::AddCustomContext("cpu_model", command_output("grep -m1 'model name' /proc/cpuinfo | cut -d: -f2"));
   benchmark::AddCustomContext("cores", std::to_string(processors));
-  benchmark::AddCustomContext("workload",
-                              "dam break, dt = 1e-4 * min(1, h / 1e-2), warmed 0.1 s by Static, window of " +
-                                  std::to_string(options.window) + " steps, no output");
+  benchmark::AddCustomContext("workload", std::string(scene_name(options.scene)) +
+                                              ", dt = 1e-4 * min(1, h / 1e-2), warmed 0.1 s by Static, window of " +
+                                              std::to_string(options.window) + " steps, no output");
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   if (validation_failed) {

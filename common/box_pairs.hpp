@@ -73,16 +73,17 @@ inline void density_column(const Grid& grid, Boxes& boxes, int c, const KernelCo
       });
 }
 
-/// Pressure and viscosity terms of one column's pairs (a must hold gravity already).
-template <class Grid, class Boxes, class Real>
-inline void force_column(const Grid& grid, Boxes& boxes, int c, const KernelConstants<Real>& K) {
+/// Pressure (and, with ViscousPairs, viscosity) terms of one column's pairs (a must hold gravity already).
+template <class Grid, class Boxes, class Real, class Terms>
+inline void force_column(const Grid& grid, Boxes& boxes, int c, const KernelConstants<Real>& K, Terms terms) {
   visit_column(
       grid, boxes, c, [](std::size_t, std::size_t) {},
       [&](std::size_t b, std::size_t i, std::size_t q, std::size_t j) {
         auto&& pi = boxes.item(b, i);
         auto&& pj = boxes.item(q, j);
         Real fx, fy;
-        if (force_contribution(pi.x - pj.x, pi.y - pj.y, pi.vx - pj.vx, pi.vy - pj.vy, pi.rho, pj.rho, K, fx, fy)) {
+        if (force_contribution(terms, pi.x - pj.x, pi.y - pj.y, pi.vx - pj.vx, pi.vy - pj.vy, pi.rho, pj.rho, K, fx,
+                               fy)) {
           pi.ax += fx;
           pi.ay += fy;
           pj.ax -= fx;
@@ -116,7 +117,9 @@ inline void density_all(const Grid& grid, Boxes& boxes, const KernelConstants<Re
 }
 template <class Grid, class Boxes, class Real>
 inline void force_all(const Grid& grid, Boxes& boxes, const KernelConstants<Real>& K) {
-  for (int c = 0; c < grid.columns(); ++c) force_column(grid, boxes, c, K);
+  with_pair_terms(K.viscous, [&](auto terms) {
+    for (int c = 0; c < grid.columns(); ++c) force_column(grid, boxes, c, K, terms);
+  });
 }
 template <class Grid, class Boxes, class Real>
 inline std::vector<std::pair<std::uint32_t, std::uint32_t>> collect_pairs(const Grid& grid, const Boxes& boxes,

@@ -9,12 +9,17 @@
 #include <new>
 #include <sstream>
 
+#include "observables.hpp"
 #include "scene.hpp"
 #include "sphview.hpp"
 
 namespace sph {
 
 namespace {
+
+// Above this c0*dt/h a failed check is most likely the time step: the README's stability table has the
+// largest stable value measured per scene and rung (0.3 to 0.5 at h = 0.05; SPEC gives ~0.25-0.3).
+constexpr double kAcousticLimit = 0.3;
 
 std::string json_string(const std::string& s) {
   std::string out = "\"";
@@ -113,9 +118,14 @@ RunSummary run_simulation(const Params& params, const RungInfo& info, RungFactor
   // once the particles are placed), then the output file; only then the O(n) mass normalisation.
   ParticleState<Real> state = place_particles<Real>(params.scene, params.h);
   std::unique_ptr<Simulation<Real>> sim = make(RungConfig{params, state.n});
+  // The companions first: a run refused for one of them leaves no frame file behind.
+  std::unique_ptr<ObservablesWriter> observables;
+  if (!params.observables.empty()) observables = std::make_unique<ObservablesWriter>(params.observables);
+  if (!params.final_state.empty()) write_state_csv(params.final_state, state, params);  // refuses early
   std::unique_ptr<SphViewWriter> writer;
   if (params.write_output) writer = std::make_unique<SphViewWriter>(params.output);
   normalise_mass(state, params);
+  perturb_positions(state, params.h, params.perturb, params.seed);
   summary.n = state.n;
   summary.mass = static_cast<double>(state.mass);
   sim->load(state);
@@ -127,12 +137,23 @@ RunSummary run_simulation(const Params& params, const RungInfo& info, RungFactor
   PhaseTimes& times = summary.phases;
 
   const auto start = WallClock::now();  // mass normalisation excluded, output included (SPEC section 6)
-  auto write_frame = [&] {
+  ParticleState<Real> observed;         // only with --observables / --final-state: a copy, with its own densities
+  auto observe_frame = [&](bool last) {
+    if (!observables && !(last && !params.final_state.empty())) return;
+    sim->store(observed);
+    frame_densities(observed, params);
+    if (observables)
+      observables->write(summary.frames_written, static_cast<double>(summary.steps) * dt, observed.n,
+                         observe(observed, params));
+    if (last && !params.final_state.empty()) write_state_csv(params.final_state, observed, params);
+  };
+  auto write_frame = [&](bool last) {
     const auto t0 = WallClock::now();
     if (writer) {
       sim->positions(frame);
       writer->write_frame(frame);
     }
+    observe_frame(last);
     ++summary.frames_written;
     times[Phase::output] += seconds_since(t0);
   };
@@ -148,14 +169,19 @@ RunSummary run_simulation(const Params& params, const RungInfo& info, RungFactor
   };
 
   if (writer) writer->write_header(static_cast<std::uint32_t>(state.n));
-  write_frame();
+  write_frame(params.frames == 1);
   bool ok = one_step(true);
   for (int f = 1; ok && f < params.frames; ++f) {
     for (int s = 0; ok && s < params.steps_per_frame; ++s) ok = one_step(false);
-    if (ok) write_frame();
+    if (ok) write_frame(f + 1 == params.frames);
     progress.frame(f + 1, params.frames);
   }
   summary.wall_s = seconds_since(start);
+  if (summary.failure && !params.final_state.empty()) {  // the state the check refused, to see what went wrong
+    sim->store(observed);
+    frame_densities(observed, params);
+    write_state_csv(params.final_state, observed, params);
+  }
   if (writer) writer->close();  // every frame was flushed as written; a failed run keeps them whole
   return summary;
 }
@@ -197,8 +223,13 @@ int run_driver(int argc, const char* const* argv, const RungInfo& info, RungFact
   }
 
   if (summary.failure) {
-    std::cerr << program << ": " << summary.failure->describe() << "\n"
-              << program << ": " << summary.frames_written << " whole frames were written"
+    std::cerr << program << ": " << summary.failure->describe() << "\n";
+    if (params.acoustic_number() > kAcousticLimit)
+      std::cerr << program
+                << ": the time step is beyond the acoustic stability limit: c0*dt/h = " << params.acoustic_number()
+                << " with c0 = sqrt(k) (stable runs stay below about " << kAcousticLimit
+                << ", README 'Stability'); try -t " << kAcousticLimit * 0.8 * params.h / std::sqrt(params.k) << "\n";
+    std::cerr << program << ": " << summary.frames_written << " whole frames were written"
               << (params.write_output ? " to " + params.output : std::string()) << " before it; exit "
               << kExitCheckFailed << "\n";
   }

@@ -6,6 +6,8 @@
 #pragma once
 
 #include <cstddef>
+#include <type_traits>
+#include <utility>
 
 namespace sph {
 
@@ -80,6 +82,14 @@ inline void reflect_walls(const Kinematics<Real>& p) {
   if (*p.pos[0] > 1) damp_reflect<Real>(0, 1, p);
   if (*p.pos[1] < 0) damp_reflect<Real>(1, 0, p);
   if (*p.pos[1] > 1) damp_reflect<Real>(1, 1, p);
+}
+
+/// Calls f(std::true_type{}) when the run has walls, f(std::false_type{}) when not: once per step, so
+/// that a wall-less scene's particle loop contains no wall code at all.
+template <class F>
+decltype(auto) with_walls(bool walls, F&& f) {
+  if (walls) return std::forward<F>(f)(std::true_type{});
+  return std::forward<F>(f)(std::false_type{});
 }
 
 /// Walls for the starter's interleaved arrays.

@@ -9,8 +9,28 @@
 
 #include <cmath>
 #include <numbers>
+#include <utility>
+
+#include "params.hpp"
 
 namespace sph {
+
+/// The pair terms a force kernel is compiled with. The pressure term is always there; viscosity is a
+/// template choice, so a scene without it (or a run with -v 0) runs a kernel that does not contain it,
+/// rather than a kernel that tests a flag for every pair.
+template <bool Viscous>
+struct PairTerms {
+  static constexpr bool viscosity = Viscous;
+};
+using ViscousPairs = PairTerms<true>;
+using InviscidPairs = PairTerms<false>;
+
+/// Calls f(ViscousPairs{}) or f(InviscidPairs{}): the one runtime decision, made once per force pass.
+template <class F>
+decltype(auto) with_pair_terms(bool viscous, F&& f) {
+  if (viscous) return std::forward<F>(f)(ViscousPairs{});
+  return std::forward<F>(f)(InviscidPairs{});
+}
 
 /// Constants of the density and acceleration formulas for one mass and one set of parameters.
 template <class Real>
@@ -23,7 +43,15 @@ struct KernelConstants {
   Real pressure_scale;      // Cp = 15 k
   Real viscosity_scale;     // Cv = -40 mu
   Real twice_rest_density;  // 2 rho0
-  Real gravity;             // g
+  Real gravity;             // g, or 0 when the run has no gravity
+  bool viscous = true;      // which PairTerms the force pass is compiled with (see with_pair_terms)
+
+  /// The constants of a run: its parameters, with the terms its scene declares (Params::physics).
+  KernelConstants(Real mass, const Params& p) : KernelConstants(mass, p.h, p.rho0, p.k, p.mu, p.g) {
+    const Physics physics = p.physics();
+    viscous = physics.viscosity;
+    if (!physics.gravity) gravity = 0;
+  }
 
   KernelConstants(Real mass, float h_in, float rho0, float k, float mu, float g) {
     constexpr double pi = std::numbers::pi;  // M_PI
@@ -63,19 +91,33 @@ inline bool density_contribution(Real dx, Real dy, const KernelConstants<Real>& 
 /// symmetric in i and j at the bit level (w0 divides by rho_i first), so callers that want the
 /// starter's bits must keep the starter's choice of which particle is "i".
 /// Returns false when the pair is not within h (r2 < h2 strictly).
-/// Known hazard kept for bit-exactness: coincident particles (r = 0) divide by q = 0.
-template <class Real>
-inline bool force_contribution(Real dx, Real dy, Real dvx, Real dvy, Real rho_i, Real rho_j,
+///
+/// Coincident particles (r = 0): the starter divides by q = 0 and gets NaN. Here the pressure term of
+/// such a pair is defined as zero: its direction x_i - x_j is undefined, and by symmetry the pair pushes
+/// neither particle anywhere. The viscosity term, which needs no direction, still acts. For r > 0 this
+/// is the starter's arithmetic bit for bit (the branch only picks the r = 0 result).
+///
+/// With InviscidPairs the viscosity term is not compiled in; the result then equals the viscous kernel
+/// with mu = 0 (adding wv * dv = +-0 changes no bit of a finite sum).
+template <class Terms, class Real>
+inline bool force_contribution(Terms, Real dx, Real dy, Real dvx, Real dvy, Real rho_i, Real rho_j,
                                const KernelConstants<Real>& K, Real& fx, Real& fy) {
   const Real r2 = dx * dx + dy * dy;
   if (!(r2 < K.h2)) return false;
   const Real q = static_cast<Real>(std::sqrt(static_cast<double>(r2)) / static_cast<double>(K.h));
   const Real u = 1 - q;
   const Real w0 = ((K.force_scale * u) / rho_i) / rho_j;
-  const Real wp = (((w0 * K.pressure_scale) * ((rho_i + rho_j) - K.twice_rest_density)) * u) / q;
-  const Real wv = w0 * K.viscosity_scale;
-  fx = wp * dx + wv * dvx;
-  fy = wp * dy + wv * dvy;
+  const Real wp = r2 > 0 ? (((w0 * K.pressure_scale) * ((rho_i + rho_j) - K.twice_rest_density)) * u) / q : Real(0);
+  if constexpr (Terms::viscosity) {
+    const Real wv = w0 * K.viscosity_scale;
+    fx = wp * dx + wv * dvx;
+    fy = wp * dy + wv * dvy;
+  } else {
+    (void)dvx;
+    (void)dvy;
+    fx = wp * dx;
+    fy = wp * dy;
+  }
   return true;
 }
 

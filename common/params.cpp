@@ -11,14 +11,8 @@
 
 namespace sph {
 
-const char* scene_name(Scene scene) {
-  switch (scene) {
-    case Scene::dam:
-      return "dam";
-    case Scene::drop:
-      return "drop";
-  }
-  return "?";
+double Params::acoustic_number() const {
+  return std::sqrt(static_cast<double>(k)) * static_cast<double>(dt) / static_cast<double>(h);
 }
 
 std::string Params::scene_description() const {
@@ -39,10 +33,15 @@ std::string format_value(double value) {
   return out.str();
 }
 
+std::string scene_names() {
+  std::string names;
+  for (Scene scene : all_scenes()) names += std::string(names.empty() ? "" : ", ") + scene_name(scene);
+  return names;
+}
+
 Scene parse_scene(const std::string& text) {
-  if (text == "dam") return Scene::dam;
-  if (text == "drop") return Scene::drop;
-  refuse("--scene", text, "dam (the starter's dam break) or drop (the starter's circle)");
+  if (const std::optional<Scene> scene = find_scene(text)) return *scene;
+  refuse("--scene", text, scene_names() + " (see --help)");
 }
 
 }  // namespace
@@ -127,6 +126,7 @@ CommandLine parse_command_line(int argc, const char* const* argv) {
     return [&target, to](const std::string&, const std::string&) { target = to; };
   };
 
+  bool gravity_given = false;
   const std::vector<Option> options = {
       {"-o", "--output", true,
        [&](const std::string& flag, const std::string& v) {
@@ -140,12 +140,37 @@ CommandLine parse_command_line(int argc, const char* const* argv) {
       {"-d", "--rho0", true, real_into(p.rho0)},
       {"-k", "--bulk-modulus", true, real_into(p.k)},
       {"-v", "--viscosity", true, real_into(p.mu)},
-      {"-g", "--gravity", true, real_into(p.g)},
+      {"-g", "--gravity", true,
+       [&](const std::string& flag, const std::string& v) {
+         real_into(p.g)(flag, v);
+         gravity_given = true;
+       }},
       {nullptr, "--scene", true, [&](const std::string&, const std::string& v) { p.scene = parse_scene(v); }},
       {nullptr, "--threads", true,
        [&](const std::string& flag, const std::string& v) {
          int_into(p.threads)(flag, v);
          if (p.threads < 1) refuse(flag, v, "an integer >= 1");
+       }},
+      {nullptr, "--observables", true,
+       [&](const std::string& flag, const std::string& v) {
+         if (v.empty()) refuse(flag, v, "a file path");
+         p.observables = v;
+       }},
+      {nullptr, "--final-state", true,
+       [&](const std::string& flag, const std::string& v) {
+         if (v.empty()) refuse(flag, v, "a file path");
+         p.final_state = v;
+       }},
+      {nullptr, "--perturb", true,
+       [&](const std::string& flag, const std::string& v) {
+         p.perturb = parse_real(flag, v);
+         if (!(p.perturb >= 0 && p.perturb <= 0.5)) refuse(flag, v, "0 <= EPS <= 0.5 (lattice spacings)");
+       }},
+      {nullptr, "--seed", true,
+       [&](const std::string& flag, const std::string& v) {
+         const long long seed = parse_integer(flag, v);
+         if (seed < 0 || seed > 4294967295LL) refuse(flag, v, "an integer in [0, 2^32)");
+         p.seed = static_cast<unsigned>(seed);
        }},
       {nullptr, "--json", false, set_flag(p.json, true)},
       {nullptr, "--no-output", false, set_flag(p.write_output, false)},
@@ -180,6 +205,10 @@ CommandLine parse_command_line(int argc, const char* const* argv) {
     }
     match->apply(flag, value);
   }
+  // A weightless scene with -g would silently ignore it; say so instead.
+  if (gravity_given && !scene_physics(p.scene).gravity && p.g != 0)
+    refuse("-g (gravity)", format_value(p.g),
+           std::string("0 or no -g: scene ") + scene_name(p.scene) + " is weightless (it declares no gravity)");
   if (cl.request == Request::run) validate(p);
   return cl;
 }
@@ -201,7 +230,23 @@ std::string usage(const std::string& program) {
       << "  -g, --gravity G            gravity strength (default " << d.g << ")\n"
       << "  -h, --help                 this text\n\n"
       << "Our options:\n"
-      << "      --scene NAME           dam (default) or drop (the starter's unused circle)\n"
+      << "      --scene NAME           the scene (default dam); each models only the physics it lists:\n";
+  for (Scene scene : all_scenes()) {
+    const Physics ph = scene_physics(scene);
+    std::string terms = "pressure";
+    if (ph.viscosity) terms += ", viscosity";
+    if (ph.gravity) terms += ", gravity";
+    if (ph.walls) terms += ", walls";
+    out << "                               " << scene_name(scene) << ": " << scene_description_text(scene) << " ["
+        << terms << "]\n";
+  }
+  out << "                             -v 0 or -g 0 drops that term too (an inviscid kernel is compiled apart)\n"
+      << "      --observables FILE     also write per-frame energies, centre of mass, front and density (CSV)\n"
+      << "      --perturb EPS          move each initial coordinate by a uniform random amount in +-EPS lattice\n"
+      << "                             spacings (after mass normalisation; for ensembles, e.g. 1e-6)\n"
+      << "      --seed N               the perturbation's random seed (default 1)\n"
+      << "      --final-state FILE     also write the last frame's particles: id,x,y,vx,vy,rho,p (CSV;\n"
+      << "                             after a failed check, the state it refused)\n"
       << "      --threads N            OpenMP threads for parallel rungs (default: OMP_NUM_THREADS)\n"
       << "      --json                 print one JSON summary object as the last line of stdout\n"
       << "      --no-output            write no frames (for timing and Cachegrind)\n"

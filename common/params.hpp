@@ -12,10 +12,22 @@
 
 namespace sph {
 
-/// The scenes every rung can run (SPEC section 2). `dam` is the starter's only scene.
-enum class Scene { dam, drop };
+/// The scenes every rung can run (scene.cpp has their geometry and physics). `dam` is the starter's only
+/// scene; `drop` is its unused circle indicator; the others are ours.
+enum class Scene { dam, drop, dam_mm, still, blob };
+
+/// The physics a run models. A scene declares it; a term whose coefficient is zero on the command line
+/// (-v 0, -g 0) is dropped too. Viscosity selects the compiled pair kernel (kernels.hpp, PairTerms);
+/// gravity and walls are per-particle work, decided once per step.
+struct Physics {
+  bool gravity = true;
+  bool viscosity = true;
+  bool walls = true;
+};
 
 const char* scene_name(Scene scene);
+/// What the scene models (before the command line's zero coefficients are taken into account).
+Physics scene_physics(Scene scene);
 
 struct Params {
   std::string output = "run.out";  // -o
@@ -30,9 +42,24 @@ struct Params {
 
   Scene scene = Scene::dam;  // --scene
   int threads = 0;           // --threads; 0 = leave OMP_NUM_THREADS / the OpenMP default alone
+  std::string observables;   // --observables: per-frame CSV of observables ("" = none)
+  std::string final_state;   // --final-state: the last frame's particles as CSV ("" = none)
+  double perturb = 0;        // --perturb: initial positions moved by up to this many lattice spacings
+  unsigned seed = 1;         // --seed: of that perturbation (an ensemble is runs with different seeds)
   bool json = false;         // --json: one JSON object as the last line of stdout
   bool write_output = true;  // --no-output turns frame writing off (timing, Cachegrind)
   bool progress = false;     // --progress: frame counter on stderr (also on when stderr is a tty)
+
+  /// The terms this run computes: the scene's declaration, less any term whose coefficient is zero.
+  [[nodiscard]] Physics physics() const {
+    Physics p = scene_physics(scene);
+    p.gravity = p.gravity && g != 0;
+    p.viscosity = p.viscosity && mu != 0;
+    return p;
+  }
+
+  /// The acoustic (Courant) number c0 dt / h with c0 = sqrt(k): the step limit that binds (SPEC section 9).
+  [[nodiscard]] double acoustic_number() const;
 
   /// "dam at h = 0.05", for messages.
   [[nodiscard]] std::string scene_description() const;

@@ -54,9 +54,10 @@ inline void store_particle(const P& p, ParticleState<Real>& s, std::size_t i) {
   s.a[2 * i + 1] = p.ay;
 }
 
-/// Leapfrog and walls for one particle: the same arithmetic as the starter's array passes.
-template <class P>
-inline void integrate_particle(P& p, bool first, double dt) {
+/// Leapfrog and (unless Walls is std::false_type, see with_walls) walls for one particle: the same
+/// arithmetic as the starter's array passes.
+template <class P, class Walls = std::true_type>
+inline void integrate_particle(P& p, bool first, double dt, Walls = {}) {
   if (first) {
     leapfrog_start_component(p.x, p.vxh, p.vx, p.ax, dt);
     leapfrog_start_component(p.y, p.vyh, p.vy, p.ay, dt);
@@ -65,7 +66,7 @@ inline void integrate_particle(P& p, bool first, double dt) {
     leapfrog_step_component(p.y, p.vyh, p.vy, p.ay, dt);
   }
   using Real = decltype(p.x);
-  reflect_walls<Real>({{&p.x, &p.y}, {&p.vx, &p.vy}, {&p.vxh, &p.vyh}});
+  if constexpr (Walls::value) reflect_walls<Real>({{&p.x, &p.y}, {&p.vx, &p.vy}, {&p.vxh, &p.vyh}});
 }
 
 template <class P>

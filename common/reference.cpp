@@ -61,7 +61,7 @@ namespace {
 
 template <class Real>
 KernelConstants<Real> constants_for(const ParticleState<Real>& state, const Params& p) {
-  return KernelConstants<Real>(state.mass, p.h, p.rho0, p.k, p.mu, p.g);
+  return KernelConstants<Real>(state.mass, p);
 }
 
 // Naive's density of particle i: j < i contributions, the self term, then j > i contributions.
@@ -85,8 +85,9 @@ void densities_from_lists(ParticleState<Real>& state, const NeighbourLists& list
 
 // Naive's accelerations of particle i for the densities in state.rho: gravity, then the pair terms of
 // every j < i (as Naive met them, from j's side, subtracted), then those of every j > i (added).
-template <class Real>
-void accelerations_from_lists(ParticleState<Real>& state, const NeighbourLists& lists, const KernelConstants<Real>& K) {
+template <class Real, class Terms>
+void accelerations_from_lists(ParticleState<Real>& state, const NeighbourLists& lists, const KernelConstants<Real>& K,
+                              Terms terms) {
   const Real* x = state.x.data();
   const Real* v = state.v.data();
   const Real* rho = state.rho.data();
@@ -98,12 +99,12 @@ void accelerations_from_lists(ParticleState<Real>& state, const NeighbourLists& 
       Real fx, fy;
       if (j < i) {
         // Naive met this pair with j outer: it subtracted j's view of the pair from a_i.
-        if (force_contribution(x[2 * j] - x[2 * i], x[2 * j + 1] - x[2 * i + 1], v[2 * j] - v[2 * i],
+        if (force_contribution(terms, x[2 * j] - x[2 * i], x[2 * j + 1] - x[2 * i + 1], v[2 * j] - v[2 * i],
                                v[2 * j + 1] - v[2 * i + 1], rho[j], rho[i], K, fx, fy)) {
           ax -= fx;
           ay -= fy;
         }
-      } else if (force_contribution(x[2 * i] - x[2 * j], x[2 * i + 1] - x[2 * j + 1], v[2 * i] - v[2 * j],
+      } else if (force_contribution(terms, x[2 * i] - x[2 * j], x[2 * i + 1] - x[2 * j + 1], v[2 * i] - v[2 * j],
                                     v[2 * i + 1] - v[2 * j + 1], rho[i], rho[j], K, fx, fy)) {
         ax += fx;
         ay += fy;
@@ -127,12 +128,14 @@ void reference_forces(ParticleState<Real>& state, const Params& params) {
   const NeighbourLists lists = find_neighbours(state, params.h);
   const KernelConstants<Real> K = constants_for(state, params);
   densities_from_lists(state, lists, K);
-  accelerations_from_lists(state, lists, K);
+  with_pair_terms(K.viscous, [&](auto terms) { accelerations_from_lists(state, lists, K, terms); });
 }
 
 template <class Real>
 void reference_accelerations(ParticleState<Real>& state, const Params& params) {
-  accelerations_from_lists(state, find_neighbours(state, params.h), constants_for(state, params));
+  const KernelConstants<Real> K = constants_for(state, params);
+  const NeighbourLists lists = find_neighbours(state, params.h);
+  with_pair_terms(K.viscous, [&](auto terms) { accelerations_from_lists(state, lists, K, terms); });
 }
 
 template NeighbourLists find_neighbours<float>(const ParticleState<float>&, float);

@@ -1,6 +1,9 @@
 #include "scene.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <random>
+#include <stdexcept>
 
 #include "reference.hpp"
 
@@ -12,30 +15,97 @@ namespace {
 // in double, as C promotes them, which for these constants gives the same answers as in float.
 bool dam_indicator(float x, float y) { return x < 0.5 && y < 0.5; }
 
-bool drop_indicator(float x, float y) {
-  const float dx = static_cast<float>(x - 0.5);
-  const float dy = static_cast<float>(y - 0.3);
+bool circle_indicator(float x, float y, double cx, double cy) {
+  const float dx = static_cast<float>(x - cx);
+  const float dy = static_cast<float>(y - cy);
   const float r2 = dx * dx + dy * dy;
   return r2 < 0.25 * 0.25;
 }
 
-bool indicator(Scene scene, float x, float y) {
-  switch (scene) {
-    case Scene::dam:
-      return dam_indicator(x, y);
-    case Scene::drop:
-      return drop_indicator(x, y);
-  }
-  return false;
+bool drop_indicator(float x, float y) { return circle_indicator(x, y, 0.5, 0.3); }
+
+// The Martin & Moyce / Koshizuka & Oka geometry (SPEC section 9): a column of width a = 0.25 and height
+// 2a against the left wall, so the front position x_max / a is the tables' Z.
+bool dam_mm_indicator(float x, float y) { return x < 0.25 && y < 0.5; }
+
+// A tank filled to kStillDepth across its whole width: at rest, p = rho0 g (H - y).
+bool still_indicator(float, float y) { return y < kStillDepth; }
+
+// A disc of fluid in the middle of the box, weightless: only pressure (and viscosity) act on it.
+bool blob_indicator(float x, float y) { return circle_indicator(x, y, 0.5, 0.5); }
+
+struct SceneEntry {
+  Scene scene;
+  const char* name;
+  bool (*indicator)(float x, float y);
+  double area;  // of the indicator's region, for the particle-count estimate
+  Physics physics;
+  const char* description;
+};
+
+constexpr double kQuarterDiscArea = 3.14159265358979 * 0.0625;
+
+const SceneEntry kScenes[] = {
+    {Scene::dam, "dam", dam_indicator, 0.25, {true, true, true}, "the starter's dam break, a 0.5 x 0.5 column"},
+    {Scene::drop,
+     "drop",
+     drop_indicator,
+     kQuarterDiscArea,
+     {true, true, true},
+     "the starter's unused circle: a disc of radius 0.25 at (0.5, 0.3) falling"},
+    {Scene::dam_mm,
+     "dam-mm",
+     dam_mm_indicator,
+     0.125,
+     {true, true, true},
+     "a 0.25 x 0.5 column, the geometry of Martin & Moyce and Koshizuka & Oka"},
+    {Scene::still,
+     "still",
+     still_indicator,
+     kStillDepth,
+     {true, true, true},
+     "water at rest in the tank, 0.4 deep: hydrostatic pressure, nothing should move"},
+    {Scene::blob,
+     "blob",
+     blob_indicator,
+     kQuarterDiscArea,
+     {false, true, false},
+     "a weightless disc of radius 0.25 at the centre, no walls: pressure and viscosity only; "
+     "with no surface tension it spreads, and leaves the box near t = 0.4 (exit 3)"},
+};
+
+const SceneEntry& entry(Scene scene) {
+  for (const SceneEntry& e : kScenes)
+    if (e.scene == scene) return e;
+  throw std::logic_error("scene without an entry in kScenes");
 }
+
+bool indicator(Scene scene, float x, float y) { return entry(scene).indicator(x, y); }
 
 }  // namespace
 
+const char* scene_name(Scene scene) { return entry(scene).name; }
+
+Physics scene_physics(Scene scene) { return entry(scene).physics; }
+
+const char* scene_description_text(Scene scene) { return entry(scene).description; }
+
+std::optional<Scene> find_scene(const std::string& name) {
+  for (const SceneEntry& e : kScenes)
+    if (name == e.name) return e.scene;
+  return std::nullopt;
+}
+
+std::vector<Scene> all_scenes() {
+  std::vector<Scene> out;
+  for (const SceneEntry& e : kScenes) out.push_back(e.scene);
+  return out;
+}
+
 double estimate_particle_count(Scene scene, float h) {
   const double per_axis = std::ceil(1.3 / static_cast<double>(h)) + 1;
-  const double fraction = scene == Scene::dam ? 0.25 : 3.14159265358979 * 0.0625;
   // Lattice points inside the region, with a margin of one row and column for the rounding at its edges.
-  return std::pow(std::sqrt(fraction) * per_axis + 2, 2);
+  return std::pow(std::sqrt(entry(scene).area) * per_axis + 2, 2);
 }
 
 template <class Real>
@@ -72,9 +142,19 @@ void normalise_mass(ParticleState<Real>& state, const Params& params) {
 }
 
 template <class Real>
+void perturb_positions(ParticleState<Real>& state, float h, double eps, unsigned seed) {
+  if (eps <= 0) return;
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  const double amplitude = eps * static_cast<double>(static_cast<float>(h / 1.3));
+  for (Real& x : state.x) x = static_cast<Real>(std::clamp(static_cast<double>(x) + amplitude * unit(rng), 0.0, 1.0));
+}
+
+template <class Real>
 ParticleState<Real> initial_state(const Params& params) {
   ParticleState<Real> state = place_particles<Real>(params.scene, params.h);
   normalise_mass(state, params);
+  perturb_positions(state, params.h, params.perturb, params.seed);
   return state;
 }
 
@@ -82,6 +162,8 @@ template ParticleState<float> place_particles<float>(Scene, float);
 template ParticleState<double> place_particles<double>(Scene, float);
 template void normalise_mass<float>(ParticleState<float>&, const Params&);
 template void normalise_mass<double>(ParticleState<double>&, const Params&);
+template void perturb_positions<float>(ParticleState<float>&, float, double, unsigned);
+template void perturb_positions<double>(ParticleState<double>&, float, double, unsigned);
 template ParticleState<float> initial_state<float>(const Params&);
 template ParticleState<double> initial_state<double>(const Params&);
 

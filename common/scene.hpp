@@ -1,10 +1,24 @@
 // Initial conditions (SPEC section 2): the starter's lattice, its two indicators, mass normalisation.
 #pragma once
 
+#include <optional>
+#include <string>
+#include <vector>
+
 #include "params.hpp"
 #include "state.hpp"
 
 namespace sph {
+
+/// Depth H of the `still` scene's water (its free surface at rest).
+inline constexpr double kStillDepth = 0.4;
+
+/// One line saying what the scene is, for --help and --list-scenes.
+const char* scene_description_text(Scene scene);
+/// The scene called `name` on the command line ("dam-mm"), if any.
+std::optional<Scene> find_scene(const std::string& name);
+/// Every scene, in the order --help lists them.
+std::vector<Scene> all_scenes();
 
 /// Upper estimate of the particle count of a scene at size h, without placing anything
 /// (used to refuse a run that would not fit memory before any work).
@@ -20,6 +34,11 @@ ParticleState<Real> place_particles(Scene scene, float h);
 /// bit-identical to the O(n^2) loop, so this costs O(n) at any size.
 template <class Real>
 void normalise_mass(ParticleState<Real>& state, const Params& params);
+
+/// Moves every coordinate by a uniform random amount in [-eps, eps] lattice spacings (h / 1.3), clamped
+/// to the unit square; the same (eps, seed) gives the same state in every rung and precision.
+template <class Real>
+void perturb_positions(ParticleState<Real>& state, float h, double eps, unsigned seed);
 
 /// Both of the above: the initial state every rung starts from.
 template <class Real>

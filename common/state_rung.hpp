@@ -25,7 +25,7 @@ class StateVectorRung : public Simulation<Real> {
     } else {
       leapfrog_step_arrays(components, s_.x.data(), s_.vh.data(), s_.v.data(), s_.a.data(), dt);
     }
-    reflect_walls_arrays(s_.n, s_.x.data(), s_.v.data(), s_.vh.data());
+    if (params_.physics().walls) reflect_walls_arrays(s_.n, s_.x.data(), s_.v.data(), s_.vh.data());
     watch.lap(Phase::integrate);
   }
 
@@ -38,9 +38,7 @@ class StateVectorRung : public Simulation<Real> {
   void positions(std::vector<float>& xy) const override { xy.assign(s_.x.begin(), s_.x.end()); }
 
  protected:
-  [[nodiscard]] KernelConstants<Real> constants() const {
-    return KernelConstants<Real>(s_.mass, params_.h, params_.rho0, params_.k, params_.mu, params_.g);
-  }
+  [[nodiscard]] KernelConstants<Real> constants() const { return KernelConstants<Real>(s_.mass, params_); }
   [[nodiscard]] Real h2() const { return static_cast<Real>(params_.h) * static_cast<Real>(params_.h); }
 
   Params params_;

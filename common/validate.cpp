@@ -19,14 +19,14 @@ std::string SameStateErrors::describe() const {
 template <class Real>
 std::vector<double> pair_force_scale(const ParticleState<Real>& s, const Params& p) {
   const NeighbourLists lists = find_neighbours(s, p.h);
-  const KernelConstants<Real> K(s.mass, p.h, p.rho0, p.k, p.mu, p.g);
+  const KernelConstants<Real> K(s.mass, p);
   std::vector<double> scale(s.n, 0.0);
   for (std::size_t i = 0; i < s.n; ++i) {
     for (std::uint32_t k = lists.offsets[i]; k < lists.offsets[i + 1]; ++k) {
       const std::uint32_t j = lists.neighbours[k];
       Real fx, fy;
-      if (force_contribution(s.x[2 * i] - s.x[2 * j], s.x[2 * i + 1] - s.x[2 * j + 1], s.v[2 * i] - s.v[2 * j],
-                             s.v[2 * i + 1] - s.v[2 * j + 1], s.rho[i], s.rho[j], K, fx, fy))
+      if (force_contribution(ViscousPairs{}, s.x[2 * i] - s.x[2 * j], s.x[2 * i + 1] - s.x[2 * j + 1],
+                             s.v[2 * i] - s.v[2 * j], s.v[2 * i + 1] - s.v[2 * j + 1], s.rho[i], s.rho[j], K, fx, fy))
         scale[i] += std::hypot(static_cast<double>(fx), static_cast<double>(fy));
     }
   }

@@ -4,9 +4,12 @@ include(GoogleTest)
 add_executable(sph_tests
   test_check.cpp
   test_cli.cpp
+  test_compare.cpp
   test_ladder.cpp
   test_parallel.cpp
   test_physics.cpp
+  test_scenes.cpp
+  test_stability.cpp
   test_reference.cpp
   test_sphview.cpp)
 target_link_libraries(sph_tests PRIVATE sph_all_rungs sph_core GTest::gtest GTest::gtest_main)

@@ -6,10 +6,13 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
+#include <vector>
 
+#include "common/observables.hpp"
 #include "common/registry.hpp"
 #include "common/scene.hpp"
 
@@ -61,6 +64,42 @@ ParticleState<Real> fallen_dam(const Params& params, int steps = 3000) {
   ParticleState<Real> state;
   naive->store(state);
   return state;
+}
+
+/// What a run in-process saw: observables every `every` steps (frame 0 first), and how it ended.
+template <class Real>
+struct ObservedRun {
+  std::vector<double> t;
+  std::vector<Observables> frames;
+  std::optional<CheckFailure> failure;  // with step and time filled in
+  ParticleState<Real> last;             // the last observed state, with the densities of its positions
+};
+
+/// Runs `rung` from the scene's initial state for `steps` steps as the driver does (check every step),
+/// observing every `every` steps; stops at the first failed check.
+template <class Real>
+ObservedRun<Real> run_observed(const RungEntry& entry, const Params& params, long long steps, long long every) {
+  ObservedRun<Real> run;
+  auto sim = make_rung<Real>(entry, params);
+  sim->load(initial_state<Real>(params));
+  PhaseTimes times;
+  auto observe_now = [&](long long step) {
+    sim->store(run.last);
+    frame_densities(run.last, params);
+    run.t.push_back(static_cast<double>(step) * params.dt);
+    run.frames.push_back(observe(run.last, params));
+  };
+  observe_now(0);
+  for (long long step = 1; step <= steps; ++step) {
+    if (auto failure = timed_step(*sim, step == 1, params.dt, times)) {
+      failure->step = step;
+      failure->time = static_cast<double>(step) * params.dt;
+      run.failure = failure;
+      return run;
+    }
+    if (step % every == 0) observe_now(step);
+  }
+  return run;
 }
 
 inline std::string bin(const std::string& name) { return std::string(SPH_BIN_DIR) + "/" + name; }

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "common/params.hpp"
+#include "common/sphview.hpp"
 #include "support.hpp"
 
 namespace sph::test {
@@ -114,7 +115,34 @@ INSTANTIATE_TEST_SUITE_P(
                       BadInputCase{"-v -0.1", "mu >= 0"}, BadInputCase{"-g 1e39", "float range"},
                       BadInputCase{"-s 1e-5", "fit memory"}, BadInputCase{"--threads 0", "--threads"},
                       BadInputCase{"--scene lake", "--scene got 'lake'"}, BadInputCase{"--bogus", "unknown option"},
-                      BadInputCase{"-s", "-s needs a value"}, BadInputCase{"--json=yes", "takes no value"}));
+                      BadInputCase{"-s", "-s needs a value"}, BadInputCase{"--json=yes", "takes no value"},
+                      BadInputCase{"--perturb -1e-6", "0 <= EPS <= 0.5"}, BadInputCase{"--perturb 1", "0 <= EPS"},
+                      BadInputCase{"--seed -2", "[0, 2^32)"}, BadInputCase{"--scene blob -g 3", "is weightless"},
+                      BadInputCase{"--observables /nonexistent-dir/o.csv", "cannot open '/nonexistent-dir/o.csv'"},
+                      BadInputCase{"--final-state /nonexistent-dir/f.csv", "cannot open '/nonexistent-dir/f.csv'"}));
+
+// --perturb moves frame 0 by at most eps spacings, the same seed gives the same file, another seed another.
+TEST(CommandLine, PerturbationIsBoundedAndReproducible) {
+  TempDir dir;
+  auto frames_of = [&](const std::string& args, const std::string& name) {
+    const CommandResult r = run_command(bin("sph-nostate") + " -F 2 -f 10 -o " + dir.file(name) + " " + args);
+    EXPECT_EQ(r.exit_status, 0) << r.output;
+    return read_sphview(dir.file(name)).frames;
+  };
+  const auto plain = frames_of("", "plain.out");
+  const auto a = frames_of("--perturb 1e-3 --seed 5", "a.out");
+  const auto b = frames_of("--perturb 1e-3 --seed 5", "b.out");
+  const auto c = frames_of("--perturb 1e-3 --seed 6", "c.out");
+  ASSERT_EQ(plain.size(), 2u);
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a[0], c[0]);
+  const double spacing = static_cast<float>(0.05f / 1.3);
+  double largest = 0;
+  for (std::size_t i = 0; i < plain[0].size(); ++i)
+    largest = std::max(largest, std::abs(double(a[0][i]) - double(plain[0][i])));
+  EXPECT_GT(largest, 0.5e-3 * spacing);
+  EXPECT_LE(largest, 1e-3 * spacing * (1 + 1e-6) + 1e-7);
+}
 
 TEST(CommandLine, UnopenableOutputFileIsRefusedWithExitTwo) {
   const CommandResult r = run_command(bin("sph-naive") + " -o /nonexistent-dir/sub/run.out");

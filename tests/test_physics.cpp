@@ -29,7 +29,7 @@ TEST(Scene, DamBreakParticleCountsMatchTheStarter) {
 
 TEST(Scene, CountEstimateIsAnUpperBound) {
   for (float h : {5e-2f, 2e-2f, 1e-2f, 5e-3f, 2e-3f}) {
-    for (Scene scene : {Scene::dam, Scene::drop}) {
+    for (Scene scene : all_scenes()) {
       const double placed = static_cast<double>(place_particles<float>(scene, h).n);
       EXPECT_GE(estimate_particle_count(scene, h), placed) << scene_name(scene) << " h=" << h;
       EXPECT_LE(estimate_particle_count(scene, h), 1.3 * placed + 50) << scene_name(scene) << " h=" << h;

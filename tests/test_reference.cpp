@@ -41,6 +41,21 @@ TEST(Reference, StarterShortFlagsWithTheirDefaultsGiveTheSameFile) {
   expect_matches_reference(out);
 }
 
+// sph-reference(-f64), the accuracy reference at O(n), writes sph-naive's (sph-naive-f64's) bytes.
+TEST(Reference, ReferenceExecutableWritesNaivesBytesInBothPrecisions) {
+  TempDir dir;
+  for (const std::string suffix : {"", "-f64"}) {
+    for (const char* args : {"-s 0.05 -F 30", "-s 0.02 -F 4 -f 50", "--scene still -F 5"}) {
+      const std::string a = dir.file("naive.out"), b = dir.file("reference.out");
+      ASSERT_EQ(run_command(bin("sph-naive" + suffix) + " " + args + " -o " + a).exit_status, 0) << args;
+      const CommandResult r = run_command(bin("sph-reference" + suffix) + " " + args + " -o " + b);
+      ASSERT_EQ(r.exit_status, 0) << r.output;
+      const FirstDifference d = first_difference(a, b);
+      EXPECT_TRUE(d.identical) << suffix << " " << args << ": " << d.where;
+    }
+  }
+}
+
 TEST(Reference, FirstDifferenceNamesTheFrameAndParticleOfAFlippedByte) {
   TempDir dir;
   const std::string a = dir.file("a.out");

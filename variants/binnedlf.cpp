@@ -44,7 +44,9 @@ class BinnedLF final : public StateVectorRung<Real> {
 
   void integrate(bool first, double dt, PhaseTimes& times) override {
     PhaseStopwatch watch(times);
-    for (Particle<Real>& p : g_.particles) integrate_particle(p, first, dt);
+    with_walls(this->params_.physics().walls, [&](auto walls) {
+      for (Particle<Real>& p : g_.particles) integrate_particle(p, first, dt, walls);
+    });
     watch.lap(Phase::integrate);
     read_state_ptrmath(g_, s_);  // the check and the frames still read the state vector
     grid_ahead_ = false;

@@ -28,7 +28,7 @@ class Naive final : public StateVectorRung<Real> {
     const KernelConstants<Real> K = this->constants();
     compute_density(K);
     watch.lap(Phase::density);
-    compute_accel(K);
+    with_pair_terms(K.viscous, [&](auto terms) { compute_accel(K, terms); });
     watch.lap(Phase::force);
   }
 
@@ -65,7 +65,8 @@ class Naive final : public StateVectorRung<Real> {
   }
 
   // The starter's compute_accel (after its densities): gravity, then the antisymmetric pair terms.
-  void compute_accel(const KernelConstants<Real>& K) {
+  template <class Terms>
+  void compute_accel(const KernelConstants<Real>& K, Terms terms) {
     const std::size_t n = s_.n;
     const Real* rho = s_.rho.data();
     const Real* x = s_.x.data();
@@ -79,7 +80,7 @@ class Naive final : public StateVectorRung<Real> {
       const Real rho_i = rho[i];
       for (std::size_t j = i + 1; j < n; ++j) {
         Real fx, fy;
-        if (force_contribution(x[2 * i] - x[2 * j], x[2 * i + 1] - x[2 * j + 1], v[2 * i] - v[2 * j],
+        if (force_contribution(terms, x[2 * i] - x[2 * j], x[2 * i + 1] - x[2 * j + 1], v[2 * i] - v[2 * j],
                                v[2 * i + 1] - v[2 * j + 1], rho_i, rho[j], K, fx, fy)) {
           a[2 * i + 0] += fx;
           a[2 * i + 1] += fy;

@@ -1,6 +1,6 @@
-// NoState's implementation (report section VI), templated on the box numbering so that the rungs after
-// the report that only renumber the boxes (Morton) reuse it unchanged. See variants/nostate.cpp for the
-// rung's delta.
+// NoState's implementation (report section VI), templated on the grid so that the rungs after the
+// report that only change the boxes (Morton renumbers them, BBox fits them to the particles) reuse it
+// unchanged. See variants/nostate.cpp for the rung's delta.
 #pragma once
 
 #include <utility>
@@ -10,6 +10,13 @@
 #include "variants/ptrmath_build.hpp"
 
 namespace sph {
+
+/// A grid that follows the particles has fit(n, position): it is refitted before every binning.
+/// Fixed grids (GridGeometry, Morton's) have no fit and are left alone.
+template <class Grid, class Position>
+inline void fit_grid_to_particles(Grid& grid, std::size_t n, Position&& position) {
+  if constexpr (requires { grid.fit(n, position); }) grid.fit(n, position);
+}
 
 /// Grid: GridGeometry (column-major boxes, the report's) or any type with its interface.
 template <class Real, class Grid = GridGeometry>
@@ -21,6 +28,7 @@ class NoStateRung final : public Simulation<Real> {
 
   void load(const ParticleState<Real>& state) override {
     mass_ = state.mass;
+    fit_grid_to_particles(grid_, state.n, [&](std::size_t i) { return std::pair{state.x[2 * i], state.x[2 * i + 1]}; });
     build_grid_ptrmath(grid_, state, current_, box_end_);  // the first and only grid built from a state
     stale_ = false;
   }
@@ -34,7 +42,9 @@ class NoStateRung final : public Simulation<Real> {
 
   void integrate(bool first, double dt, PhaseTimes& times) override {
     PhaseStopwatch watch(times);
-    for (P& p : current_.particles) integrate_particle(p, first, dt);
+    with_walls(params_.physics().walls, [&](auto walls) {
+      for (P& p : current_.particles) integrate_particle(p, first, dt, walls);
+    });
     stale_ = true;  // particles may have crossed boxes: reshuffle before the next forces
     watch.lap(Phase::integrate);
   }
@@ -71,14 +81,16 @@ class NoStateRung final : public Simulation<Real> {
   // Reads the current grid, writes the other in box order, swaps.
   void rebin_if_moved() {
     if (!stale_) return;
+    const P* particles = current_.particles.data();
+    fit_grid_to_particles(grid_, current_.particles.size(), [&](std::size_t k) {
+      return std::pair{particles[k].x, particles[k].y};
+    });
     reshuffle(grid_, current_, next_, box_end_);
     std::swap(current_, next_);
     stale_ = false;
   }
 
-  [[nodiscard]] KernelConstants<Real> constants() const {
-    return KernelConstants<Real>(mass_, params_.h, params_.rho0, params_.k, params_.mu, params_.g);
-  }
+  [[nodiscard]] KernelConstants<Real> constants() const { return KernelConstants<Real>(mass_, params_); }
 
   Params params_;
   Grid grid_;

@@ -255,29 +255,34 @@ class ParallelNoState final : public Simulation<Real> {
       schedule_.for_parity(1, columns, [&](int c) { density_column(grid, boxes, c, K); });
     }
     watch.lap(Phase::density);
+    with_pair_terms(constants_shared.viscous, [&](auto terms) {
 #pragma omp parallel
-    {
-      const KernelConstants<Real> K = constants_shared;
-      const GridGeometry grid = grid_;
-      auto boxes = boxes_shared;
-      schedule_.for_all(columns, [&](int c) {
-        layout_.for_each_in_column(grid_, c, [&](P& p) {
-          p.ax = 0;
-          p.ay = -K.gravity;
+      {
+        const KernelConstants<Real> K = constants_shared;
+        const GridGeometry grid = grid_;
+        auto boxes = boxes_shared;
+        schedule_.for_all(columns, [&](int c) {
+          layout_.for_each_in_column(grid_, c, [&](P& p) {
+            p.ax = 0;
+            p.ay = -K.gravity;
+          });
         });
-      });
-      schedule_.for_parity(0, columns, [&](int c) { force_column(grid, boxes, c, K); });
-      schedule_.for_parity(1, columns, [&](int c) { force_column(grid, boxes, c, K); });
-    }
+        schedule_.for_parity(0, columns, [&](int c) { force_column(grid, boxes, c, K, terms); });
+        schedule_.for_parity(1, columns, [&](int c) { force_column(grid, boxes, c, K, terms); });
+      }
+    });
     watch.lap(Phase::force);
   }
 
   void integrate(bool first, double dt, PhaseTimes& times) override {
     PhaseStopwatch watch(times);
     const int columns = grid_.columns();
+    with_walls(params_.physics().walls, [&](auto walls) {
 #pragma omp parallel
-    schedule_.for_all(
-        columns, [&](int c) { layout_.for_each_in_column(grid_, c, [&](P& p) { integrate_particle(p, first, dt); }); });
+      schedule_.for_all(columns, [&](int c) {
+        layout_.for_each_in_column(grid_, c, [&](P& p) { integrate_particle(p, first, dt, walls); });
+      });
+    });
     stale_ = true;
     watch.lap(Phase::integrate);
   }
@@ -322,9 +327,7 @@ class ParallelNoState final : public Simulation<Real> {
     }
   }
 
-  [[nodiscard]] KernelConstants<Real> constants() const {
-    return KernelConstants<Real>(mass_, params_.h, params_.rho0, params_.k, params_.mu, params_.g);
-  }
+  [[nodiscard]] KernelConstants<Real> constants() const { return KernelConstants<Real>(mass_, params_); }
 
   Params params_;
   GridGeometry grid_;

@@ -23,3 +23,4 @@ sph_rung(loadbal LoadBal parallel padpart VIII-B float,double "contiguous column
 # After the report (section IX, future work).
 sph_rung(morton Morton serial nostate IX float,double "NoState with boxes numbered along a Z-order (Morton) curve instead of column-major")
 sph_rung(parbin ParBin parallel loadbal VI float,double "LoadBal with the rebin (a parallel stable counting sort) and the state check in parallel too")
+sph_rung(bbox BBox serial nostate IX float,double "NoState with the grid fitted to the particles' bounding box at every rebin (boxes of side h + epsilon)")

@@ -1,0 +1,326 @@
+#!/usr/bin/env python3
+"""Speed against error: the work-precision study behind `make accuracy`.
+
+    bench/accuracy.py BUILD [--sizes 0.05,0.02] [--courant 0.1,0.2,0.4] [--rungs all] [--t-eval 0.1]
+                            [--members 8] [--repeats 3] [--max-run-seconds 60] [--threads 2]
+                            [--csv results/accuracy.csv] [--plot plots/work_precision.png]
+                            [--readme README.md]
+
+For each size h (scene dam):
+  1. the reference: sph-reference-f64, which is sph-naive-f64 bit for bit at O(n) cost (asserted by
+     tests/test_reference.cpp), at c0 dt / h = 0.05, half the smallest step studied;
+  2. the noise floor: the same run with its initial positions perturbed by 1e-6 of the lattice spacing
+     (--perturb, seeds 1..members); the spread of their errors is the error below which two runs are
+     equally accurate: chaos amplifies any rounding-level difference to that size by t_eval;
+  3. every rung x precision (float, double where built) x time step (c0 dt / h about 0.1, 0.2, 0.4),
+     run to exactly t_eval (dt = t_eval / steps), compared with the reference at t_eval by sph-compare:
+     the error is the RMS position difference in lattice spacings. Wall time per simulated second is
+     the median over --repeats runs of the run's wall time less its output phase, over t_eval.
+Points a rung cannot afford (its first run took over --max-run-seconds) are recorded as skipped, not
+extrapolated. Writes one CSV row per point with provenance, the work-precision diagram (log error
+against log time per simulated second, one panel per h, one series per rung, the Pareto front, the
+noise band), and the README's guidance table between its markers.
+"""
+import argparse
+import csv
+import datetime
+import json
+import math
+import os
+import platform
+import statistics
+import subprocess
+import sys
+import tempfile
+
+C0_OF_K = math.sqrt  # c0 = sqrt(k) (SPEC section 9)
+K_DEFAULT = 1e3
+REFERENCE_COURANT = 0.05
+TABLE_BEGIN = "<!-- accuracy-table:begin (bench/accuracy.py rewrites this table) -->"
+TABLE_END = "<!-- accuracy-table:end -->"
+
+
+def log(msg):
+    print(f"accuracy: {msg}", file=sys.stderr, flush=True)
+
+
+def run(cmd, timeout=None):
+    r = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
+    return r.returncode, r.stdout, r.stderr
+
+
+def steps_for(t_eval, h, courant):
+    """Whole steps that reach t_eval exactly with c0 dt / h at most `courant`."""
+    dt_max = courant * h / C0_OF_K(K_DEFAULT)
+    steps = max(2, math.ceil(t_eval / dt_max - 1e-9))
+    return steps, t_eval / steps
+
+
+def simulate(exe, h, steps, dt, out, extra=(), threads=None):
+    """One run to t = steps * dt: frame 0 and the frame after the start step plus steps-1 steps."""
+    cmd = [exe, "-s", repr(h), "-t", repr(dt), "-F", "2", "-f", str(steps - 1), "-o", out, "--json"]
+    if threads:
+        cmd += ["--threads", str(threads)]
+    cmd += list(extra)
+    code, stdout, stderr = run(cmd)
+    if code != 0:
+        return None, (stderr.strip().splitlines() or ["exit %d" % code])[-1]
+    summary = json.loads(stdout.strip().splitlines()[-1])
+    return summary, None
+
+
+def compute_seconds(summary):
+    phases = summary.get("phases", {})
+    output = phases.get("output", 0.0) if isinstance(phases, dict) else 0.0
+    return max(summary["wall_s"] - output, 1e-9)
+
+
+def compare(build, a, b, h):
+    """sph-compare's JSON summary of two runs (error at the last frame: final_rms, final_max)."""
+    code, stdout, stderr = run([os.path.join(build, "bin", "sph-compare"), "--json", "-s", repr(h), a, b])
+    if code != 0:
+        raise RuntimeError(f"sph-compare {a} {b}: {stderr.strip()}")
+    return json.loads(stdout)
+
+
+def rungs_of(build):
+    rows = []
+    with open(os.path.join(build, "registry.tsv")) as f:
+        for line in f:
+            if line.startswith("#") or not line.strip():
+                continue
+            ident, name, kind, parent, section, precisions, summary = line.rstrip("\n").split("\t")
+            rows.append({"ident": ident, "name": name, "kind": kind, "precisions": precisions.split(",")})
+    return rows
+
+
+def provenance(build):
+    def out(cmd):
+        try:
+            return subprocess.run(cmd, capture_output=True, text=True, shell=True).stdout.strip()
+        except OSError:
+            return ""
+    return {
+        "git_commit": out("git rev-parse --short HEAD") or "unknown",
+        "git_dirty": "1" if out("git status --porcelain | head -c1") else "0",
+        "compiler": out("g++ --version | head -1"),
+        "flags": "-O2 -g -ffp-contract=off -fno-fast-math",
+        "host": platform.node(),
+        "cpu": out("grep -m1 'model name' /proc/cpuinfo | cut -d: -f2").strip(),
+        "cores": str(os.cpu_count()),
+        "date": datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ"),
+    }
+
+
+def pareto(points):
+    """The points no other point beats in both error and time (smaller is better in both)."""
+    front = []
+    for p in sorted(points, key=lambda q: (q["error"], q["s_per_sim_s"])):
+        if not front or p["s_per_sim_s"] < front[-1]["s_per_sim_s"]:
+            front.append(p)
+    return front
+
+
+def plot(rows, floors, path, t_eval, threads):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    sizes = sorted({r["h"] for r in rows}, reverse=True)
+    fig, axes = plt.subplots(1, len(sizes), figsize=(6.5 * len(sizes), 5.8), squeeze=False)
+    idents = []
+    for r in rows:
+        if r["rung"] not in idents:
+            idents.append(r["rung"])
+    cmap = plt.get_cmap("tab20")
+    colour = {ident: cmap(i % 20) for i, ident in enumerate(idents)}
+    markers = {0.1: "o", 0.2: "s", 0.4: "^"}
+    for ax, h in zip(axes[0], sizes):
+        ok = [r for r in rows if r["h"] == h and r["status"] == "ok"]
+        lo, hi = floors[h]
+        ax.axvspan(lo, hi, color="0.85", zorder=0, label="noise floor (1e-6 spacing ensemble)")
+        for ident in idents:
+            for precision, fill in (("float", True), ("double", False)):
+                series = sorted((r for r in ok if r["rung"] == ident and r["precision"] == precision),
+                                key=lambda r: r["courant_target"])
+                if not series:
+                    continue
+                ax.plot([r["error"] for r in series], [r["s_per_sim_s"] for r in series], "-", lw=0.8,
+                        color=colour[ident], alpha=0.7)
+                for r in series:
+                    ax.plot(r["error"], r["s_per_sim_s"], markers.get(r["courant_target"], "o"), ms=6,
+                            color=colour[ident], mfc=colour[ident] if fill else "white")
+        front = pareto(ok)
+        if front:
+            xs, ys = [], []
+            for p in front:
+                xs += [p["error"], p["error"]]
+                ys += [ys[-1] if ys else p["s_per_sim_s"], p["s_per_sim_s"]]
+            ax.plot(xs, ys, "k--", lw=1.2, label="Pareto front")
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        n = ok[0]["n"] if ok else "?"
+        ax.set_title(f"dam, h = {h} (n = {n}), error at t = {t_eval} s")
+        ax.set_xlabel("error: RMS position difference from sph-naive-f64 (lattice spacings)")
+        ax.set_ylabel(f"wall seconds per simulated second ({threads} threads for parallel rungs)")
+        ax.grid(True, which="both", alpha=0.3)
+    handles = [plt.Line2D([], [], color=colour[i], marker="o", ls="-", label=i) for i in idents]
+    handles += [plt.Line2D([], [], color="k", marker=m, ls="", mfc="k", label=f"c0 dt/h = {c}")
+                for c, m in markers.items()]
+    handles += [plt.Line2D([], [], color="k", marker="o", ls="", mfc="k", label="float (filled)"),
+                plt.Line2D([], [], color="k", marker="o", ls="", mfc="white", label="double (open)"),
+                plt.Line2D([], [], color="k", ls="--", label="Pareto front"),
+                plt.Rectangle((0, 0), 1, 1, color="0.85", label="noise floor")]
+    fig.legend(handles=handles, loc="center right", fontsize=8, frameon=False)
+    fig.suptitle("Work-precision: every rung, float and double, three time steps (bench/accuracy.py)")
+    fig.tight_layout(rect=(0, 0, 0.86, 0.95))
+    fig.savefig(path, dpi=110)
+    log(f"wrote {path}")
+
+
+def guidance(rows, floors, t_eval, prov, threads):
+    """Per h and error budget: the fastest point within the budget."""
+    lines = ["| h | n | noise floor (spacings) | error budget (spacings) | fastest within it | "
+             "c0 dt/h | error | s per simulated s |", "|---|---|---|---|---|---|---|---|"]
+    for h in sorted({r["h"] for r in rows}, reverse=True):
+        ok = [r for r in rows if r["h"] == h and r["status"] == "ok"]
+        lo, hi = floors[h]
+        budgets = sorted({hi * 2, 0.1, 1.0})
+        for budget in budgets:
+            within = [r for r in ok if r["error"] <= budget]
+            if not within:
+                lines.append(f"| {h} | {ok[0]['n'] if ok else ''} | {lo:.2g} - {hi:.2g} | {budget:.2g} | none | | | |")
+                continue
+            best = min(within, key=lambda r: r["s_per_sim_s"])
+            lines.append(f"| {h} | {best['n']} | {lo:.2g} - {hi:.2g} | {budget:.2g} | {best['rung']} "
+                         f"({best['precision']}) | {best['courant']:.3f} | {best['error']:.2g} | "
+                         f"{best['s_per_sim_s']:.3g} |")
+    lines.append("")
+    lines.append(f"Measured by `make accuracy` (bench/accuracy.py): error at t = {t_eval} s against "
+                 f"sph-naive-f64's arithmetic (sph-reference-f64, c0 dt/h = {REFERENCE_COURANT}); time is the median of "
+                 f"the repeats, {threads} threads for parallel rungs; {prov['cpu']} ({prov['cores']} cores), "
+                 f"{prov['compiler']}, commit `{prov['git_commit']}`, {prov['date']}.")
+    return "\n".join(lines)
+
+
+def splice_readme(path, text):
+    with open(path) as f:
+        readme = f.read()
+    if TABLE_BEGIN not in readme or TABLE_END not in readme:
+        sys.exit(f"{path}: markers {TABLE_BEGIN!r} ... {TABLE_END!r} not found")
+    head, rest = readme.split(TABLE_BEGIN, 1)
+    _, tail = rest.split(TABLE_END, 1)
+    with open(path, "w") as f:
+        f.write(head + TABLE_BEGIN + "\n" + text + "\n" + TABLE_END + tail)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("build")
+    ap.add_argument("--sizes", default="0.05,0.02")
+    ap.add_argument("--courant", default="0.1,0.2,0.4")
+    ap.add_argument("--rungs", default="all", help="comma-separated idents, or all")
+    ap.add_argument("--t-eval", type=float, default=0.1)
+    ap.add_argument("--members", type=int, default=8)
+    ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--max-run-seconds", type=float, default=60)
+    ap.add_argument("--threads", type=int, default=os.cpu_count())
+    ap.add_argument("--csv", default="results/accuracy.csv")
+    ap.add_argument("--plot", default="plots/work_precision.png")
+    ap.add_argument("--readme")
+    args = ap.parse_args()
+    try:
+        sizes = [float(s) for s in args.sizes.split(",")]
+        courants = [float(c) for c in args.courant.split(",")]
+    except ValueError as e:
+        sys.exit(f"accuracy: error: --sizes and --courant take comma-separated numbers ({e})")
+    if any(not (0 < h <= 1) for h in sizes) or any(c <= 0 for c in courants) or args.t_eval <= 0:
+        sys.exit("accuracy: error: need 0 < h <= 1, c0 dt/h > 0 and t-eval > 0")
+    bin_dir = os.path.join(args.build, "bin")
+    for tool in ("sph-reference-f64", "sph-compare"):
+        if not os.access(os.path.join(bin_dir, tool), os.X_OK):
+            sys.exit(f"accuracy: error: {bin_dir}/{tool} not found: build first (make)")
+    rungs = rungs_of(args.build)
+    if args.rungs != "all":
+        wanted = args.rungs.split(",")
+        unknown = [w for w in wanted if w not in {r["ident"] for r in rungs}]
+        if unknown:
+            sys.exit(f"accuracy: error: unknown rung(s) {', '.join(unknown)}; see sph-naive --list")
+        rungs = [r for r in rungs if r["ident"] in wanted]
+    prov = provenance(args.build)
+    rows, floors = [], {}
+    with tempfile.TemporaryDirectory(prefix="sph-accuracy-") as tmp:
+        for h in sizes:
+            steps, dt = steps_for(args.t_eval, h, REFERENCE_COURANT)
+            ref = os.path.join(tmp, f"ref-{h}.out")
+            log(f"h = {h}: reference sph-reference-f64, {steps} steps of dt = {dt:.4g}")
+            summary, err = simulate(os.path.join(bin_dir, "sph-reference-f64"), h, steps, dt, ref)
+            if err:
+                sys.exit(f"accuracy: error: the reference run failed at h = {h}: {err}")
+            member_errors = []
+            for seed in range(1, args.members + 1):
+                out = os.path.join(tmp, f"member-{h}-{seed}.out")
+                _, err = simulate(os.path.join(bin_dir, "sph-reference-f64"), h, steps, dt, out,
+                                  ["--perturb", "1e-6", "--seed", str(seed)])
+                if err:
+                    sys.exit(f"accuracy: error: ensemble member {seed} failed at h = {h}: {err}")
+                member_errors.append(compare(args.build, ref, out, h)["final_rms"])
+                os.remove(out)
+            floors[h] = (min(member_errors), max(member_errors))
+            log(f"h = {h}: noise floor {floors[h][0]:.3g} .. {floors[h][1]:.3g} spacings ({args.members} members)")
+            for rung in rungs:
+                too_slow = None
+                for precision in ("float", "double"):
+                    if precision not in rung["precisions"]:
+                        continue
+                    exe = os.path.join(bin_dir, f"sph-{rung['ident']}" + ("-f64" if precision == "double" else ""))
+                    threads = args.threads if rung["kind"] == "parallel" else 1
+                    for courant in sorted(courants):
+                        n_steps, run_dt = steps_for(args.t_eval, h, courant)
+                        row = {"rung": rung["ident"], "precision": precision, "h": h, "courant_target": courant,
+                               "courant": C0_OF_K(K_DEFAULT) * run_dt / h, "dt": run_dt, "steps": n_steps,
+                               "t_eval": args.t_eval, "threads": threads, "n": "", "error": "", "error_max": "",
+                               "s_per_sim_s": "", "noise_floor_lo": floors[h][0], "noise_floor_hi": floors[h][1],
+                               "status": "ok", **prov}
+                        if too_slow:
+                            row["status"] = too_slow
+                            rows.append(row)
+                            continue
+                        out = os.path.join(tmp, "run.out")
+                        seconds = []
+                        for repeat in range(args.repeats):
+                            summary, err = simulate(exe, h, n_steps, run_dt, out, threads=threads)
+                            if err:
+                                row["status"] = "failed: " + err
+                                break
+                            seconds.append(compute_seconds(summary))
+                            row["n"] = summary["n"]
+                            if seconds[-1] > args.max_run_seconds:
+                                too_slow = (f"skipped: a run at c0 dt/h = {courant} took {seconds[-1]:.3g} s, "
+                                            f"over --max-run-seconds {args.max_run_seconds}")
+                                break
+                        if row["status"] == "ok" and seconds:
+                            data = compare(args.build, ref, out, h)
+                            row["error"] = data["final_rms"]
+                            row["error_max"] = data["final_max"]
+                            row["s_per_sim_s"] = statistics.median(seconds) / args.t_eval
+                            log(f"h = {h} {rung['ident']} {precision} c0dt/h {courant}: error {row['error']:.3g} "
+                                f"spacings, {row['s_per_sim_s']:.3g} s per simulated s")
+                        rows.append(row)
+    os.makedirs(os.path.dirname(args.csv) or ".", exist_ok=True)
+    fields = list(rows[0].keys())
+    with open(args.csv, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=fields)
+        w.writeheader()
+        w.writerows(rows)
+    log(f"wrote {args.csv} ({len(rows)} rows)")
+    ok = [r for r in rows if r["status"] == "ok"]
+    if not ok:
+        sys.exit("accuracy: error: no point ran")
+    plot(ok, floors, args.plot, args.t_eval, args.threads)
+    if args.readme:
+        splice_readme(args.readme, guidance(ok, floors, args.t_eval, prov, args.threads))
+        log(f"rewrote the accuracy table in {args.readme}")
+
+
+if __name__ == "__main__":
+    main()
