@@ -5,7 +5,8 @@ CMAKE_ARGS ?=
 PYTHON     ?= /usr/bin/python3
 VIEW_DIR   ?= $(BUILD)/view
 
-.PHONY: all configure deps deps-plots test view sweep bench cachegrind cachegrind-all format clean help
+.PHONY: all configure deps deps-plots test view sweep bench accuracy validation stability bench-physics bench-bbox \
+        cachegrind cachegrind-all format clean help
 
 all: configure
 	cmake --build $(BUILD) -j $(JOBS)
@@ -63,6 +64,50 @@ bench: all deps-plots
 	  --benchmark_out=$(BENCH_OUT).json --benchmark_out_format=json
 	$(PYTHON) bench/summarise.py $(BENCH_OUT).json --csv $(BENCH_OUT).csv --registry $(BUILD)/registry.tsv
 
+## make accuracy: speed against error (work-precision diagram) for every rung, float and double, three time
+##                steps, errors at t = 0.1 s and at 0.03 s; results/accuracy*.csv, plots/work_precision*.png,
+##                the README accuracy table (about 25 minutes on 2 cores)
+ACC_SIZES ?= 0.05,0.02,0.01
+ACC_RUNGS ?= all
+ACC_MAX_RUN_S ?= 20
+accuracy: all deps-plots
+	@mkdir -p results
+	$(BUILD)/bin/sph-naive --list > $(BUILD)/registry.tsv
+	$(PYTHON) bench/accuracy.py $(BUILD) --sizes $(ACC_SIZES) --rungs $(ACC_RUNGS) --max-run-seconds $(ACC_MAX_RUN_S) \
+	  --csv results/accuracy.csv --plot plots/work_precision.png --readme README.md
+	$(PYTHON) bench/accuracy.py $(BUILD) --sizes $(ACC_SIZES) --rungs $(ACC_RUNGS) --max-run-seconds $(ACC_MAX_RUN_S) \
+	  --t-eval 0.03 --csv results/accuracy_t0.03.csv --plot plots/work_precision_t0.03.png
+
+## make validation: dam-mm against Martin & Moyce and Koshizuka & Oka, still against hydrostatics;
+##                  results/validation_*.csv, plots/validation_*.png, README validation table
+validation: all deps-plots
+	@mkdir -p results
+	$(PYTHON) bench/validation.py $(BUILD) --readme README.md
+
+## make stability: the largest stable c0*dt/h per scene and rung; results/stability.csv, README table
+stability: all deps-plots
+	@mkdir -p results
+	$(BUILD)/bin/sph-naive --list > $(BUILD)/registry.tsv
+	$(PYTHON) bench/stability.py $(BUILD) --csv results/stability.csv --readme README.md
+
+## make bench-physics: what viscosity and walls cost when compiled in (results/physics_cost.json)
+bench-physics: all
+	@mkdir -p results
+	$(BUILD)/bin/sph_bench_physics --benchmark_repetitions=9 --benchmark_report_aggregates_only=true \
+	  --benchmark_enable_random_interleaving=true --benchmark_min_time=0.2 \
+	  --benchmark_context=repetitions=9 --benchmark_out=results/physics_cost.json --benchmark_out_format=json
+	$(PYTHON) bench/ab_tables.py physics results/physics_cost.json --csv results/physics_cost.csv --readme README.md
+
+## make bench-bbox: BBox against NoState on a small fluid body (dam-mm) and on the dam (results/bbox_*.json)
+bench-bbox: all
+	@mkdir -p results
+	for s in dam-mm dam; do $(BUILD)/bin/sph_bench --scene=$$s --rungs=nostate,bbox --sizes=0.01,0.005,0.0025 \
+	  --benchmark_repetitions=7 --benchmark_report_aggregates_only=true --benchmark_min_time=0.2 \
+	  --benchmark_enable_random_interleaving=true --benchmark_context=repetitions=7 --benchmark_context=scene=$$s \
+	  --benchmark_out=results/bbox_$$s.json --benchmark_out_format=json || exit 1; done
+	$(PYTHON) bench/ab_tables.py bbox results/bbox_dam-mm.json results/bbox_dam.json --csv results/bbox.csv \
+	  --readme README.md
+
 ## make cachegrind VARIANT=<rung> [H=0.01] [STEPS=10]: one rung under Cachegrind (report's Table I caches)
 ## make cachegrind-all: every rung, then plots/cachegrind.png
 VARIANT ?= nostate
@@ -78,7 +123,7 @@ cachegrind-all: all deps-plots
 	$(PYTHON) bench/cachegrind_plot.py results/cachegrind/summary.csv -o plots/cachegrind.png --readme README.md
 
 format:
-	clang-format -i common/*.hpp common/*.cpp variants/*.cpp variants/*.hpp tests/*.cpp tests/*.hpp bench/*.cpp
+	clang-format -i common/*.hpp common/*.cpp variants/*.cpp variants/*.hpp tests/*.cpp tests/*.hpp bench/*.cpp tools/*.cpp
 
 clean:
 	rm -rf $(BUILD)

@@ -33,6 +33,8 @@ import subprocess
 import sys
 import tempfile
 
+from readme_table import splice
+
 C0_OF_K = math.sqrt  # c0 = sqrt(k) (SPEC section 9)
 K_DEFAULT = 1e3
 REFERENCE_COURANT = 0.05
@@ -171,27 +173,35 @@ def plot(rows, floors, path, t_eval, threads):
                 plt.Line2D([], [], color="k", ls="--", label="Pareto front"),
                 plt.Rectangle((0, 0), 1, 1, color="0.85", label="noise floor")]
     fig.legend(handles=handles, loc="center right", fontsize=8, frameon=False)
-    fig.suptitle("Work-precision: every rung, float and double, three time steps (bench/accuracy.py)")
+    fig.suptitle("Work-precision (bench/accuracy.py): rungs x float/double x time step")
     fig.tight_layout(rect=(0, 0, 0.86, 0.95))
     fig.savefig(path, dpi=110)
     log(f"wrote {path}")
 
 
+BUDGETS = (0.03, 0.1, 0.3, 1.0)  # error budgets in lattice spacings for the README's guidance
+
+
 def guidance(rows, floors, t_eval, prov, threads):
-    """Per h and error budget: the fastest point within the budget."""
+    """Per h and error budget: the fastest point within the budget, and whether that budget is above the
+    noise floor at all (below it, no configuration is measurably better than another)."""
     lines = ["| h | n | noise floor (spacings) | error budget (spacings) | fastest within it | "
-             "c0 dt/h | error | s per simulated s |", "|---|---|---|---|---|---|---|---|"]
+             "c0 dt/h | its error | s per simulated s |", "|---|---|---|---|---|---|---|---|"]
     for h in sorted({r["h"] for r in rows}, reverse=True):
         ok = [r for r in rows if r["h"] == h and r["status"] == "ok"]
         lo, hi = floors[h]
-        budgets = sorted({hi * 2, 0.1, 1.0})
-        for budget in budgets:
+        n = ok[0]["n"] if ok else ""
+        for budget in BUDGETS:
             within = [r for r in ok if r["error"] <= budget]
+            if budget < hi:
+                lines.append(f"| {h} | {n} | {lo:.2g} - {hi:.2g} | {budget:g} | below the noise floor: "
+                             "not measurable | | | |")
+                continue
             if not within:
-                lines.append(f"| {h} | {ok[0]['n'] if ok else ''} | {lo:.2g} - {hi:.2g} | {budget:.2g} | none | | | |")
+                lines.append(f"| {h} | {n} | {lo:.2g} - {hi:.2g} | {budget:g} | none measured (a smaller dt) | | | |")
                 continue
             best = min(within, key=lambda r: r["s_per_sim_s"])
-            lines.append(f"| {h} | {best['n']} | {lo:.2g} - {hi:.2g} | {budget:.2g} | {best['rung']} "
+            lines.append(f"| {h} | {n} | {lo:.2g} - {hi:.2g} | {budget:g} | {best['rung']} "
                          f"({best['precision']}) | {best['courant']:.3f} | {best['error']:.2g} | "
                          f"{best['s_per_sim_s']:.3g} |")
     lines.append("")
@@ -202,15 +212,27 @@ def guidance(rows, floors, t_eval, prov, threads):
     return "\n".join(lines)
 
 
-def splice_readme(path, text):
-    with open(path) as f:
-        readme = f.read()
-    if TABLE_BEGIN not in readme or TABLE_END not in readme:
-        sys.exit(f"{path}: markers {TABLE_BEGIN!r} ... {TABLE_END!r} not found")
-    head, rest = readme.split(TABLE_BEGIN, 1)
-    _, tail = rest.split(TABLE_END, 1)
-    with open(path, "w") as f:
-        f.write(head + TABLE_BEGIN + "\n" + text + "\n" + TABLE_END + tail)
+def redraw(args):
+    with open(args.from_csv) as f:
+        rows = list(csv.DictReader(f))
+    if not rows:
+        sys.exit(f"accuracy: error: {args.from_csv} has no rows")
+    numeric = ("h", "courant_target", "courant", "error", "s_per_sim_s", "noise_floor_lo", "noise_floor_hi",
+               "t_eval", "threads")
+    ok = []
+    for r in rows:
+        if r["status"] != "ok":
+            continue
+        for key in numeric:
+            r[key] = float(r[key])
+        ok.append(r)
+    floors = {r["h"]: (r["noise_floor_lo"], r["noise_floor_hi"]) for r in ok}
+    prov = {k: rows[0][k] for k in ("git_commit", "compiler", "cpu", "cores", "date")}
+    t_eval, threads = ok[0]["t_eval"], int(max(r["threads"] for r in ok))
+    plot(ok, floors, args.plot, t_eval, threads)
+    if args.readme:
+        splice(args.readme, TABLE_BEGIN, TABLE_END, guidance(ok, floors, t_eval, prov, threads))
+        log(f"rewrote the accuracy table in {args.readme}")
 
 
 def main():
@@ -227,7 +249,11 @@ def main():
     ap.add_argument("--csv", default="results/accuracy.csv")
     ap.add_argument("--plot", default="plots/work_precision.png")
     ap.add_argument("--readme")
+    ap.add_argument("--from-csv", help="redraw the figure and the table from an earlier --csv, running nothing")
     args = ap.parse_args()
+    if args.from_csv:
+        redraw(args)
+        return
     try:
         sizes = [float(s) for s in args.sizes.split(",")]
         courants = [float(c) for c in args.courant.split(",")]
@@ -279,6 +305,7 @@ def main():
                         row = {"rung": rung["ident"], "precision": precision, "h": h, "courant_target": courant,
                                "courant": C0_OF_K(K_DEFAULT) * run_dt / h, "dt": run_dt, "steps": n_steps,
                                "t_eval": args.t_eval, "threads": threads, "n": "", "error": "", "error_max": "",
+                               "error_com": "", "error_front": "",
                                "s_per_sim_s": "", "noise_floor_lo": floors[h][0], "noise_floor_hi": floors[h][1],
                                "status": "ok", **prov}
                         if too_slow:
@@ -302,6 +329,8 @@ def main():
                             data = compare(args.build, ref, out, h)
                             row["error"] = data["final_rms"]
                             row["error_max"] = data["final_max"]
+                            row["error_com"] = data["per_frame"]["com_diff"][-1]
+                            row["error_front"] = abs(data["per_frame"]["x_max_diff"][-1])
                             row["s_per_sim_s"] = statistics.median(seconds) / args.t_eval
                             log(f"h = {h} {rung['ident']} {precision} c0dt/h {courant}: error {row['error']:.3g} "
                                 f"spacings, {row['s_per_sim_s']:.3g} s per simulated s")
@@ -318,7 +347,7 @@ def main():
         sys.exit("accuracy: error: no point ran")
     plot(ok, floors, args.plot, args.t_eval, args.threads)
     if args.readme:
-        splice_readme(args.readme, guidance(ok, floors, args.t_eval, prov, args.threads))
+        splice(args.readme, TABLE_BEGIN, TABLE_END, guidance(ok, floors, args.t_eval, prov, args.threads))
         log(f"rewrote the accuracy table in {args.readme}")
 
 

@@ -29,7 +29,7 @@
 #include <string>
 #include <vector>
 
-#include "build_info.hpp"
+#include "bench/provenance.hpp"
 #include "common/registry.hpp"
 #include "common/scene.hpp"
 #include "common/validate.hpp"
@@ -223,17 +223,6 @@ void run_window(benchmark::State& bench, const RungEntry& entry, float h, int th
     bench.counters[std::string("s_per_step_") + kPhaseNames[p]] = phases.seconds[p] / steps;
 }
 
-std::string command_output(const char* command) {
-  std::string out;
-  if (std::FILE* pipe = popen(command, "r")) {
-    char buf[256];
-    while (std::fgets(buf, sizeof buf, pipe)) out += buf;
-    pclose(pipe);
-  }
-  while (!out.empty() && (out.back() == '\n' || out.back() == ' ')) out.pop_back();
-  return out.empty() ? "unknown" : out;
-}
-
 std::vector<std::string> split(const std::string& text) {
   std::vector<std::string> parts;
   std::stringstream in(text);
@@ -323,12 +312,7 @@ int main(int argc, char** argv) {
     }
   }
 
-  benchmark::AddCustomContext("git_commit", command_output("git rev-parse --short HEAD 2>/dev/null"));
-  benchmark::AddCustomContext("git_dirty", command_output("git status --porcelain 2>/dev/null | head -c1 | wc -c"));
-  benchmark::AddCustomContext("compiler", std::string("g++ ") + __VERSION__);
-  benchmark::AddCustomContext("flags", SPH_BUILD_FLAGS);
-  benchmark::AddCustomContext("cpu_model", command_output("grep -m1 'model name' /proc/cpuinfo | cut -d: -f2"));
-  benchmark::AddCustomContext("cores", std::to_string(processors));
+  add_provenance_context(processors);
   benchmark::AddCustomContext("workload", std::string(scene_name(options.scene)) +
                                               ", dt = 1e-4 * min(1, h / 1e-2), warmed 0.1 s by Static, window of " +
                                               std::to_string(options.window) + " steps, no output");

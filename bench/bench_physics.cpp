@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-#include "build_info.hpp"
+#include "bench/provenance.hpp"
 #include "common/registry.hpp"
 #include "common/scene.hpp"
 #include "common/struct_grid.hpp"
@@ -161,8 +161,7 @@ int main(int argc, char** argv) {
       BM_Integrate<false>(s, h);
     })->Unit(benchmark::kMicrosecond);
   }
-  benchmark::AddCustomContext("compiler", std::string("g++ ") + __VERSION__);
-  benchmark::AddCustomContext("flags", SPH_BUILD_FLAGS);
+  add_provenance_context(static_cast<int>(std::thread::hardware_concurrency()));
   benchmark::AddCustomContext("workload", "dam break warmed 0.1 s by NoState, mu = 0 for both force passes");
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();

@@ -7,6 +7,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
+from readme_table import splice
 
 
 def main():
@@ -49,14 +50,7 @@ def main():
         lines.append("")
         lines.append(f"`make cachegrind-all` at h = {r0['h']}, {r0['steps']} steps (set-up subtracted), commit "
                      f"`{r0['git_commit']}`, {r0['date']}; caches {r0['cache_geometry']}.")
-        with open(args.readme) as f:
-            text = f.read()
-        if begin not in text or end not in text:
-            raise SystemExit(f"{args.readme}: cachegrind table markers not found")
-        head, rest = text.split(begin, 1)
-        _, tail = rest.split(end, 1)
-        with open(args.readme, "w") as f:
-            f.write(head + begin + "\n" + "\n".join(lines) + "\n" + end + tail)
+        splice(args.readme, begin, end, "\n".join(lines))
         print(f"rewrote the cachegrind table in {args.readme}")
 
 

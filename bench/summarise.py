@@ -17,6 +17,8 @@ import re
 import sys
 from collections import defaultdict
 
+from readme_table import splice
+
 TABLE_BEGIN = "<!-- ladder-table:begin (bench/summarise.py rewrites this table) -->"
 TABLE_END = "<!-- ladder-table:end -->"
 PARALLEL_BEGIN = "<!-- parallel-table:begin (bench/summarise.py rewrites this table) -->"
@@ -141,17 +143,6 @@ def table(ctx, points, order):
                  f"`{ctx.get('git_commit', '?')}`, {ctx.get('date', '')}; workload: {ctx.get('workload', '')}. "
                  "Errors: same-state comparison with Naive on the timed state (tolerances 1e-6 and 1e-5).")
     return "\n".join(lines)
-
-
-def splice_readme(path, text, begin=TABLE_BEGIN, end=TABLE_END):
-    with open(path) as f:
-        readme = f.read()
-    if begin not in readme or end not in readme:
-        sys.exit(f"{path}: markers {begin!r} ... {end!r} not found")
-    head, rest = readme.split(begin, 1)
-    _, tail = rest.split(end, 1)
-    with open(path, "w") as f:
-        f.write(head + begin + "\n" + text + "\n" + end + tail)
 
 
 def parallel_table(ctx, points, order, parallel):
@@ -380,10 +371,10 @@ def main():
     write_csv(args.csv, ctx, points, order)
     print(f"wrote {args.csv}")
     if args.readme:
-        splice_readme(args.readme, table(ctx, {k: v for k, v in points.items() if k[0] in serial}, order))
+        splice(args.readme, TABLE_BEGIN, TABLE_END, table(ctx, {k: v for k, v in points.items() if k[0] in serial}, order))
         parallel = {r for r, _, _ in points} - serial
         if parallel:
-            splice_readme(args.readme, parallel_table(ctx, points, order, parallel), PARALLEL_BEGIN, PARALLEL_END)
+            splice(args.readme, PARALLEL_BEGIN, PARALLEL_END, parallel_table(ctx, points, order, parallel))
         print(f"rewrote the ladder tables in {args.readme}")
     if args.plots:
         plots(points, order, args.plots, serial)

@@ -76,7 +76,11 @@ std::string CheckFailure::describe() const {
   out.precision(9);
   out << "state check failed at step " << step << " (t = " << time << "): particle " << particle << ", " << field
       << " = " << value << " (" << reason << ")";
-  if (reason == "outside the box") out << "; allowed [" << -kEscapeTolerance << ", " << 1 + kEscapeTolerance << "]";
+  if (reason == "moved more than h in one step")
+    out << ": |v| dt > h, |v| above " << allowance << " (a blow-up: the step is too large for this run)";
+  if (reason == "outside the box")
+    out << "; allowed [" << -allowance << ", " << 1 + allowance
+        << "] (1e-4 and |v| dt / 2 for the walls' corner defect)";
   return out.str();
 }
 

@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "check.hpp"
+
 namespace sph {
 
 /// The scenes every rung can run (scene.cpp has their geometry and physics). `dam` is the starter's only
@@ -56,6 +58,11 @@ struct Params {
     p.gravity = p.gravity && g != 0;
     p.viscosity = p.viscosity && mu != 0;
     return p;
+  }
+
+  /// What the state check allows after a step of this run (common/check.hpp).
+  [[nodiscard]] CheckLimits check_limits() const {
+    return CheckLimits{static_cast<double>(dt), static_cast<double>(h), physics().walls};
   }
 
   /// The acoustic (Courant) number c0 dt / h with c0 = sqrt(k): the step limit that binds (SPEC section 9).

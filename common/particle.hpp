@@ -70,8 +70,8 @@ inline void integrate_particle(P& p, bool first, double dt, Walls = {}) {
 }
 
 template <class P>
-inline std::optional<CheckFailure> check_struct_particle(std::size_t id, const P& p) {
-  return check_particle(id, p.x, p.y, p.vx, p.vy, p.vxh, p.vyh, p.ax, p.ay, p.rho);
+inline std::optional<CheckFailure> check_struct_particle(std::size_t id, const P& p, const CheckLimits& limits) {
+  return check_particle(id, p.x, p.y, p.vx, p.vy, p.vxh, p.vyh, p.ax, p.ay, p.rho, limits);
 }
 
 }  // namespace sph

@@ -30,7 +30,8 @@ class StateVectorRung : public Simulation<Real> {
   }
 
   [[nodiscard]] std::optional<CheckFailure> check() const override {
-    return check_arrays(s_.n, s_.rho.data(), s_.x.data(), s_.v.data(), s_.vh.data(), s_.a.data());
+    return check_arrays(s_.n, s_.rho.data(), s_.x.data(), s_.v.data(), s_.vh.data(), s_.a.data(),
+                        params_.check_limits());
   }
 
   void store(ParticleState<Real>& out) const override { out = s_; }

@@ -24,6 +24,10 @@ gtest_discover_tests(sph_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 ENVIR
 add_test(NAME BenchPipeline.JsonCsvTablesAndFigures
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench_pipeline.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
 set_tests_properties(BenchPipeline.JsonCsvTablesAndFigures PROPERTIES TIMEOUT 300 ENVIRONMENT "OMP_WAIT_POLICY=passive")
+add_test(NAME StudyPipeline.AccuracyStabilityValidationTables
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/study_pipeline.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
+set_tests_properties(StudyPipeline.AccuracyStabilityValidationTables PROPERTIES TIMEOUT 600
+                     ENVIRONMENT "OMP_WAIT_POLICY=passive")
 
 # Cachegrind on the plain executable, tiny: per-step numbers, the summary row and the annotate report.
 # Not in the sanitizer build: Valgrind cannot run AddressSanitizer binaries.

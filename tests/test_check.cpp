@@ -20,7 +20,7 @@ constexpr const char* kFieldNames[] = {"x", "y", "vx", "vy", "vxh", "vyh", "ax",
 std::optional<CheckFailure> check_with(int field, float value) {
   float f[9] = {0.5f, 0.5f, 0.1f, -0.2f, 0.1f, -0.2f, 0.0f, -9.8f, 1000.0f};
   if (field >= 0) f[field] = value;
-  return check_particle<float>(42, f[0], f[1], f[2], f[3], f[4], f[5], f[6], f[7], f[8]);
+  return check_particle<float>(42, f[0], f[1], f[2], f[3], f[4], f[5], f[6], f[7], f[8], CheckLimits{1e-4, 0.05});
 }
 
 TEST(StateCheck, AcceptsAHealthyParticle) { EXPECT_FALSE(check_with(-1, 0)); }
@@ -52,6 +52,35 @@ TEST(StateCheck, RejectsEscapedParticlesAndToleratesTheCornerDefect) {
   }
 }
 
+// Moving more than h in one step is a blow-up, wherever the particle is.
+TEST(StateCheck, RejectsAParticleThatMovesMoreThanHInOneStep) {
+  auto check_speed = [](float vx) {
+    return check_particle<float>(3, 0.5f, 0.5f, vx, 0, vx, 0, 0, -9.8f, 1000, CheckLimits{1e-4, 0.05});
+  };
+  EXPECT_FALSE(check_speed(499.0f));  // 0.0499 per step
+  const auto failure = check_speed(-501.0f);
+  ASSERT_TRUE(failure);
+  EXPECT_EQ(failure->field, "speed");
+  EXPECT_EQ(failure->reason, "moved more than h in one step");
+  EXPECT_NEAR(failure->value, 501.0, 1e-9);
+}
+
+// The walls' corner defect grows with |v| dt (common/check.hpp): the allowance beyond 1e-4 is |v| dt / 2.
+TEST(StateCheck, TheAllowanceGrowsWithSpeedAndStepAndNoFurther) {
+  // |vx| + |vy| = 10: at dt = 1e-4 the allowance is 6e-4, at dt = 1e-5 it is 1.5e-4.
+  auto check_at = [](float x, double dt) {
+    return check_particle<float>(7, x, 0.5f, -6, 4, -6, 4, 0, -9.8f, 1000, CheckLimits{dt, 0.05});
+  };
+  EXPECT_FALSE(check_at(-3e-4f, 1e-4));
+  EXPECT_FALSE(check_at(1.0f + 5.9e-4f, 1e-4));
+  const auto beyond = check_at(-6.1e-4f, 1e-4);
+  ASSERT_TRUE(beyond);
+  EXPECT_NEAR(beyond->allowance, 6e-4, 1e-12);
+  EXPECT_NE(beyond->describe().find("allowed [-0.0006, 1.0006]"), std::string::npos) << beyond->describe();
+  EXPECT_TRUE(check_at(-3e-4f, 1e-5));
+  EXPECT_TRUE(check_at(-3e-4f, 0));
+}
+
 TEST(StateCheck, TheDefaultRunPassesAndItsExcursionsAreWellInsideTheTolerance) {
   Params p;
   auto sim = make_rung<float>(rung_entry("naive"), p);
@@ -79,18 +108,20 @@ TEST(StateCheck, TheDefaultRunPassesAndItsExcursionsAreWellInsideTheTolerance) {
 
 TEST(StateCheck, ABlowUpIsReportedAtItsStepWithTheFramesBeforeItIntact) {
   TempDir dir;
-  // k = 1e6 gives c0 dt / h = 2: far beyond the acoustic limit; it fails at step 14, after frame 1 (step 11).
+  // k = 1e6 gives c0 dt / h = 2: far beyond the acoustic limit. By step 10 a particle moves faster than
+  // h per step (575 m/s against h / dt = 500): the blow-up is reported there, before frame 1 (step 11).
   const std::string failed = dir.file("failed.out");
   const CommandResult r = run_command(bin("sph-naive") + " -k 1e6 -f 10 -o " + failed);
   EXPECT_EQ(r.exit_status, 3) << r.output;
-  EXPECT_NE(r.output.find("state check failed at step 14"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("state check failed at step 10"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("particle "), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("2 whole frames were written"), std::string::npos) << r.output;
-  ASSERT_EQ(file_size(failed), 18u + 2 * 169 * 12);
+  EXPECT_NE(r.output.find("moved more than h in one step"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("1 whole frames were written"), std::string::npos) << r.output;
+  ASSERT_EQ(file_size(failed), 18u + 169 * 12);
 
-  // The same run stopped by -F before the blow-up writes the same two frames.
+  // The same run stopped by -F before the blow-up writes the same frame.
   const std::string healthy = dir.file("healthy.out");
-  ASSERT_EQ(run_command(bin("sph-naive") + " -k 1e6 -f 10 -F 2 -o " + healthy).exit_status, 0);
+  ASSERT_EQ(run_command(bin("sph-naive") + " -k 1e6 -f 10 -F 1 -o " + healthy).exit_status, 0);
   EXPECT_EQ(sha256_of(failed), sha256_of(healthy));
 }
 
@@ -103,7 +134,7 @@ TEST(StateCheck, JsonReportsTheFailure) {
   const std::string last_line = output.substr(output.rfind('\n') + 1);
   ASSERT_EQ(last_line.front(), '{') << r.output;
   EXPECT_NE(last_line.find("\"check\":\"failed\""), std::string::npos) << last_line;
-  EXPECT_NE(last_line.find("\"failure\":{\"step\":14"), std::string::npos) << last_line;
+  EXPECT_NE(last_line.find("\"failure\":{\"step\":10"), std::string::npos) << last_line;
 }
 
 }  // namespace

@@ -172,7 +172,8 @@ TEST_P(Stability, LargeHGridsOfOneOrTwoBoxesRunLikeNaive) {
 
 // h = 2e-3: n = 105,625, dt scaled to 2e-5 (c0 dt / h = 0.32). SingleAlloc's reservation (n slots in each
 // of its boxes) must be refused before any work; every other rung matches the reference on the lattice
-// and steps cleanly. Naive's O(n^2) pass takes ~10 s here, too long under the sanitizers.
+// and steps cleanly. Naive's O(n^2) pass and Binned's O(n x boxes) assignment take 15-40 s here, too
+// long under the sanitizers.
 TEST_P(Stability, VerySmallHWithOverAHundredThousandParticles) {
   const Params p = workload_params(2e-3f);
   const std::size_t n = place_particles<float>(p.scene, p.h).n;
@@ -182,7 +183,8 @@ TEST_P(Stability, VerySmallHWithOverAHundredThousandParticles) {
     return;
   }
 #if defined(__SANITIZE_ADDRESS__)
-  if (is("naive")) GTEST_SKIP() << "O(n^2) at n = 1e5 under AddressSanitizer; covered by the plain build";
+  if (is("naive") || is("binned"))
+    GTEST_SKIP() << "O(n^2) (Naive) or O(n boxes) (Binned) at n = 1e5 under AddressSanitizer; the plain build runs it";
 #endif
   auto sim = entry().make_float(RungConfig{p, n});
   const ParticleState<float> s = initial_state<float>(p);
@@ -199,13 +201,13 @@ TEST_P(Stability, VerySmallHWithOverAHundredThousandParticles) {
 // ---- the corner escape -------------------------------------------------------------------------------
 
 // SPEC section 5: a particle that hits the left wall late in a step and the floor early in it ends
-// outside: the floor's scale-back moves x along the already reversed vx, by about 0.19 |vx| dt. With
-// vx = -1 that is 2.4e-5, inside the check's 1e-4 allowance: every rung must produce Naive's bits, keep
-// binning the particle (the grid clamps) and pass the check. With vx = -5 the same path leaves by
-// 1.2e-4 and the check fires.
+// outside: the floor's scale-back moves x along the already reversed vx, by about 0.19 |vx_before| dt
+// (2.4e-5 with vx = -1, 1.2e-4 with vx = -5 at dt = 1e-4). Every rung must produce Naive's bits, keep
+// binning the particle (the grid clamps) and pass the check, whose allowance grows with |v| dt for
+// exactly this defect. A particle put 1e-3 outside, moving slowly, is an escape and is reported.
 TEST_P(Stability, CornerReflectionEscapeIsTheStartersAndIsAllowed) {
+  const Params p;
   for (float vx : {-1.0f, -5.0f}) {
-    const Params p;
     ParticleState<float> s(1);
     s.mass = 1;
     s.x = {-vx * 0.99e-4f, 1e-6f};  // reaches the left wall just before the end of the step
@@ -215,23 +217,26 @@ TEST_P(Stability, CornerReflectionEscapeIsTheStartersAndIsAllowed) {
     auto sim = make_rung<float>(entry(), p);
     naive->load(s);
     sim->load(s);
-    const auto naive_failure = run_steps(*naive, p, 1, false);
+    ASSERT_FALSE(run_steps(*naive, p, 1, false));
     const auto failure = run_steps(*sim, p, 1, false);
+    EXPECT_FALSE(failure) << failure->describe();
     const ParticleState<float> want = stored(*naive), got = stored(*sim);
     EXPECT_EQ(got.x, want.x) << "vx = " << vx;
     EXPECT_LT(want.x[0], 0.0f) << "the starter's corner defect";
-    if (vx == -1.0f) {
-      EXPECT_GT(want.x[0], -kEscapeTolerance);
-      EXPECT_FALSE(failure) << failure->describe();
-      EXPECT_FALSE(run_steps(*sim, p, 20, false)) << "binning a particle just outside must work";
-    } else {
-      EXPECT_LT(want.x[0], -kEscapeTolerance);
-      ASSERT_TRUE(failure);
-      EXPECT_EQ(failure->field, "x");
-      EXPECT_EQ(failure->reason, "outside the box");
-      ASSERT_TRUE(naive_failure);
-    }
+    EXPECT_LT(want.x[0], vx == -1.0f ? -2e-5f : -1.1e-4f) << "vx = " << vx;
+    EXPECT_FALSE(run_steps(*sim, p, 20, false)) << "binning a particle just outside must work";
   }
+  ParticleState<float> out(1);
+  out.mass = 1;
+  out.x = {-1e-3f, 0.5f};
+  out.v = {-0.1f, 0.0f};
+  out.vh = out.v;
+  auto sim = make_rung<float>(entry(), p);
+  sim->load(out);
+  const auto failure = sim->check();
+  ASSERT_TRUE(failure);
+  EXPECT_EQ(failure->field, "x");
+  EXPECT_EQ(failure->reason, "outside the box");
 }
 
 // ---- beyond the stability limit ---------------------------------------------------------------------------

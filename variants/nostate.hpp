@@ -51,7 +51,8 @@ class NoStateRung final : public Simulation<Real> {
 
   [[nodiscard]] std::optional<CheckFailure> check() const override {
     for (std::size_t k = 0; k < current_.particles.size(); ++k) {
-      if (auto failure = check_struct_particle(current_.ids[k], current_.particles[k])) return failure;
+      if (auto failure = check_struct_particle(current_.ids[k], current_.particles[k], params_.check_limits()))
+        return failure;
     }
     return std::nullopt;
   }

@@ -74,9 +74,9 @@ class ContiguousLayout {
     for (std::size_t k = 0; k < current_.particles.size(); ++k) f(current_.ids[k], current_.particles[k]);
   }
   /// The state check: the first failure in storage order, on one thread.
-  std::optional<CheckFailure> first_failure() const {
+  std::optional<CheckFailure> first_failure(const CheckLimits& limits) const {
     for (std::size_t k = 0; k < current_.particles.size(); ++k)
-      if (auto failure = check_struct_particle(current_.ids[k], current_.particles[k])) return failure;
+      if (auto failure = check_struct_particle(current_.ids[k], current_.particles[k], limits)) return failure;
     return std::nullopt;
   }
 
@@ -163,10 +163,10 @@ class PaddedBoxLayout {
         f(current_.ids[current_.id_start[b] + k], current_.head[b][k]);
   }
   /// The state check: the first failure in storage order, on one thread.
-  std::optional<CheckFailure> first_failure() const {
+  std::optional<CheckFailure> first_failure(const CheckLimits& limits) const {
     std::optional<CheckFailure> failure;
     for_each([&](std::uint32_t id, const P& p) {
-      if (!failure) failure = check_struct_particle(id, p);
+      if (!failure) failure = check_struct_particle(id, p, limits);
     });
     return failure;
   }
@@ -287,7 +287,9 @@ class ParallelNoState final : public Simulation<Real> {
     watch.lap(Phase::integrate);
   }
 
-  [[nodiscard]] std::optional<CheckFailure> check() const override { return layout_.first_failure(); }
+  [[nodiscard]] std::optional<CheckFailure> check() const override {
+    return layout_.first_failure(params_.check_limits());
+  }
 
   void store(ParticleState<Real>& out) const override {
     out.resize(layout_.size());

@@ -84,7 +84,7 @@ class ParallelRebinLayout : public ContiguousLayout<P> {
     std::swap(current_, next_);
   }
 
-  std::optional<CheckFailure> first_failure() const {
+  std::optional<CheckFailure> first_failure(const CheckLimits& limits) const {
     const std::size_t n = current_.particles.size();
     std::optional<CheckFailure> first;
     std::size_t first_at = n;
@@ -94,7 +94,7 @@ class ParallelRebinLayout : public ContiguousLayout<P> {
       const int t = omp_get_thread_num();
       const std::size_t lo = n * t / team, hi = n * (t + 1) / team;
       for (std::size_t k = lo; k < hi; ++k) {
-        if (auto failure = check_struct_particle(current_.ids[k], current_.particles[k])) {
+        if (auto failure = check_struct_particle(current_.ids[k], current_.particles[k], limits)) {
 #pragma omp critical(sph_parbin_check)
           if (k < first_at) first_at = k, first = std::move(failure);
           break;

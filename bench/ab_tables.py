@@ -1,0 +1,127 @@
+#!/usr/bin/env python3
+"""Side-by-side tables from Google Benchmark JSON: one thing against another, measured interleaved.
+
+    bench/ab_tables.py physics results/physics_cost.json [--csv results/physics_cost.csv] [--readme README.md]
+    bench/ab_tables.py bbox results/bbox_dam-mm.json results/bbox_dam.json [--csv results/bbox.csv]
+                       [--readme README.md]
+
+physics: the force pass with and without the viscosity term, the integration with and without walls
+(bench/bench_physics.cpp). bbox: BBox against NoState per scene and size (sph_bench --scene=...).
+Medians of the repetitions; ratios are of medians measured in the same run.
+"""
+import argparse
+import csv
+import json
+import sys
+
+from readme_table import splice
+
+PHYSICS_BEGIN, PHYSICS_END = "<!-- physics-table:begin -->", "<!-- physics-table:end -->"
+BBOX_BEGIN, BBOX_END = "<!-- bbox-table:begin -->", "<!-- bbox-table:end -->"
+
+
+def medians(path):
+    with open(path) as f:
+        data = json.load(f)
+    out = {}
+    for b in data["benchmarks"]:
+        if b.get("aggregate_name") == "median" and not b.get("error_occurred"):
+            name = b["run_name"]
+            out[name[: -len("/real_time")] if name.endswith("/real_time") else name] = b
+    if not out:
+        sys.exit(f"ab_tables: error: {path} has no median aggregates (run with --benchmark_repetitions > 1)")
+    return data["context"], out
+
+
+def provenance(ctx):
+    return (f"{ctx.get('cpu_model', '?').strip()} ({ctx.get('num_cpus', '?')} cpus), {ctx.get('compiler', '')}, "
+            f"{ctx.get('flags', '')}, commit `{ctx.get('git_commit', '?')}`, {ctx.get('date', '')}")
+
+
+def physics(args):
+    ctx, med = medians(args.json[0])
+    sizes = sorted({float(name.split("h:")[1]) for name in med}, reverse=True)
+    rows = []
+    for h in sizes:
+        def t(kind):
+            b = med.get(f"{kind}/h:{h:g}")
+            return (b["real_time"], b["n"]) if b else (float("nan"), 0)
+        (v, n), (i, _), (w, _), (nw, _) = (t("force_pass/viscous"), t("force_pass/inviscid"), t("integrate/walls"),
+                                           t("integrate/no_walls"))
+        rows.append({"h": h, "n": int(n), "force_viscous_us": v, "force_inviscid_us": i, "viscous_over_inviscid": v / i,
+                     "integrate_walls_us": w, "integrate_no_walls_us": nw, "walls_over_no_walls": w / nw,
+                     "provenance": provenance(ctx)})
+    lines = ["| h | n | force pass, viscous (us) | inviscid (us) | viscous / inviscid | integrate, walls (us) | "
+             "no walls (us) | walls / no walls |", "|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        lines.append(f"| {r['h']} | {r['n']} | {r['force_viscous_us']:.0f} | {r['force_inviscid_us']:.0f} | "
+                     f"{r['viscous_over_inviscid']:.2f} | {r['integrate_walls_us']:.1f} | "
+                     f"{r['integrate_no_walls_us']:.1f} | {r['walls_over_no_walls']:.2f} |")
+    lines.append("")
+    lines.append(f"Medians of {ctx.get('repetitions', 'the')} interleaved repetitions, one thread, `make bench-physics`; "
+                 f"{provenance(ctx)}.")
+    finish(args, rows, lines, PHYSICS_BEGIN, PHYSICS_END)
+
+
+def bbox(args):
+    rows = []
+    ctx = {}
+    for path in args.json:
+        ctx, med = medians(path)
+        scene = ctx.get("scene", path)
+        sizes = sorted({name.split("/")[1] for name in med if name.startswith("nostate/")},
+                       key=lambda s: -float(s.split(":")[1]))
+        for size in sizes:
+            a, b = med.get(f"nostate/{size}/threads:1"), med.get(f"bbox/{size}/threads:1")
+            if not a or not b:
+                continue
+            row = {"scene": scene, "h": float(size.split(":")[1]), "n": int(a["n"]),
+                   "nostate_ms_per_step": a["real_time"] / a["steps_per_iteration"],
+                   "bbox_ms_per_step": b["real_time"] / b["steps_per_iteration"],
+                   "speedup": a["real_time"] / b["real_time"], "provenance": provenance(ctx)}
+            for phase in ("bin", "density", "force"):
+                row[f"nostate_{phase}_us"] = a[f"s_per_step_{phase}"] * 1e6
+                row[f"bbox_{phase}_us"] = b[f"s_per_step_{phase}"] * 1e6
+            rows.append(row)
+    lines = ["| scene | h | n | NoState ms/step | BBox ms/step | speedup | bin (us) NoState / BBox | "
+             "density (us) | force (us) |", "|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        lines.append(f"| {r['scene']} | {r['h']} | {r['n']} | {r['nostate_ms_per_step']:.3f} | "
+                     f"{r['bbox_ms_per_step']:.3f} | {r['speedup']:.2f}x | {r['nostate_bin_us']:.0f} / "
+                     f"{r['bbox_bin_us']:.0f} | {r['nostate_density_us']:.0f} / {r['bbox_density_us']:.0f} | "
+                     f"{r['nostate_force_us']:.0f} / {r['bbox_force_us']:.0f} |")
+    lines.append("")
+    lines.append(f"Medians of {ctx.get('repetitions', 'the')} interleaved repetitions of a 10-step window after 0.1 s "
+                 f"of fall, one thread, `make bench-bbox`; {provenance(ctx)}.")
+    finish(args, rows, lines, BBOX_BEGIN, BBOX_END)
+
+
+def finish(args, rows, lines, begin, end):
+    if not rows:
+        sys.exit("ab_tables: error: nothing to tabulate")
+    if args.csv:
+        with open(args.csv, "w", newline="") as f:
+            w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
+            w.writeheader()
+            w.writerows(rows)
+        print(f"wrote {args.csv}")
+    text = "\n".join(lines)
+    if args.readme:
+        splice(args.readme, begin, end, text)
+        print(f"rewrote the table in {args.readme}")
+    else:
+        print(text)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("what", choices=["physics", "bbox"])
+    ap.add_argument("json", nargs="+")
+    ap.add_argument("--csv")
+    ap.add_argument("--readme")
+    args = ap.parse_args()
+    {"physics": physics, "bbox": bbox}[args.what](args)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,137 @@
+#!/usr/bin/env python3
+"""The largest stable time step per scene and rung: `make stability`.
+
+    bench/stability.py BUILD [--h 0.05] [--seconds 1.0] [--grid 0.1:1.6:0.05] [--rungs all]
+                             [--scenes all] [--csv results/stability.csv] [--readme README.md]
+
+For each scene and rung, runs c0 dt / h = 0.10, 0.15, ... (c0 = sqrt(k)) for --seconds of simulated time
+(blob: 0.3 s, since it leaves the wall-less box by itself near t = 0.4) and records the outcome: stable
+(exit 0) or the state check's failure (exit 3, with its step). "Largest stable" is the largest value
+below which every value tried was stable; values above it that happened to pass again are noted as
+such (chaos makes the boundary ragged). A run is one executable invocation with --no-output.
+"""
+import argparse
+import csv
+import datetime
+import math
+import os
+import re
+import subprocess
+import sys
+from concurrent.futures import ThreadPoolExecutor
+
+from readme_table import splice
+
+TABLE_BEGIN = "<!-- stability-table:begin (bench/stability.py rewrites this table) -->"
+TABLE_END = "<!-- stability-table:end -->"
+SCENE_SECONDS = {"blob": 0.3}
+
+
+def log(msg):
+    print(f"stability: {msg}", file=sys.stderr, flush=True)
+
+
+def rungs_of(build):
+    with open(os.path.join(build, "registry.tsv")) as f:
+        return [line.split("\t")[0] for line in f if line.strip() and not line.startswith("#")]
+
+
+def scenes_of(build):
+    r = subprocess.run([os.path.join(build, "bin", "sph-naive"), "--help"], capture_output=True, text=True)
+    return re.findall(r"^\s{20,}([a-z-]+): ", r.stdout, re.M)
+
+
+def trial(build, rung, scene, h, courant, seconds):
+    dt = courant * h / math.sqrt(1e3)
+    steps = max(2, math.ceil(seconds / dt))
+    cmd = [os.path.join(build, "bin", f"sph-{rung}"), "--scene", scene, "-s", repr(h), "-t", repr(dt), "-F", "2",
+           "-f", str(steps - 1), "--no-output", "--threads", "1"]
+    r = subprocess.run(cmd, capture_output=True, text=True)
+    if r.returncode == 0:
+        return {"outcome": "stable", "failed_step": "", "of_steps": steps, "detail": ""}
+    if r.returncode == 3:
+        m = re.search(r"state check failed at step (\d+) \(t = ([0-9.e+-]+)\): (.*)", r.stderr)
+        return {"outcome": "unstable", "failed_step": m.group(1) if m else "", "of_steps": steps,
+                "detail": m.group(3) if m else r.stderr.strip()[:200]}
+    sys.exit(f"stability: error: {' '.join(cmd)} exited {r.returncode}: {r.stderr.strip()}")
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("build")
+    ap.add_argument("--h", type=float, default=0.05)
+    ap.add_argument("--seconds", type=float, default=1.0)
+    ap.add_argument("--grid", default="0.1:1.6:0.05", help="first:last:step of c0 dt / h")
+    ap.add_argument("--rungs", default="all")
+    ap.add_argument("--scenes", default="all")
+    ap.add_argument("--jobs", type=int, default=os.cpu_count())
+    ap.add_argument("--csv", default="results/stability.csv")
+    ap.add_argument("--readme")
+    args = ap.parse_args()
+    try:
+        first, last, step = (float(v) for v in args.grid.split(":"))
+    except ValueError:
+        sys.exit("stability: error: --grid is first:last:step, e.g. 0.1:1.6:0.05")
+    if not (0 < first <= last and step > 0 and 0 < args.h <= 1 and args.seconds > 0):
+        sys.exit("stability: error: need 0 < first <= last, step > 0, 0 < h <= 1, seconds > 0")
+    grid = [round(first + k * step, 6) for k in range(int(round((last - first) / step)) + 1)]
+    rungs = rungs_of(args.build) if args.rungs == "all" else args.rungs.split(",")
+    scenes = scenes_of(args.build) if args.scenes == "all" else args.scenes.split(",")
+    stamp = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d")
+    commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True).stdout.strip()
+    rows, largest = [], {}
+
+    def one(key):
+        scene, rung = key
+        seconds = min(args.seconds, SCENE_SECONDS.get(scene, args.seconds))
+        results = []
+        for courant in grid:
+            results.append((courant, trial(args.build, rung, scene, args.h, courant, seconds)))
+            # two failures in a row above the boundary: the rest of the grid is beyond it
+            if len(results) >= 2 and all(r["outcome"] == "unstable" for _, r in results[-2:]):
+                break
+        return key, seconds, results
+
+    keys = [(s, r) for s in scenes for r in rungs]
+    with ThreadPoolExecutor(max_workers=args.jobs) as pool:
+        for (scene, rung), seconds, results in pool.map(one, keys):
+            stable_prefix = 0.0
+            for courant, r in results:
+                if r["outcome"] != "stable":
+                    break
+                stable_prefix = courant
+            first_fail = next(((c, r) for c, r in results if r["outcome"] != "stable"), None)
+            passes_above = [c for c, r in results if r["outcome"] == "stable" and c > stable_prefix]
+            largest[(scene, rung)] = (stable_prefix, first_fail, passes_above)
+            for courant, r in results:
+                rows.append({"scene": scene, "rung": rung, "h": args.h, "seconds": seconds, "courant": courant,
+                             **r, "commit": commit, "date": stamp})
+            log(f"{scene:7s} {rung:12s} largest stable c0 dt/h = {stable_prefix:.2f}"
+                + (f", first failure {first_fail[0]:.2f} at step {first_fail[1]['failed_step']}" if first_fail else ""))
+    os.makedirs(os.path.dirname(args.csv) or ".", exist_ok=True)
+    with open(args.csv, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
+        w.writeheader()
+        w.writerows(rows)
+    log(f"wrote {args.csv}")
+    if args.readme:
+        lines = ["| rung | " + " | ".join(scenes) + " |", "|---|" + "---|" * len(scenes)]
+        for rung in rungs:
+            cells = []
+            for scene in scenes:
+                value, first_fail, above = largest[(scene, rung)]
+                cell = f"{value:.2f}"
+                if above:
+                    cell += "*"
+                cells.append(cell)
+            lines.append(f"| {rung} | " + " | ".join(cells) + " |")
+        lines += ["", f"Largest c0 dt/h (c0 = sqrt(k) = 31.6) below which every value tried on a {step}-step grid ran "
+                  f"{args.seconds} s of simulated time (blob {SCENE_SECONDS['blob']} s) at h = {args.h} without a failed "
+                  f"state check; * = a larger value passed again (a ragged boundary). Measured by `make stability` "
+                  f"(bench/stability.py), commit `{commit}`, {stamp}; every trial is in results/stability.csv."]
+        splice(args.readme, TABLE_BEGIN, TABLE_END, "\n".join(lines))
+        log(f"rewrote the stability table in {args.readme}")
+
+
+if __name__ == "__main__":
+    main()
