@@ -1,14 +1,18 @@
 #!/usr/bin/env python3
 """The largest stable time step per scene and rung: `make stability`.
 
-    bench/stability.py BUILD [--h 0.05] [--seconds 1.0] [--grid 0.1:1.6:0.05] [--rungs all]
-                             [--scenes all] [--csv results/stability.csv] [--readme README.md]
+    bench/stability.py BUILD [--sizes 0.05,0.02] [--fine-rungs nostate,parbin] [--seconds 1.0]
+                             [--grid 0.1:1.6:0.05] [--rungs all] [--scenes all]
+                             [--csv results/stability.csv] [--readme README.md]
 
 For each scene and rung, runs c0 dt / h = 0.10, 0.15, ... (c0 = sqrt(k)) for --seconds of simulated time
-(blob: 0.3 s, since it leaves the wall-less box by itself near t = 0.4) and records the outcome: stable
+(blob: 0.2 s, since it leaves the wall-less box by itself near t = 0.4) and records the outcome: stable
 (exit 0) or the state check's failure (exit 3, with its step). "Largest stable" is the largest value
 below which every value tried was stable; values above it that happened to pass again are noted as
-such (chaos makes the boundary ragged). A run is one executable invocation with --no-output.
+such (chaos makes the boundary ragged). A run is one executable invocation with --no-output. Every
+rung runs at the first size; --fine-rungs also at the others. Each failure is classified by what the
+check saw: a blow-up (a particle moving more than h in a step, or NaN/Inf) or a wall escape (a particle
+outside the box beyond the allowance for the starter's corner defect, which grows with the step).
 """
 import argparse
 import csv
@@ -24,7 +28,7 @@ from readme_table import splice
 
 TABLE_BEGIN = "<!-- stability-table:begin (bench/stability.py rewrites this table) -->"
 TABLE_END = "<!-- stability-table:end -->"
-SCENE_SECONDS = {"blob": 0.3}
+SCENE_SECONDS = {"blob": 0.2}
 
 
 def log(msg):
@@ -39,6 +43,10 @@ def rungs_of(build):
 def scenes_of(build):
     r = subprocess.run([os.path.join(build, "bin", "sph-naive"), "--help"], capture_output=True, text=True)
     return re.findall(r"^\s{20,}([a-z-]+): ", r.stdout, re.M)
+
+
+def failure_kind(detail):
+    return "blow-up" if ("moved more than h" in detail or "NaN" in detail or "Inf" in detail) else "wall"
 
 
 def trial(build, rung, scene, h, courant, seconds):
@@ -59,7 +67,8 @@ def trial(build, rung, scene, h, courant, seconds):
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("build")
-    ap.add_argument("--h", type=float, default=0.05)
+    ap.add_argument("--sizes", default="0.05,0.02", help="h values; all rungs at the first, --fine-rungs at the rest")
+    ap.add_argument("--fine-rungs", default="nostate,parbin")
     ap.add_argument("--seconds", type=float, default=1.0)
     ap.add_argument("--grid", default="0.1:1.6:0.05", help="first:last:step of c0 dt / h")
     ap.add_argument("--rungs", default="all")
@@ -70,31 +79,33 @@ def main():
     args = ap.parse_args()
     try:
         first, last, step = (float(v) for v in args.grid.split(":"))
+        sizes = [float(v) for v in args.sizes.split(",")]
     except ValueError:
-        sys.exit("stability: error: --grid is first:last:step, e.g. 0.1:1.6:0.05")
-    if not (0 < first <= last and step > 0 and 0 < args.h <= 1 and args.seconds > 0):
+        sys.exit("stability: error: --grid is first:last:step (e.g. 0.1:1.6:0.05), --sizes comma-separated numbers")
+    if not (0 < first <= last and step > 0 and all(0 < h <= 1 for h in sizes) and args.seconds > 0):
         sys.exit("stability: error: need 0 < first <= last, step > 0, 0 < h <= 1, seconds > 0")
     grid = [round(first + k * step, 6) for k in range(int(round((last - first) / step)) + 1)]
     rungs = rungs_of(args.build) if args.rungs == "all" else args.rungs.split(",")
+    fine = [r for r in args.fine_rungs.split(",") if r in rungs]
     scenes = scenes_of(args.build) if args.scenes == "all" else args.scenes.split(",")
     stamp = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d")
     commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True).stdout.strip()
     rows, largest = [], {}
 
     def one(key):
-        scene, rung = key
+        h, scene, rung = key
         seconds = min(args.seconds, SCENE_SECONDS.get(scene, args.seconds))
         results = []
         for courant in grid:
-            results.append((courant, trial(args.build, rung, scene, args.h, courant, seconds)))
+            results.append((courant, trial(args.build, rung, scene, h, courant, seconds)))
             # two failures in a row above the boundary: the rest of the grid is beyond it
             if len(results) >= 2 and all(r["outcome"] == "unstable" for _, r in results[-2:]):
                 break
         return key, seconds, results
 
-    keys = [(s, r) for s in scenes for r in rungs]
+    keys = [(sizes[0], s, r) for s in scenes for r in rungs] + [(h, s, r) for h in sizes[1:] for s in scenes for r in fine]
     with ThreadPoolExecutor(max_workers=args.jobs) as pool:
-        for (scene, rung), seconds, results in pool.map(one, keys):
+        for (h, scene, rung), seconds, results in pool.map(one, keys):
             stable_prefix = 0.0
             for courant, r in results:
                 if r["outcome"] != "stable":
@@ -102,12 +113,14 @@ def main():
                 stable_prefix = courant
             first_fail = next(((c, r) for c, r in results if r["outcome"] != "stable"), None)
             passes_above = [c for c, r in results if r["outcome"] == "stable" and c > stable_prefix]
-            largest[(scene, rung)] = (stable_prefix, first_fail, passes_above)
+            largest[(h, scene, rung)] = (stable_prefix, first_fail, passes_above)
             for courant, r in results:
-                rows.append({"scene": scene, "rung": rung, "h": args.h, "seconds": seconds, "courant": courant,
-                             **r, "commit": commit, "date": stamp})
-            log(f"{scene:7s} {rung:12s} largest stable c0 dt/h = {stable_prefix:.2f}"
-                + (f", first failure {first_fail[0]:.2f} at step {first_fail[1]['failed_step']}" if first_fail else ""))
+                rows.append({"scene": scene, "rung": rung, "h": h, "seconds": seconds, "courant": courant, **r,
+                             "failure_kind": failure_kind(r["detail"]) if r["outcome"] == "unstable" else "",
+                             "commit": commit, "date": stamp})
+            log(f"h = {h} {scene:7s} {rung:12s} largest stable c0 dt/h = {stable_prefix:.2f}"
+                + (f", first failure {first_fail[0]:.2f} at step {first_fail[1]['failed_step']} "
+                   f"({failure_kind(first_fail[1]['detail'])})" if first_fail else ""))
     os.makedirs(os.path.dirname(args.csv) or ".", exist_ok=True)
     with open(args.csv, "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
@@ -115,19 +128,22 @@ def main():
         w.writerows(rows)
     log(f"wrote {args.csv}")
     if args.readme:
-        lines = ["| rung | " + " | ".join(scenes) + " |", "|---|" + "---|" * len(scenes)]
-        for rung in rungs:
-            cells = []
-            for scene in scenes:
-                value, first_fail, above = largest[(scene, rung)]
-                cell = f"{value:.2f}"
-                if above:
-                    cell += "*"
-                cells.append(cell)
-            lines.append(f"| {rung} | " + " | ".join(cells) + " |")
+        lines = ["| rung | h | " + " | ".join(scenes) + " |", "|---|---|" + "---|" * len(scenes)]
+        for h in sizes:
+            for rung in (rungs if h == sizes[0] else fine):
+                cells = []
+                for scene in scenes:
+                    value, first_fail, above = largest[(h, scene, rung)]
+                    cell = f"{value:.2f}" + ("*" if above else "")
+                    if first_fail:
+                        cell += " " + ("b" if failure_kind(first_fail[1]["detail"]) == "blow-up" else "w")
+                    cells.append(cell)
+                lines.append(f"| {rung} | {h} | " + " | ".join(cells) + " |")
         lines += ["", f"Largest c0 dt/h (c0 = sqrt(k) = 31.6) below which every value tried on a {step}-step grid ran "
-                  f"{args.seconds} s of simulated time (blob {SCENE_SECONDS['blob']} s) at h = {args.h} without a failed "
-                  f"state check; * = a larger value passed again (a ragged boundary). Measured by `make stability` "
+                  f"{args.seconds} s of simulated time (blob {SCENE_SECONDS['blob']} s) without a failed state check. "
+                  "The letter is what ended the first failing run: b = a blow-up (a particle moving more than h in "
+                  "one step, or NaN), w = a particle outside the box (beyond max(1e-4, h/100) + |v| dt/2 for the walls' "
+                  "corner defect; for the wall-less blob, beyond 1e-4); * = a larger value passed again (a ragged boundary). Measured by `make stability` "
                   f"(bench/stability.py), commit `{commit}`, {stamp}; every trial is in results/stability.csv."]
         splice(args.readme, TABLE_BEGIN, TABLE_END, "\n".join(lines))
         log(f"rewrote the stability table in {args.readme}")

@@ -168,8 +168,8 @@ def plot(mm_runs, still_runs, out_dir):
 
     fig, (left, right) = plt.subplots(1, 2, figsize=(12, 5))
     for h, r in sorted(still_runs.items(), reverse=True):
-        t, e = zip(*r["ke"])
-        left.semilogy(t, [max(x, 1e-12) for x in e], label=f"h = {h} (n = {r['n']})")
+        t, e = zip(*r["ke"][1:])  # frame 0 is at rest: KE = 0 has no logarithm
+        left.semilogy(t, e, label=f"h = {h} (n = {r['n']})")
         line, = right.plot([p / 1000 for p in r["ps"]], r["ys"], ".", ms=1.5, alpha=0.35)
         mids = [(b["y_lo"] + b["y_hi"]) / 2 for b in r["profile"]]
         right.plot([b["p_mean"] / 1000 for b in r["profile"]], mids, "o-", color=line.get_color(),

@@ -2,8 +2,8 @@
 //
 // The starter asserted `x >= 0 || x <= 1`, which is always true. Ours fires on:
 //  - NaN or Inf in any field of any particle (position, velocities, acceleration, density);
-//  - a position outside the unit square by more than kEscapeTolerance + kWallDefectPerSpeedStep |v| dt
-//    on either axis;
+//  - a position outside the unit square by more than max(kEscapeTolerance, kEscapeFractionOfH h)
+//    + kWallDefectPerSpeedStep |v| dt on either axis;
 //  - a particle that moves more than h in one step (|v| dt > h): it crosses a whole kernel radius between
 //    two force evaluations, so its neighbours were never the ones it met. In this weakly compressible
 //    scheme that means a speed far beyond any flow speed (|v| > h / dt, above c0 = sqrt(k) whenever
@@ -19,7 +19,12 @@
 // stored vx is vx_before damped twice (DAMP^2); so the defect is at most (1 - DAMP) / DAMP |vx| dt = |vx| dt / 3.
 // With a fixed 1e-4 alone, a run at c0 dt/h = 0.5 (dt = 8e-4 at h = 0.05) trips the check on this
 // defect while the fluid is perfectly stable, and the stability table would measure the check, not the
-// scheme. Allowing |v| dt / 2 (|vx| + |vy|, a margin over |vx| / 3) keeps the check about escapes.
+// scheme. Allowing |v| dt / 2 (|vx| + |vy|, a margin over |vx| / 3) covers the usual case. The bound
+// assumes the time since the wall crossing is at most dt, which fails for a particle whose full-step
+// velocity normal to the wall is nearly zero while its half-step velocity is not (a particle resting in
+// a corner: measured 2.1e-4 outside at c0 dt/h = 0.7 with |v| = 0.12). So the fixed part is also at
+// least 1% of the kernel radius: a particle that close to a wall meets the neighbours it would meet on
+// it, and what the check must catch is a particle lost from the fluid, not one touching the wall.
 #pragma once
 
 #include <cmath>
@@ -31,6 +36,7 @@ namespace sph {
 
 inline constexpr double kEscapeTolerance = 1e-4;
 inline constexpr double kWallDefectPerSpeedStep = 0.5;
+inline constexpr double kEscapeFractionOfH = 0.01;
 
 /// What the check needs of the run: the step just taken and the kernel radius.
 struct CheckLimits {
@@ -82,8 +88,9 @@ inline std::optional<CheckFailure> check_particle(std::size_t id, Real x, Real y
   }
   // Outside the tight box: allow the walls' own defect for this particle's speed (see above).
   const double allowance =
-      kEscapeTolerance +
-      (limits.walls ? kWallDefectPerSpeedStep * (std::fabs(double(vx)) + std::fabs(double(vy))) * limits.dt : 0.0);
+      limits.walls ? std::fmax(kEscapeTolerance, kEscapeFractionOfH * limits.h) +
+                         kWallDefectPerSpeedStep * (std::fabs(double(vx)) + std::fabs(double(vy))) * limits.dt
+                   : kEscapeTolerance;
   const bool x_out = !(x >= -allowance && x <= 1 + allowance);
   const bool y_out = !(y >= -allowance && y <= 1 + allowance);
   if (!x_out && !y_out) return std::nullopt;

@@ -40,7 +40,7 @@ test -s "$work/plots/wp2.png" || fail "no redrawn figure"
 grep -q "unknown rung" "$work/err.log" || fail "no message for an unknown rung"
 
 # stability: two rungs, the dam, a coarse grid that crosses the limit
-$py "$src/bench/stability.py" "$build" --rungs naive,nostate --scenes dam --h 0.1 --seconds 0.2 \
+$py "$src/bench/stability.py" "$build" --rungs naive,nostate --fine-rungs nostate --scenes dam --sizes 0.1,0.07 --seconds 0.2 \
   --grid 0.3:2.7:0.8 --csv "$work/results/stability.csv" --readme "$work/README.md" 2> "$work/stab.log" \
   || { cat "$work/stab.log"; fail "stability.py"; }
 grep -q ',stable,' "$work/results/stability.csv" || fail "no stable trial"

@@ -40,13 +40,13 @@ TEST(StateCheck, RejectsNaNAndInfInEveryField) {
 
 TEST(StateCheck, RejectsEscapedParticlesAndToleratesTheCornerDefect) {
   for (int axis = 0; axis < 2; ++axis) {
-    for (float outside : {-2e-4f, 1.0002f, -1.0f, 5.0f}) {
+    for (float outside : {-6e-4f, 1.0006f, -1.0f, 5.0f}) {
       const auto failure = check_with(axis, outside);
       ASSERT_TRUE(failure) << kFieldNames[axis] << " = " << outside << " accepted";
       EXPECT_EQ(failure->field, kFieldNames[axis]);
       EXPECT_EQ(failure->reason, "outside the box");
     }
-    for (float inside : {0.0f, 1.0f, -1e-6f, 1.000001f, -5e-5f}) {
+    for (float inside : {0.0f, 1.0f, -1e-6f, 1.000001f, -5e-5f, -4e-4f}) {
       EXPECT_FALSE(check_with(axis, inside)) << kFieldNames[axis] << " = " << inside << " rejected";
     }
   }
@@ -65,20 +65,23 @@ TEST(StateCheck, RejectsAParticleThatMovesMoreThanHInOneStep) {
   EXPECT_NEAR(failure->value, 501.0, 1e-9);
 }
 
-// The walls' corner defect grows with |v| dt (common/check.hpp): the allowance beyond 1e-4 is |v| dt / 2.
+// The allowance beyond the walls: max(1e-4, h / 100) for a particle touching the wall, plus |v| dt / 2
+// for the walls' corner defect, which grows with the step (common/check.hpp); none without walls.
 TEST(StateCheck, TheAllowanceGrowsWithSpeedAndStepAndNoFurther) {
-  // |vx| + |vy| = 10: at dt = 1e-4 the allowance is 6e-4, at dt = 1e-5 it is 1.5e-4.
-  auto check_at = [](float x, double dt) {
-    return check_particle<float>(7, x, 0.5f, -6, 4, -6, 4, 0, -9.8f, 1000, CheckLimits{dt, 0.05});
+  // |vx| + |vy| = 10, h = 0.05: at dt = 1e-4 the allowance is 5e-4 + 5e-4, at dt = 1e-5 it is 5.5e-4.
+  auto check_at = [](float x, double dt, bool walls = true) {
+    return check_particle<float>(7, x, 0.5f, -6, 4, -6, 4, 0, -9.8f, 1000, CheckLimits{dt, 0.05, walls});
   };
-  EXPECT_FALSE(check_at(-3e-4f, 1e-4));
-  EXPECT_FALSE(check_at(1.0f + 5.9e-4f, 1e-4));
-  const auto beyond = check_at(-6.1e-4f, 1e-4);
+  EXPECT_FALSE(check_at(-9e-4f, 1e-4));
+  EXPECT_FALSE(check_at(1.0f + 9.9e-4f, 1e-4));
+  const auto beyond = check_at(-1.1e-3f, 1e-4);
   ASSERT_TRUE(beyond);
-  EXPECT_NEAR(beyond->allowance, 6e-4, 1e-12);
-  EXPECT_NE(beyond->describe().find("allowed [-0.0006, 1.0006]"), std::string::npos) << beyond->describe();
-  EXPECT_TRUE(check_at(-3e-4f, 1e-5));
-  EXPECT_TRUE(check_at(-3e-4f, 0));
+  EXPECT_NEAR(beyond->allowance, 1e-3, 1e-12);
+  EXPECT_NE(beyond->describe().find("allowed [-0.001, 1.001]"), std::string::npos) << beyond->describe();
+  EXPECT_TRUE(check_at(-6e-4f, 1e-5));
+  EXPECT_TRUE(check_at(-6e-4f, 0));
+  EXPECT_FALSE(check_at(-4e-4f, 0));
+  EXPECT_TRUE(check_at(-2e-4f, 1e-4, false)) << "without walls only 1e-4 is allowed";
 }
 
 TEST(StateCheck, TheDefaultRunPassesAndItsExcursionsAreWellInsideTheTolerance) {

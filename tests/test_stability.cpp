@@ -241,7 +241,8 @@ TEST_P(Stability, CornerReflectionEscapeIsTheStartersAndIsAllowed) {
 
 // ---- beyond the stability limit ---------------------------------------------------------------------------
 
-// dt = 2e-3 at h = 0.05: c0 dt / h = 1.26, four times the acoustic limit. The run must end with a failed
+// dt = 2e-3 at h = 0.05: c0 dt / h = 1.26, four times SPEC's acoustic limit and above the largest stable
+// value measured for every scene and rung (README "Stability"). The run must end with a failed
 // check (exit 3) naming the step, the particle and the value, the acoustic diagnosis on stderr, and only
 // whole frames, all finite, behind it: not a crash, not NaN frames.
 TEST_P(Stability, TimeStepBeyondTheLimitIsReportedAtTheStepItHappens) {
