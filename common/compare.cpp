@@ -10,6 +10,7 @@
 #include <limits>
 #include <sstream>
 
+#include "json.hpp"
 #include "observables.hpp"
 
 namespace sph {
@@ -42,26 +43,6 @@ std::string format_g(double value, int precision) {
   char buffer[64];
   std::snprintf(buffer, sizeof buffer, "%.*g", precision, value);
   return buffer;
-}
-
-// JSON has no NaN or Infinity: a non-finite number is null, so that every JSON parser accepts the output.
-std::string json_number(double value) { return std::isfinite(value) ? format_g(value, 9) : "null"; }
-
-std::string json_string(const std::string& text) {
-  std::string out = "\"";
-  for (const char c : text) {
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      char buffer[8];
-      std::snprintf(buffer, sizeof buffer, "\\u%04x", static_cast<unsigned>(c));
-      out += buffer;
-    } else {
-      out += c;
-    }
-  }
-  return out + "\"";
 }
 
 // An empty CSV field for "no data" (a frame the observables file lacks), %.9g otherwise: a NaN that a

@@ -9,6 +9,7 @@
 #include <new>
 #include <sstream>
 
+#include "json.hpp"
 #include "observables.hpp"
 #include "scene.hpp"
 #include "sphview.hpp"
@@ -20,31 +21,6 @@ namespace {
 // Above this c0*dt/h a failed check is most likely the time step: the README's stability table has the
 // largest stable value measured per scene and rung (0.3 to 0.5 at h = 0.05; SPEC gives ~0.25-0.3).
 constexpr double kAcousticLimit = 0.3;
-
-std::string json_string(const std::string& s) {
-  std::string out = "\"";
-  for (const char c : s) {
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\u%04x", c);
-      out += buf;
-    } else {
-      out += c;
-    }
-  }
-  return out + "\"";
-}
-
-std::string json_number(double value) {
-  if (!std::isfinite(value)) return "null";
-  std::ostringstream out;
-  out.precision(9);
-  out << value;
-  return out.str();
-}
 
 std::string program_name(const char* argv0) {
   const std::string path = argv0 ? argv0 : "sph";

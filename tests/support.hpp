@@ -1,6 +1,7 @@
 // Helpers shared by the test files: running an executable, temporary files, rung lookup.
 #pragma once
 
+#include <gtest/gtest.h>
 #include <sys/wait.h>
 
 #include <cstdio>
@@ -39,6 +40,17 @@ inline CommandResult run_command(const std::string& command) {
 }
 
 inline const RungEntry& rung_entry(const std::string& ident) { return find_rung_entry(ident); }
+
+/// Every registered rung's ident, for the registry-parameterised suites (a rung added to the registry
+/// is covered with no edit to a test).
+inline std::vector<std::string> rung_idents() {
+  std::vector<std::string> idents;
+  for (const RungEntry& entry : all_rungs()) idents.push_back(entry.info->ident);
+  return idents;
+}
+
+/// gtest's name for a rung parameter: the ident itself.
+inline std::string rung_param_name(const ::testing::TestParamInfo<std::string>& info) { return info.param; }
 
 /// A rung's simulation in the requested precision.
 template <class Real>

@@ -21,12 +21,6 @@ namespace {
 
 using Pairs = std::vector<std::pair<std::uint32_t, std::uint32_t>>;
 
-std::vector<std::string> rung_idents() {
-  std::vector<std::string> idents;
-  for (const RungEntry& entry : all_rungs()) idents.push_back(entry.info->ident);
-  return idents;
-}
-
 class Ladder : public ::testing::TestWithParam<std::string> {
  protected:
   [[nodiscard]] const RungEntry& entry() const { return rung_entry(GetParam()); }
@@ -240,8 +234,7 @@ TEST_P(Ladder, BadInputIsRefusedBeforeAnyWork) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Registry, Ladder, ::testing::ValuesIn(rung_idents()),
-                         [](const ::testing::TestParamInfo<std::string>& param_info) { return param_info.param; });
+INSTANTIATE_TEST_SUITE_P(Registry, Ladder, ::testing::ValuesIn(rung_idents()), rung_param_name);
 
 // ---- rung-specific ----------------------------------------------------------------------------------
 

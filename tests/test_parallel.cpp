@@ -108,8 +108,7 @@ TEST_P(Parallel, MoreThreadsThanColumnsAndAllParticlesInOneColumn) {
   EXPECT_FALSE(packed->check());
 }
 
-INSTANTIATE_TEST_SUITE_P(Registry, Parallel, ::testing::ValuesIn(parallel_idents()),
-                         [](const ::testing::TestParamInfo<std::string>& param_info) { return param_info.param; });
+INSTANTIATE_TEST_SUITE_P(Registry, Parallel, ::testing::ValuesIn(parallel_idents()), rung_param_name);
 
 // ---- LoadBal's partitionJobs (Code Block 6) ---------------------------------------------------------
 

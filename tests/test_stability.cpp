@@ -21,12 +21,6 @@
 namespace sph::test {
 namespace {
 
-std::vector<std::string> rung_idents() {
-  std::vector<std::string> idents;
-  for (const RungEntry& entry : all_rungs()) idents.push_back(entry.info->ident);
-  return idents;
-}
-
 class Stability : public ::testing::TestWithParam<std::string> {
  protected:
   [[nodiscard]] const RungEntry& entry() const { return rung_entry(GetParam()); }
@@ -267,8 +261,7 @@ TEST_P(Stability, TimeStepBeyondTheLimitIsReportedAtTheStepItHappens) {
   EXPECT_EQ(static_cast<long long>(run.frames.size()), run.failure->step) << "one observed state per passed step";
 }
 
-INSTANTIATE_TEST_SUITE_P(Registry, Stability, ::testing::ValuesIn(rung_idents()),
-                         [](const ::testing::TestParamInfo<std::string>& param_info) { return param_info.param; });
+INSTANTIATE_TEST_SUITE_P(Registry, Stability, ::testing::ValuesIn(rung_idents()), rung_param_name);
 
 }  // namespace
 }  // namespace sph::test

@@ -50,9 +50,9 @@ class NoStateRung final : public Simulation<Real> {
   }
 
   [[nodiscard]] std::optional<CheckFailure> check() const override {
+    const CheckLimits limits = params_.check_limits();  // once, not per particle
     for (std::size_t k = 0; k < current_.particles.size(); ++k) {
-      if (auto failure = check_struct_particle(current_.ids[k], current_.particles[k], params_.check_limits()))
-        return failure;
+      if (auto failure = check_struct_particle(current_.ids[k], current_.particles[k], limits)) return failure;
     }
     return std::nullopt;
   }
