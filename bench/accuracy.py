@@ -72,9 +72,8 @@ def simulate(exe, h, steps, dt, out, extra=(), threads=None):
 
 
 def compute_seconds(summary):
-    phases = summary.get("phases", {})
-    output = phases.get("output", 0.0) if isinstance(phases, dict) else 0.0
-    return max(summary["wall_s"] - output, 1e-9)
+    """The run's wall time less its output phase (the driver's --json "phases_s")."""
+    return max(summary["wall_s"] - summary["phases_s"]["output"], 1e-9)
 
 
 def compare(build, a, b, h):

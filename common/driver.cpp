@@ -101,7 +101,7 @@ RunSummary run_simulation(const Params& params, const RungInfo& info, RungFactor
   // The companions first: a run refused for one of them leaves no frame file behind.
   std::unique_ptr<ObservablesWriter> observables;
   if (!params.observables.empty()) observables = std::make_unique<ObservablesWriter>(params.observables);
-  if (!params.final_state.empty()) write_state_csv(params.final_state, state, params);  // refuses early
+  if (!params.final_state.empty()) check_writable(params.final_state);
   std::unique_ptr<SphViewWriter> writer;
   if (params.write_output) writer = std::make_unique<SphViewWriter>(params.output);
   normalise_mass(state, params);

@@ -58,6 +58,8 @@ void frame_densities(ParticleState<Real>& state, const Params& params) {
   reference_density(state, params);
 }
 
+void check_writable(const std::string& path) { std::fclose(open_for_writing(path)); }
+
 ObservablesWriter::ObservablesWriter(const std::string& path) : file_(open_for_writing(path)) {
   std::fprintf(file_, "%s\n", kObservablesHeader);
   std::fflush(file_);

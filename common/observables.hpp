@@ -49,6 +49,10 @@ class ObservablesWriter {
   std::FILE* file_ = nullptr;
 };
 
+/// Creates (truncates) `path` and closes it: refuses an unwritable --final-state before any work, without
+/// writing a state that the end of the run replaces. Throws std::runtime_error with the OS reason.
+void check_writable(const std::string& path);
+
 /// The final state as CSV (id,x,y,vx,vy,rho,p with p = k (rho - rho0)), for profiles such as the
 /// hydrostatic pressure of the `still` scene. Throws std::runtime_error when the file cannot be written.
 template <class Real>
