@@ -33,6 +33,9 @@ endif()
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 find_package(OpenMP REQUIRED)
+# Google Highway (Debian libhwy-dev, installed by scripts/deps.sh): the SIMD rungs' kernels, compiled for
+# every x86-64 target and dispatched at run time (common/simd_kernels.cpp).
+find_package(HWY REQUIRED)
 
 # ---- the shared core ---------------------------------------------------------------------------------
 add_library(sph_core STATIC
@@ -44,10 +47,11 @@ add_library(sph_core STATIC
   common/reference.cpp
   common/registry.cpp
   common/scene.cpp
+  common/simd_kernels.cpp
   common/sphview.cpp
   common/validate.cpp)
 target_include_directories(sph_core PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(sph_core PUBLIC OpenMP::OpenMP_CXX)
+target_link_libraries(sph_core PUBLIC OpenMP::OpenMP_CXX hwy::hwy)
 
 # ---- the registry of rungs ---------------------------------------------------------------------------
 # sph_rung() (called from variants/registry.cmake) builds the rung's object library and executables and
@@ -56,9 +60,12 @@ set(SPH_CATALOGUE_ENTRIES "")
 set(SPH_FACTORY_DECLS "")
 set(SPH_FACTORY_ENTRIES "")
 set(SPH_RUNG_IDENTS "")
-function(sph_rung ident report kind parent section precisions summary)
+function(sph_rung ident report kind parent section precisions gate summary)
   if(NOT kind MATCHES "^(serial|parallel)$")
     message(FATAL_ERROR "sph_rung(${ident}): kind must be serial or parallel, got '${kind}'")
+  endif()
+  if(NOT gate MATCHES "^(naive|f64)$")
+    message(FATAL_ERROR "sph_rung(${ident}): gate must be naive or f64, got '${gate}'")
   endif()
   if(NOT EXISTS ${CMAKE_SOURCE_DIR}/variants/${ident}.cpp)
     message(FATAL_ERROR "sph_rung(${ident}): variants/${ident}.cpp does not exist")
@@ -87,7 +94,7 @@ function(sph_rung ident report kind parent section precisions summary)
   string(REPLACE "\\" "\\\\" summary "${summary}")
   string(REPLACE "\"" "\\\"" summary "${summary}")
   string(APPEND SPH_CATALOGUE_ENTRIES
-    "    {\"${ident}\", \"${report}\", RungKind::${kind}, \"${parent}\", \"${section}\", ${has_double}, \"${summary}\"},\n")
+    "    {\"${ident}\", \"${report}\", RungKind::${kind}, \"${parent}\", \"${section}\", ${has_double}, Gate::${gate}, \"${summary}\"},\n")
   string(APPEND SPH_FACTORY_DECLS
     "std::unique_ptr<sph::Simulation<float>> sph_rung_${ident}_f32(const sph::RungConfig&);\n")
   list(LENGTH SPH_RUNG_IDENTS index)
@@ -156,6 +163,7 @@ target_link_libraries(sph-compare PRIVATE sph_core)
 find_package(benchmark REQUIRED)
 add_executable(sph_bench bench/bench_ladder.cpp)
 target_link_libraries(sph_bench PRIVATE sph_all_rungs sph_core benchmark::benchmark)
+add_executable(sph_probe bench/probe.cpp)
 add_executable(sph_bench_physics bench/bench_physics.cpp)
 target_link_libraries(sph_bench_physics PRIVATE sph_all_rungs sph_core benchmark::benchmark)
 string(JOIN " " SPH_FP_FLAGS_TEXT ${SPH_FP_FLAGS})

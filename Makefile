@@ -5,7 +5,7 @@ CMAKE_ARGS ?=
 PYTHON     ?= /usr/bin/python3
 VIEW_DIR   ?= $(BUILD)/view
 
-.PHONY: all configure deps deps-plots test view sweep bench accuracy validation stability bench-physics bench-bbox \
+.PHONY: all configure deps deps-plots test view sweep bench accuracy validation stability bench-physics bench-bbox bench-skin \
         cachegrind cachegrind-all format clean help
 
 all: configure
@@ -33,6 +33,9 @@ view: all deps-plots
 
 ## make sweep: validate then time every rung x size x threads; results/sweep.{json,csv}, README tables, plots/
 ##             SWEEP=full adds sizes down to h = 6.5e-4 (about 1e6 particles; an hour or more)
+##             SWEEP=large: the O(n) rungs that matter at scale (NoState, ParBin and the neighbour-list family) from
+##             16,900 to 1.08e6 particles, cores calibrated, one-thread points on the faster core; results/limit.*,
+##             plots/limit.png, the README's limit table (about 15 minutes on 2 cores)
 SWEEP             ?= default
 SWEEP_SIZES_default = 0.05,0.03,0.02,0.01,0.0075,0.005
 SWEEP_SIZES_full    = $(SWEEP_SIZES_default),0.0035,0.0025,0.0015,0.001,0.00065
@@ -40,16 +43,36 @@ SWEEP_SIZES       ?= $(SWEEP_SIZES_$(SWEEP))
 SWEEP_REPS        ?= 5
 SWEEP_OUT         ?= results/sweep
 SWEEP_MAX_STEP_S  ?= 0.5
+LIMIT_SIZES  ?= 0.005,0.0025,0.00125,0.000625
+LIMIT_RUNGS  ?= nostate,parbin,verlet,soa,gather,simd,simdpar
+LIMIT_REPS   ?= 3
+LIMIT_OUT    ?= results/limit
+ifeq ($(SWEEP),large)
+sweep: all deps-plots
+	@mkdir -p results
+	$(BUILD)/bin/sph-naive --list > $(BUILD)/registry.tsv
+	$(BUILD)/bin/sph_probe --core=0 > $(LIMIT_OUT)_probe.json
+	$(BUILD)/bin/sph_probe --core=1 >> $(LIMIT_OUT)_probe.json || true
+	SPH_CALIBRATION_OUT=$(LIMIT_OUT)_cores.json $(BUILD)/bin/sph_bench --sizes=$(LIMIT_SIZES) --rungs=$(LIMIT_RUNGS) \
+	  --progress --calibrate --pin-core=fastest --warm-rung=simdpar --warm-seconds=0.02 --window=40 \
+	  --benchmark_repetitions=$(LIMIT_REPS) --benchmark_report_aggregates_only=true --benchmark_min_time=0.1 \
+	  --benchmark_enable_random_interleaving=true --benchmark_context=repetitions=$(LIMIT_REPS) \
+	  --benchmark_out=$(LIMIT_OUT).json --benchmark_out_format=json
+	$(PYTHON) bench/limit.py $(LIMIT_OUT).json --probe $(LIMIT_OUT)_probe.json --cores $(LIMIT_OUT)_cores.json \
+	  --csv $(LIMIT_OUT).csv --plot plots/limit.png --readme README.md
+else
 sweep: all deps-plots view
-	@[ -n "$(SWEEP_SIZES)" ] || { echo "SWEEP must be default or full (got '$(SWEEP)')"; exit 2; }
+	@[ -n "$(SWEEP_SIZES)" ] || { echo "SWEEP must be default, full or large (got '$(SWEEP)')"; exit 2; }
 	@mkdir -p results
 	$(BUILD)/bin/sph-naive --list > $(BUILD)/registry.tsv
 	$(BUILD)/bin/sph_bench --sizes=$(SWEEP_SIZES) --progress --max-step-seconds=$(SWEEP_MAX_STEP_S) \
+	  --calibrate --pin-core=fastest \
 	  --benchmark_repetitions=$(SWEEP_REPS) --benchmark_report_aggregates_only=true --benchmark_min_time=0.2 \
 	  --benchmark_enable_random_interleaving=true --benchmark_context=repetitions=$(SWEEP_REPS) \
 	  --benchmark_out=$(SWEEP_OUT).json --benchmark_out_format=json
 	$(PYTHON) bench/summarise.py $(SWEEP_OUT).json --csv $(SWEEP_OUT).csv --readme README.md --plots plots \
 	  --registry $(BUILD)/registry.tsv
+endif
 
 ## make bench: the same Google Benchmark harness at BENCH_SIZES, JSON and CSV only (results/bench_ladder.*)
 BENCH_SIZES ?= 0.05,0.02,0.01,0.005
@@ -89,6 +112,17 @@ stability: all deps-plots
 	@mkdir -p results
 	$(BUILD)/bin/sph-naive --list > $(BUILD)/registry.tsv
 	$(PYTHON) bench/stability.py $(BUILD) --csv results/stability.csv --readme README.md
+
+## make bench-skin: the neighbour-list skin against time per step (Verlet and SIMD at 67,600 particles);
+##                  results/skin.csv, the README skin table
+SKINS ?= 0.1 0.2 0.3 0.5 0.8
+bench-skin: all
+	@mkdir -p results
+	for s in $(SKINS); do $(BUILD)/bin/sph_bench --rungs=verlet,simd --sizes=0.0025 --skin=$$s --window=40 \
+	  --pin-core=fastest --benchmark_repetitions=5 --benchmark_report_aggregates_only=true --benchmark_min_time=0.2 \
+	  --benchmark_enable_random_interleaving=true --benchmark_out=results/skin_$$s.json \
+	  --benchmark_out_format=json || exit 1; done
+	$(PYTHON) bench/skin.py $(foreach s,$(SKINS),results/skin_$(s).json) --csv results/skin.csv --readme README.md
 
 ## make bench-physics: what viscosity and walls cost when compiled in (results/physics_cost.json)
 bench-physics: all

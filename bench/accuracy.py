@@ -90,7 +90,7 @@ def rungs_of(build):
         for line in f:
             if line.startswith("#") or not line.strip():
                 continue
-            ident, name, kind, parent, section, precisions, summary = line.rstrip("\n").split("\t")
+            ident, name, kind, parent, section, precisions = line.rstrip("\n").split("\t")[:6]
             rows.append({"ident": ident, "name": name, "kind": kind, "precisions": precisions.split(",")})
     return rows
 

@@ -9,13 +9,19 @@
 //
 //   build/bin/sph_bench [--sizes=0.05,0.02,0.01,0.005] [--rungs=naive,nostate] [--window=10]
 //                       [--max-threads=N] [--max-step-seconds=S] [--scene=dam] [--progress]
+//                       [--calibrate] [--pin-core=K|fastest] [--warm-rung=static] [--warm-seconds=0.1] [--skin=S]
 //                       [Google Benchmark flags]
 // --scene: any scene of --help (default dam, the report's workload); e.g. dam-mm, a small fluid body,
 // for BBox against NoState.
+// --calibrate: each core's one-thread rate (NoState, pinned) before and after, in the JSON context and in
+// $SPH_CALIBRATION_OUT; --pin-core: where one-thread points run (fastest: the faster core of the calibration);
+// --warm-rung / --warm-seconds: the warm-up (the large sweep warms with SimdPar for 0.02 s); --skin: the list
+// rungs' skin (Params::skin).
 // --max-step-seconds: a point whose validation step took longer is skipped (with its measured step
 // time as the reason), never extrapolated: how the sweep keeps Naive to the sizes it can afford.
 #include <benchmark/benchmark.h>
 #include <omp.h>
+#include <sched.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -32,6 +38,7 @@
 #include "bench/provenance.hpp"
 #include "common/registry.hpp"
 #include "common/scene.hpp"
+#include "common/simd_kernels.hpp"
 #include "common/validate.hpp"
 #include "common/workload.hpp"
 
@@ -49,11 +56,92 @@ struct Options {
   double max_step_seconds = 0;  // 0: no limit
   bool progress = false;
   Scene scene = Scene::dam;
+  bool calibrate = false;                // --calibrate: each core's one-thread rate, before and after the timings
+  int pin_core = -1;                     // --pin-core=K: one-thread points run pinned to core K; -2: the fastest
+  std::string warm_rung = "static";      // --warm-rung: the rung that warms the dam up before timing
+  double warm_seconds = kWarmupSeconds;  // --warm-seconds: how long it falls before timing
 };
+
+// ---- the machine's cores ------------------------------------------------------------------------------
+
+/// The machine's processors, counted before anything is pinned (omp_get_num_procs counts the calling
+/// thread's affinity mask, so it says 1 once the thread is pinned).
+int machine_processors() {
+  static const int processors = static_cast<int>(sysconf(_SC_NPROCESSORS_ONLN));
+  return processors;
+}
+
+/// Pins the calling thread to one core (or, with core < 0, lets it run on all of them again).
+void pin_to(int core) {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  const int processors = machine_processors();
+  for (int c = 0; c < processors; ++c)
+    if (core < 0 || c == core) CPU_SET(c, &set);
+  sched_setaffinity(0, sizeof set, &set);
+}
+
+/// The one-thread rate (particle-steps per second) of a fixed small workload, pinned to each core in turn,
+/// interleaved over 5 rounds, median per core: what each core delivers now. On this VM one core is at times
+/// 1.5x slower than the other, and which one changes (README), so a parallel figure is read against the
+/// sum of these (the machine's capacity), not against twice one core.
+std::vector<double> calibrate_cores() {
+  const int processors = machine_processors();
+  Params p = workload_params(1e-2f);
+  const ParticleState<float> start = initial_state<float>(p);
+  std::vector<std::vector<double>> rates(processors);
+  omp_set_num_threads(1);
+  for (int round = 0; round < 5; ++round) {
+    for (int core = 0; core < processors; ++core) {
+      pin_to(core);
+      auto sim = find_rung_entry("nostate").make_float(RungConfig{p, start.n});
+      sim->load(start);
+      PhaseTimes ignored;
+      const auto t0 = WallClock::now();
+      constexpr int kSteps = 40;
+      for (int s = 0; s < kSteps; ++s) timed_step(*sim, s == 0, p.dt, ignored);
+      rates[core].push_back(kSteps * static_cast<double>(start.n) / seconds_since(t0));
+    }
+  }
+  pin_to(-1);
+  std::vector<double> medians;
+  for (auto& r : rates) {
+    std::sort(r.begin(), r.end());
+    medians.push_back(r[r.size() / 2]);
+  }
+  return medians;
+}
+
+std::string format_rates(const std::vector<double>& rates) {
+  std::ostringstream out;
+  out.precision(4);
+  for (std::size_t c = 0; c < rates.size(); ++c) out << (c ? "," : "") << rates[c];
+  return out.str();
+}
+
+int& pinned_core() {
+  static int core = -1;
+  return core;
+}
 
 Scene& workload_scene() {
   static Scene scene = Scene::dam;
   return scene;
+}
+
+std::string& warm_rung() {
+  static std::string rung = "static";
+  return rung;
+}
+
+float& list_skin() {
+  static float skin = Params{}.skin;
+  return skin;
+}
+
+double& warm_seconds() {
+  static double seconds = kWarmupSeconds;
+  return seconds;
 }
 
 /// "which rung, which n, how far" on stderr, once per point and repetition.
@@ -84,13 +172,16 @@ const Workload& workload(float h) {
     slot = std::make_unique<Workload>();
     slot->params = workload_params(h);
     slot->params.scene = workload_scene();
+    slot->params.skin = list_skin();
+#pragma omp parallel
+    pin_to(-1);  // the warm-up runs on every core, whatever the last point was pinned to
     // Static on every core: all parallel rungs give the same bits at any thread count, so the warm state
     // is the same on every machine, and large sizes warm up in parallel.
-    omp_set_num_threads(omp_get_num_procs());
-    std::unique_ptr<Simulation<float>> warm = find_rung_entry("static").make_float(RungConfig{slot->params, 0});
+    omp_set_num_threads(machine_processors());
+    std::unique_ptr<Simulation<float>> warm = find_rung_entry(warm_rung()).make_float(RungConfig{slot->params, 0});
     warm->load(initial_state<float>(slot->params));
     PhaseTimes ignored;
-    const long long steps = warmup_steps(slot->params);
+    const long long steps = static_cast<long long>(warm_seconds() / static_cast<double>(slot->params.dt) + 0.5);
     for (long long s = 0; s < steps; ++s) {
       warm->compute_forces(ignored);
       warm->integrate(s == 0, slot->params.dt, ignored);
@@ -181,6 +272,15 @@ void run_window(benchmark::State& bench, const RungEntry& entry, float h, int th
     return;
   }
   omp_set_num_threads(threads);
+  // One-thread points on a named core; parallel ones on all cores. Every thread of the team is unpinned:
+  // a pool thread started while the main thread was pinned inherited its single core, and two threads on
+  // one core would time the scheduler's slices (measured: 17x slower).
+  if (threads == 1) {
+    pin_to(pinned_core());
+  } else {
+#pragma omp parallel num_threads(threads)
+    pin_to(-1);
+  }
   std::unique_ptr<Simulation<float>> sim;
   try {
     sim = entry.make_float(RungConfig{w.params, w.start.n});
@@ -190,14 +290,16 @@ void run_window(benchmark::State& bench, const RungEntry& entry, float h, int th
   }
   // Validated on every invocation (Google Benchmark calls this once per repetition): cheap next to
   // the timing, and it is also what first touches a fresh rung's memory outside the timed loop.
-  const SameStateErrors errors = same_state_errors(*sim, w.start, w.params);
+  const SameStateErrors errors = gated_state_errors(entry.info->gate, *sim, w.start, w.params);
   if (!errors.pass()) {
     validation_failed = true;
-    bench.SkipWithError(("VALIDATION FAILED against Naive: " + errors.describe()).c_str());
+    bench.SkipWithError(
+        ("VALIDATION FAILED (gate " + std::string(gate_name(entry.info->gate)) + "): " + errors.describe()).c_str());
     return;
   }
 
   PhaseTimes phases;
+  const ListStats before = sim->list_stats();
   for (auto _ : bench) {
     bench.PauseTiming();
     sim->load(w.start);
@@ -217,6 +319,17 @@ void run_window(benchmark::State& bench, const RungEntry& entry, float h, int th
   bench.counters["dt"] = w.params.dt;
   bench.counters["steps_per_iteration"] = window;
   bench.counters["particle_steps_per_s"] = benchmark::Counter(particle_steps, benchmark::Counter::kIsRate);
+  // Neighbour-list rungs: entries per particle (a full list counts each pair twice), rebuilds per step
+  // (each iteration's load() is one more build, not counted), and bytes per particle.
+  const ListStats after = sim->list_stats();
+  if (after.force_passes > before.force_passes) {
+    const double passes = static_cast<double>(after.force_passes - before.force_passes);
+    const double loads = static_cast<double>(bench.iterations());
+    bench.counters["listed_per_particle"] = static_cast<double>(after.listed) / static_cast<double>(w.start.n);
+    bench.counters["rebuilds_per_step"] = (static_cast<double>(after.rebuilds - before.rebuilds) - loads) / passes;
+    bench.counters["bytes_per_particle"] = static_cast<double>(after.bytes) / static_cast<double>(w.start.n);
+    bench.counters["list_bytes_per_particle"] = static_cast<double>(after.list_bytes) / static_cast<double>(w.start.n);
+  }
   bench.counters["density_error"] = errors.density;
   bench.counters["acceleration_error"] = errors.acceleration;
   for (std::size_t p = 0; p < static_cast<std::size_t>(Phase::count); ++p)
@@ -257,6 +370,24 @@ Options parse_options(int& argc, char** argv) {
           std::exit(2);
         }
         o.scene = *scene;
+      } else if (arg.rfind("--skin=", 0) == 0) {
+        list_skin() = static_cast<float>(parse_real("--skin", value("--skin=")));
+      } else if (arg.rfind("--warm-seconds=", 0) == 0) {
+        o.warm_seconds = parse_real("--warm-seconds", value("--warm-seconds="));
+      } else if (arg == "--calibrate") {
+        o.calibrate = true;
+      } else if (arg.rfind("--pin-core=", 0) == 0) {
+        const std::string v = value("--pin-core=");
+        o.pin_core = v == "fastest" ? -2 : static_cast<int>(parse_integer("--pin-core", v));
+        if (o.pin_core < -2 || o.pin_core >= omp_get_num_procs()) {
+          std::fprintf(stderr, "sph_bench: error: --pin-core must be fastest or a core in [0, %d)\n",
+                       omp_get_num_procs());
+          std::exit(2);
+        }
+      } else if (arg.rfind("--warm-rung=", 0) == 0) {
+        o.warm_rung = value("--warm-rung=");
+        const RungInfo& info = find_rung(o.warm_rung);
+        (void)info;
       } else if (arg == "--progress") {
         o.progress = true;
       } else if (arg.rfind("--max-threads=", 0) == 0) {
@@ -280,12 +411,15 @@ Options parse_options(int& argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  machine_processors();  // counted now, before any thread is pinned
   const Options options = parse_options(argc, argv);
   workload_scene() = options.scene;
+  warm_rung() = options.warm_rung;
+  warm_seconds() = options.warm_seconds;
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 2;
 
-  const int processors = omp_get_num_procs();
+  const int processors = machine_processors();
   const int max_threads = options.max_threads > 0 ? options.max_threads : processors;
   std::vector<const RungEntry*> selected;
   for (const RungEntry& entry : all_rungs()) {
@@ -293,6 +427,18 @@ int main(int argc, char** argv) {
         std::find(options.rungs.begin(), options.rungs.end(), entry.info->ident) != options.rungs.end())
       selected.push_back(&entry);
   }
+  std::vector<double> rates_before;
+  if (options.calibrate || options.pin_core == -2) {
+    rates_before = calibrate_cores();
+    std::fprintf(stderr, "sph_bench: one-thread rate per core (NoState, h = 0.01, particle-steps/s): %s\n",
+                 format_rates(rates_before).c_str());
+    benchmark::AddCustomContext("core_rates_before", format_rates(rates_before));
+  }
+  pinned_core() =
+      options.pin_core == -2
+          ? static_cast<int>(std::max_element(rates_before.begin(), rates_before.end()) - rates_before.begin())
+          : options.pin_core;
+  benchmark::AddCustomContext("one_thread_core", pinned_core() < 0 ? "any" : std::to_string(pinned_core()));
   plan_affordability(options, selected);
   for (const RungEntry* selected_entry : selected) {
     const RungEntry& entry = *selected_entry;
@@ -313,11 +459,28 @@ int main(int argc, char** argv) {
   }
 
   add_provenance_context(processors);
-  benchmark::AddCustomContext("workload", std::string(scene_name(options.scene)) +
-                                              ", dt = 1e-4 * min(1, h / 1e-2), warmed 0.1 s by Static, window of " +
-                                              std::to_string(options.window) + " steps, no output");
+  benchmark::AddCustomContext("simd_target", simd_target_name());
+  benchmark::AddCustomContext("skin", std::to_string(list_skin()));
+  benchmark::AddCustomContext("workload",
+                              std::string(scene_name(options.scene)) + ", dt = 1e-4 * min(1, h / 1e-2), warmed " +
+                                  std::to_string(options.warm_seconds).substr(0, 5) + " s by " + options.warm_rung +
+                                  ", window of " + std::to_string(options.window) + " steps, no output");
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
+  if (options.calibrate) {
+    // Again after the timings: the JSON is written, so the second reading goes to stderr and to
+    // SPH_CALIBRATION_OUT (the sweep's sidecar file), for summarise.py to average with the first.
+    const std::vector<double> rates_after = calibrate_cores();
+    std::fprintf(stderr, "sph_bench: one-thread rate per core after the timings: %s\n",
+                 format_rates(rates_after).c_str());
+    if (const char* path = std::getenv("SPH_CALIBRATION_OUT")) {
+      if (std::FILE* f = std::fopen(path, "w")) {
+        std::fprintf(f, "{\"core_rates_before\": [%s], \"core_rates_after\": [%s]}\n",
+                     format_rates(rates_before).c_str(), format_rates(rates_after).c_str());
+        std::fclose(f);
+      }
+    }
+  }
   if (validation_failed) {
     std::fprintf(stderr, "sph_bench: a rung failed validation against Naive; its timings were not taken\n");
     return 3;

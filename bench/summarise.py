@@ -23,7 +23,7 @@ TABLE_BEGIN = "<!-- ladder-table:begin (bench/summarise.py rewrites this table) 
 TABLE_END = "<!-- ladder-table:end -->"
 PARALLEL_BEGIN = "<!-- parallel-table:begin (bench/summarise.py rewrites this table) -->"
 PARALLEL_END = "<!-- parallel-table:end -->"
-PHASES = ["bin", "density", "force", "integrate", "check"]
+PHASES = ["bin", "lists", "density", "force", "integrate", "check"]
 NAME = re.compile(r"^(?P<rung>[a-z0-9_]+)/h:(?P<h>[0-9.e-]+)/threads:(?P<threads>\d+)/real_time(?:_(?P<stat>\w+))?$")
 
 
@@ -152,7 +152,9 @@ def parallel_table(ctx, points, order, parallel):
     top = max((t for (r, t) in med if r in parallel), default=1)
     sizes = sorted({n for (r, t), v in med.items() if r in parallel for n, _, _ in v})
     nostate = {n: ms for n, ms, _ in med.get(("nostate", 1), [])}
-    head = " | ".join(f"n = {n}: ms/step (x NoState, x own 1 thread)" for n in sizes)
+    capacity = capacity_ratio(ctx)
+    head = " | ".join(f"n = {n}: ms/step (x NoState, x own 1 thread" + (", % of capacity)" if capacity else ")")
+                      for n in sizes)
     lines = [f"| rung ({top} threads) | {head} |", "|---" * (len(sizes) + 1) + "|"]
     for rung in sorted(parallel, key=lambda r: order.get(r, 99)):
         one = {n: ms for n, ms, _ in med.get((rung, 1), [])}
@@ -160,15 +162,31 @@ def parallel_table(ctx, points, order, parallel):
         for n, ms, _ in med.get((rung, top), []):
             vs_nostate = f"x{nostate[n] / ms:.2f}" if n in nostate else "-"
             vs_own = f"x{one[n] / ms:.2f}" if n in one else "-"
-            cells.append(f"{ms:.3g} ({vs_nostate}, {vs_own})")
+            eff = f", {100 * one[n] / ms / capacity:.0f}%" if capacity and n in one else ""
+            cells.append(f"{ms:.3g} ({vs_nostate}, {vs_own}{eff})")
         if cells:
             lines.append(f"| `{rung}` | " + " | ".join(cells) + " |")
     lines.append("")
     lines.append(f"Median of {ctx.get('repetitions', 'the')} repetitions on `{ctx.get('cpu_model', '?').strip()}` "
                  f"({ctx.get('cores', '?')} cores, so {top} threads is the most that is not oversubscribed), commit "
-                 f"`{ctx.get('git_commit', '?')}`, {ctx.get('date', '')}. Every point was validated against Naive "
-                 "before it was timed; all parallel rungs compute the same bits at every thread count.")
+                 f"`{ctx.get('git_commit', '?')}`, {ctx.get('date', '')}. Every point was validated (its gate) "
+                 "before it was timed; every parallel rung computes the same bits at every thread count."
+                 + (f" Capacity: the cores' one-thread rates ({ctx.get('core_rates_before')} particle-steps/s, "
+                    f"NoState pinned to each core) sum to {capacity:.2f}x the rate of core "
+                    f"{ctx.get('one_thread_core')}, where the one-thread points ran; % of capacity is the speedup "
+                    "over the rung's own one-thread time divided by that." if capacity else ""))
     return "\n".join(lines)
+
+
+def capacity_ratio(ctx):
+    """The machine's capacity in units of the core the one-thread points were pinned to: the sum of the
+    cores' calibrated one-thread rates over that core's rate (2.0 on two equal cores); None if not measured."""
+    rates = ctx.get("core_rates_before")
+    core = ctx.get("one_thread_core", "any")
+    if not rates or core == "any":
+        return None
+    r = [float(x) for x in rates.split(",")]
+    return sum(r) / r[int(core)]
 
 
 def plots(points, order, outdir, serial):

@@ -75,6 +75,7 @@ void validate(const Params& p) {
   if (!(p.rho0 > 0)) refuse("-d (reference density rho0)", format_value(p.rho0), "rho0 > 0");
   if (!(p.k >= 0)) refuse("-k (bulk modulus)", format_value(p.k), "k >= 0");
   if (!(p.mu >= 0)) refuse("-v (viscosity)", format_value(p.mu), "mu >= 0");
+  if (!(p.skin >= 0 && p.skin <= 2)) refuse("--skin", format_value(p.skin), "0 <= skin <= 2 (fractions of h)");
   if (p.threads < 0) refuse("--threads", format_value(p.threads), "an integer >= 1");
   if (static_cast<double>(p.frames) * p.steps_per_frame > 1e12)
     refuse("-F x -f (total steps)", format_value(static_cast<double>(p.frames) * p.steps_per_frame),
@@ -146,6 +147,7 @@ CommandLine parse_command_line(int argc, const char* const* argv) {
          gravity_given = true;
        }},
       {nullptr, "--scene", true, [&](const std::string&, const std::string& v) { p.scene = parse_scene(v); }},
+      {nullptr, "--skin", true, real_into(p.skin)},
       {nullptr, "--threads", true,
        [&](const std::string& flag, const std::string& v) {
          int_into(p.threads)(flag, v);
@@ -247,6 +249,9 @@ std::string usage(const std::string& program) {
       << "      --seed N               the perturbation's random seed (default 1)\n"
       << "      --final-state FILE     also write the last frame's particles: id,x,y,vx,vy,rho,p (CSV;\n"
       << "                             after a failed check, the state it refused)\n"
+      << "      --skin S               neighbour-list rungs: lists hold pairs within (1 + S) h and are rebuilt\n"
+      << "                             when a particle has moved S h / 2 since the last build (default " << d.skin
+      << ")\n"
       << "      --threads N            OpenMP threads for parallel rungs (default: OMP_NUM_THREADS)\n"
       << "      --json                 print one JSON summary object as the last line of stdout\n"
       << "      --no-output            write no frames (for timing and Cachegrind)\n"

@@ -43,6 +43,7 @@ struct Params {
   float g = 9.8f;                  // -g: gravity strength
 
   Scene scene = Scene::dam;  // --scene
+  float skin = 0.3f;         // --skin: neighbour-list skin as a fraction of h (list rungs; measured default)
   int threads = 0;           // --threads; 0 = leave OMP_NUM_THREADS / the OpenMP default alone
   std::string observables;   // --observables: per-frame CSV of observables ("" = none)
   std::string final_state;   // --final-state: the last frame's particles as CSV ("" = none)

@@ -16,11 +16,11 @@ const RungInfo& find_rung(const std::string& ident) {
 
 std::string format_catalogue() {
   std::ostringstream out;
-  out << "# ident\treport name\tkind\tparent\tsection\tprecisions\tsummary\n";
+  out << "# ident\treport name\tkind\tparent\tsection\tprecisions\tgate\tsummary\n";
   for (const RungInfo& r : rung_catalogue()) {
     out << r.ident << '\t' << r.report_name << '\t' << (r.kind == RungKind::serial ? "serial" : "parallel") << '\t'
         << (r.parent.empty() ? "-" : r.parent) << '\t' << r.section << '\t' << (r.has_double ? "float,double" : "float")
-        << '\t' << r.summary << '\n';
+        << '\t' << gate_name(r.gate) << '\t' << r.summary << '\n';
   }
   return out.str();
 }

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "simulation.hpp"
+#include "validate.hpp"
 
 namespace sph {
 
@@ -19,6 +20,7 @@ struct RungInfo {
   std::string parent;   // the rung this one changes ("" for Naive)
   std::string section;  // where the report describes it, or "ours"
   bool has_double;      // also built as sph-<ident>-f64
+  Gate gate;            // how it is validated before timing (validate.hpp)
   std::string summary;  // its delta, one line
 };
 

@@ -16,6 +16,7 @@
 #include "params.hpp"
 #include "state.hpp"
 #include "timer.hpp"
+#include "verlet_skin.hpp"
 
 namespace sph {
 
@@ -46,6 +47,9 @@ class Simulation {
   /// Every pair (i < j, original indices) that the rung's own traversal finds within h, for the
   /// neighbour-set tests: it must equal the brute-force set. May rebuild the rung's grid.
   [[nodiscard]] virtual std::vector<std::pair<std::uint32_t, std::uint32_t>> interacting_pairs() = 0;
+
+  /// Neighbour-list rungs: list length, rebuilds and memory (common/verlet_skin.hpp); others report zeros.
+  [[nodiscard]] virtual ListStats list_stats() const { return {}; }
 };
 
 /// One time step as the driver runs it: forces, leapfrog and walls, then the state check (timed as its
@@ -74,6 +78,11 @@ using RungFactory = std::unique_ptr<Simulation<Real>> (*)(const RungConfig&);
 
 /// Defines the rung's factories sph_rung_<ident>_f32 (and _f64): the names the generated registry
 /// and the rung's executable link against. Use once per rung file, at global scope.
+/// SPH_RUNG_FLOAT_TYPE(ident, Type): the same for a float-only rung that is a class, not a template.
+#define SPH_RUNG_FLOAT_TYPE(ident, Type)                                                              \
+  std::unique_ptr<::sph::Simulation<float>> sph_rung_##ident##_f32(const ::sph::RungConfig& config) { \
+    return std::make_unique<Type>(config);                                                            \
+  }
 #define SPH_RUNG_FLOAT(ident, Template)                                                               \
   std::unique_ptr<::sph::Simulation<float>> sph_rung_##ident##_f32(const ::sph::RungConfig& config) { \
     return std::make_unique<Template<float>>(config);                                                 \

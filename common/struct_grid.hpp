@@ -5,11 +5,13 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <utility>
 #include <vector>
 
 #include "box_pairs.hpp"
 #include "grid.hpp"
+#include "particle.hpp"
 #include "timer.hpp"
 
 namespace sph {
@@ -76,6 +78,32 @@ inline void reshuffle(const Grid& grid, const ParticleGrid<P>& from, ParticleGri
     P* dst = box_end[grid.box_of(p->x, p->y)]++;
     *dst = *p;
     to.ids[dst - base] = *id;
+  }
+}
+
+/// The state check over a grid's particles in storage order, naming them by their original index.
+template <class P>
+inline std::optional<CheckFailure> check_grid(const ParticleGrid<P>& g, const CheckLimits& limits) {
+  for (std::size_t k = 0; k < g.particles.size(); ++k)
+    if (auto failure = check_struct_particle(g.ids[k], g.particles[k], limits)) return failure;
+  return std::nullopt;
+}
+
+/// The grid's particles back in original order.
+template <class P, class Real>
+inline void store_grid(const ParticleGrid<P>& g, Real mass, ParticleState<Real>& out) {
+  out.resize(g.particles.size());
+  out.mass = mass;
+  for (std::size_t k = 0; k < g.particles.size(); ++k) store_particle(g.particles[k], out, g.ids[k]);
+}
+
+/// The grid's positions as a float32 frame in original order.
+template <class P>
+inline void grid_positions(const ParticleGrid<P>& g, std::vector<float>& xy) {
+  xy.resize(2 * g.particles.size());
+  for (std::size_t k = 0; k < g.particles.size(); ++k) {
+    xy[2 * g.ids[k]] = static_cast<float>(g.particles[k].x);
+    xy[2 * g.ids[k] + 1] = static_cast<float>(g.particles[k].y);
   }
 }
 

@@ -14,12 +14,12 @@ inline double seconds_since(WallClock::time_point start) {
   return std::chrono::duration<double>(WallClock::now() - start).count();
 }
 
-/// Where a step's time goes. `bin`: building or reshuffling the grid, copies in and out of it;
-/// `density`, `force`: the two pair loops; `integrate`: leapfrog and walls; `check`: the state check;
-/// `output`: frame export and writing.
-enum class Phase : std::size_t { bin, density, force, integrate, check, output, count };
+/// Where a step's time goes. `bin`: building or reshuffling the grid, copies in and out of it (for the
+/// neighbour-list rungs: the sort at a list rebuild); `lists`: building neighbour lists; `density`, `force`: the two
+/// pair loops; `integrate`: leapfrog and walls; `check`: the state check; `output`: frame export and writing.
+enum class Phase : std::size_t { bin, lists, density, force, integrate, check, output, count };
 
-inline constexpr const char* kPhaseNames[] = {"bin", "density", "force", "integrate", "check", "output"};
+inline constexpr const char* kPhaseNames[] = {"bin", "lists", "density", "force", "integrate", "check", "output"};
 
 struct PhaseTimes {
   std::array<double, static_cast<std::size_t>(Phase::count)> seconds{};

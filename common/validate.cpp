@@ -1,5 +1,6 @@
 #include "validate.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -8,11 +9,16 @@
 
 namespace sph {
 
+const char* gate_name(Gate gate) { return gate == Gate::naive ? "naive" : "f64"; }
+
 std::string SameStateErrors::describe() const {
   std::ostringstream out;
   out.precision(3);
-  out << "density error " << density << " (tolerance " << kDensityTolerance << "), acceleration error " << acceleration
-      << " (tolerance " << kAccelerationTolerance << ")";
+  out << "density error " << density << " (tolerance " << density_tolerance << "), acceleration error " << acceleration
+      << " (tolerance " << acceleration_tolerance << ")";
+  if (baseline_acceleration >= 0)
+    out << "; against the double-precision reference, where float Naive's own acceleration error is "
+        << baseline_acceleration;
   return out.str();
 }
 
@@ -87,6 +93,47 @@ SameStateErrors same_state_errors(Simulation<Real>& sim, const ParticleState<Rea
   return e;
 }
 
+namespace {
+
+// Errors of `got` (the rung's rho and a for `state`) against the double-precision reference; the reference's
+// accelerations use got's densities.
+template <class Real>
+SameStateErrors errors_against_double(const ParticleState<Real>& got_real, const ParticleState<Real>& state,
+                                      const Params& p) {
+  const ParticleState<double> got = convert_state<double>(got_real);
+  ParticleState<double> want = convert_state<double>(state);
+  reference_density(want, p);
+  SameStateErrors e;
+  e.density = density_error(got, want.rho);
+  want.rho = got.rho;
+  reference_accelerations(want, p);
+  e.acceleration = acceleration_error(got, want, p);
+  return e;
+}
+
+}  // namespace
+
+template <class Real>
+SameStateErrors f64_state_errors(Simulation<Real>& sim, const ParticleState<Real>& state, const Params& p) {
+  sim.load(state);
+  PhaseTimes times;
+  sim.compute_forces(times);
+  ParticleState<Real> got;
+  sim.store(got);
+  SameStateErrors e;
+  if (got.n == state.n) {
+    e = errors_against_double(got, state, p);
+  } else {
+    e.density = e.acceleration = INFINITY;
+  }
+  ParticleState<Real> naive = state;  // float Naive's bits, at O(n)
+  reference_forces(naive, p);
+  e.baseline_acceleration = errors_against_double(naive, state, p).acceleration;
+  e.density_tolerance = kF64DensityTolerance;
+  e.acceleration_tolerance = std::max(kF64AccelerationTolerance, 2 * e.baseline_acceleration);
+  return e;
+}
+
 template std::vector<double> pair_force_scale<float>(const ParticleState<float>&, const Params&);
 template std::vector<double> pair_force_scale<double>(const ParticleState<double>&, const Params&);
 template SameStateErrors compare_same_state<float>(const ParticleState<float>&, const ParticleState<float>&,
@@ -95,5 +142,7 @@ template SameStateErrors compare_same_state<double>(const ParticleState<double>&
                                                     const Params&);
 template SameStateErrors same_state_errors<float>(Simulation<float>&, const ParticleState<float>&, const Params&);
 template SameStateErrors same_state_errors<double>(Simulation<double>&, const ParticleState<double>&, const Params&);
+template SameStateErrors f64_state_errors<float>(Simulation<float>&, const ParticleState<float>&, const Params&);
+template SameStateErrors f64_state_errors<double>(Simulation<double>&, const ParticleState<double>&, const Params&);
 
 }  // namespace sph

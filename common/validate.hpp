@@ -10,15 +10,33 @@
 
 namespace sph {
 
-/// Densities within 1e-6 relative of Naive's; accelerations within 1e-5 of Naive's relative to the
-/// sum of the particle's pair-force magnitudes (plus g, for particles with no neighbours).
+/// How a rung is validated on a state before it is timed (its registry entry names one).
+///  - naive: within 1e-6 (density) and 1e-5 (acceleration) of Naive's own results in the same precision.
+///    For the starter's arithmetic, at most summed in another order: a one-ulp density is 6e-8.
+///  - f64: against the double-precision reference, for rungs that change the arithmetic itself (float sqrt,
+///    fused multiply-add, reordered products): density within 1e-5; acceleration within 1e-4 or within twice
+///    the error of float Naive itself on the same state, whichever is larger. The second bound is needed
+///    because the starter's float arithmetic is itself far from double in the force: rho_i + rho_j - 2 rho0
+///    cancels to a few units out of 2000, so float keeps about four digits of it. Measured on the
+///    benchmark's warm dam (f64_state_errors): float Naive is 1.8e-4 (n = 4225) and 4.0e-4 (n = 16,900) off
+///    in acceleration, 1.4e-7 and 1.9e-7 in density. So "within 2x" means "not measurably less accurate
+///    than the starter", and any missing pair or wrong term (a 1e-2..1 error) still fails.
+enum class Gate { naive, f64 };
+const char* gate_name(Gate gate);
+
 inline constexpr double kDensityTolerance = 1e-6;
 inline constexpr double kAccelerationTolerance = 1e-5;
+inline constexpr double kF64DensityTolerance = 1e-5;
+inline constexpr double kF64AccelerationTolerance = 1e-4;
 
+/// Errors of a rung's densities and accelerations, with the tolerances of the gate that measured them.
 struct SameStateErrors {
-  double density = 0;       // max over particles of |rho - rho_naive| / rho_naive
-  double acceleration = 0;  // max over particles of |a - a_naive| / (sum_j |f_ij| + |g|)
-  [[nodiscard]] bool pass() const { return density <= kDensityTolerance && acceleration <= kAccelerationTolerance; }
+  double density = 0;       // max over particles of |rho - rho_want| / rho_want
+  double acceleration = 0;  // max over particles of |a - a_want| / (sum_j |f_ij| + |g|)
+  double density_tolerance = kDensityTolerance;
+  double acceleration_tolerance = kAccelerationTolerance;
+  double baseline_acceleration = -1;  // f64 gate: float Naive's own acceleration error on the state (-1: unused)
+  [[nodiscard]] bool pass() const { return density <= density_tolerance && acceleration <= acceleration_tolerance; }
   [[nodiscard]] std::string describe() const;
 };
 
@@ -39,5 +57,18 @@ SameStateErrors compare_same_state(const ParticleState<Real>& got, const Particl
 /// density tolerance) moves a pair force by up to ~1.3e-5 of its magnitude in a fallen dam.
 template <class Real>
 SameStateErrors same_state_errors(Simulation<Real>& sim, const ParticleState<Real>& state, const Params& params);
+
+/// The same comparison made against the double-precision reference (state converted to double; the
+/// reference's accelerations again use the rung's own densities), with the f64 gate's tolerances; the
+/// acceleration tolerance is max(1e-4, 2 x float Naive's own error measured the same way on the state).
+template <class Real>
+SameStateErrors f64_state_errors(Simulation<Real>& sim, const ParticleState<Real>& state, const Params& params);
+
+/// The comparison the gate names: same_state_errors for naive, f64_state_errors for f64.
+template <class Real>
+SameStateErrors gated_state_errors(Gate gate, Simulation<Real>& sim, const ParticleState<Real>& state,
+                                   const Params& params) {
+  return gate == Gate::naive ? same_state_errors(sim, state, params) : f64_state_errors(sim, state, params);
+}
 
 }  // namespace sph

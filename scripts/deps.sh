@@ -13,6 +13,7 @@ command -v make >/dev/null || missing+=(make)
 command -v valgrind >/dev/null || missing+=(valgrind)
 [ -f /usr/include/gtest/gtest.h ] || missing+=(libgtest-dev)
 [ -f /usr/include/benchmark/benchmark.h ] || missing+=(libbenchmark-dev)
+[ -f /usr/include/hwy/highway.h ] || missing+=(libhwy-dev)
 if [ "$want_plots" = 1 ] && ! /usr/bin/python3 -c 'import matplotlib, numpy' 2>/dev/null; then
   missing+=(python3-matplotlib python3-numpy)
 fi

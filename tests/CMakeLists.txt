@@ -6,6 +6,7 @@ add_executable(sph_tests
   test_cli.cpp
   test_compare.cpp
   test_ladder.cpp
+  test_lists.cpp
   test_parallel.cpp
   test_physics.cpp
   test_scenes.cpp

@@ -122,9 +122,9 @@ void expect_same_state_agreement(const RungEntry& entry) {
     Params p;
     if (name == "lattice h=0.01") p.h = 0.01f;
     auto sim = make_rung<Real>(entry, p);
-    const SameStateErrors e = same_state_errors(*sim, state, p);
-    EXPECT_LE(e.density, 1e-6) << name;
-    EXPECT_LE(e.acceleration, 1e-5) << name;
+    const SameStateErrors e = gated_state_errors(entry.info->gate, *sim, state, p);
+    EXPECT_LE(e.density, e.density_tolerance) << name;
+    EXPECT_LE(e.acceleration, e.acceleration_tolerance) << name;
     EXPECT_TRUE(e.pass()) << name << ": " << e.describe();
   }
 }

@@ -46,10 +46,10 @@ TEST_P(Parallel, SameStateMatchesNaiveAtOneToFourThreads) {
   for (int t = 1; t <= 4; ++t) {
     threads.set(t);
     auto sim = make_rung<float>(entry(), p);
-    const SameStateErrors e = same_state_errors(*sim, fallen, p);
+    const SameStateErrors e = gated_state_errors(entry().info->gate, *sim, fallen, p);
     EXPECT_TRUE(e.pass()) << t << " threads, fallen dam: " << e.describe();
     auto fine_sim = make_rung<float>(entry(), fine);
-    const SameStateErrors f = same_state_errors(*fine_sim, lattice, fine);
+    const SameStateErrors f = gated_state_errors(entry().info->gate, *fine_sim, lattice, fine);
     EXPECT_TRUE(f.pass()) << t << " threads, lattice h = 0.01: " << f.describe();
   }
 }
@@ -72,11 +72,13 @@ TEST_P(Parallel, OutputIsReproducibleAndIndependentOfTheThreadCount) {
 }
 
 TEST(ParallelLadder, EveryParallelRungGivesTheSameBits) {
-  // All of them fix the same summation order (variants/parallel_rung.hpp): padding and scheduling move
-  // data and work, not arithmetic.
+  // All of the report's parallel rungs (and ParBin) fix the same summation order (variants/parallel_rung.hpp):
+  // padding and scheduling move data and work, not arithmetic. Rungs with the f64 gate change the
+  // arithmetic itself, so they are held to their own thread-count independence above instead.
   TempDir dir;
   std::string first_sha, first;
   for (const std::string& ident : parallel_idents()) {
+    if (find_rung(ident).gate != Gate::naive) continue;
     const std::string out = dir.file(ident + ".out");
     ASSERT_EQ(run_command(bin("sph-" + ident) + " -F 50 --threads 2 -o " + out).exit_status, 0);
     if (first_sha.empty()) first_sha = sha256_of(out), first = ident;
@@ -92,14 +94,14 @@ TEST_P(Parallel, MoreThreadsThanColumnsAndAllParticlesInOneColumn) {
   wide.h = 0.6f;
   const ParticleState<float> lattice = initial_state<float>(wide);
   auto sim = make_rung<float>(entry(), wide);
-  EXPECT_TRUE(same_state_errors(*sim, lattice, wide).pass());
+  EXPECT_TRUE(gated_state_errors(entry().info->gate, *sim, lattice, wide).pass());
 
   // h = 0.05 (19 columns), every particle inside column 5.
   Params p;
   ParticleState<float> column = fallen_dam<float>(p, 10);
   for (std::size_t i = 0; i < column.n; ++i) column.x[2 * i] = 5.2f / 19 + 0.5f * (column.x[2 * i] / 0.55f) / 19;
   auto packed = make_rung<float>(entry(), p);
-  EXPECT_TRUE(same_state_errors(*packed, column, p).pass());
+  EXPECT_TRUE(gated_state_errors(entry().info->gate, *packed, column, p).pass());
   PhaseTimes times;
   for (int s = 0; s < 5; ++s) {
     packed->compute_forces(times);

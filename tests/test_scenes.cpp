@@ -94,7 +94,7 @@ TEST(ScenePhysics, EveryRungRunsTheInviscidKernelLikeTheReference) {
   p.mu = 0;
   for (const RungEntry& entry : all_rungs()) {
     auto sim = make_rung<float>(entry, p);
-    const SameStateErrors errors = same_state_errors(*sim, moving, p);
+    const SameStateErrors errors = gated_state_errors(entry.info->gate, *sim, moving, p);
     EXPECT_TRUE(errors.pass()) << entry.info->ident << ": " << errors.describe();
   }
 }

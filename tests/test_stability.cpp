@@ -63,7 +63,7 @@ TEST_P(Stability, CoincidentParticlesGetTheDefinedResultInEveryRung) {
     s.vh[2 + d] = s.vh[d];
   }
   auto sim = make_rung<float>(entry(), p);
-  const SameStateErrors errors = same_state_errors(*sim, s, p);
+  const SameStateErrors errors = gated_state_errors(entry().info->gate, *sim, s, p);
   EXPECT_TRUE(errors.pass()) << errors.describe();
   const ParticleState<float> forces = stored(*sim);
   for (float a : forces.a) ASSERT_TRUE(std::isfinite(a));
@@ -97,7 +97,7 @@ TEST_P(Stability, ParticlesExactlyOnBoxBoundariesAndWallsRunLikeNaive) {
   }
   ASSERT_GT(snapped, 10);
   auto sim = make_rung<float>(entry(), p);
-  const SameStateErrors errors = same_state_errors(*sim, s, p);
+  const SameStateErrors errors = gated_state_errors(entry().info->gate, *sim, s, p);
   EXPECT_TRUE(errors.pass()) << errors.describe();
   auto naive = make_rung<float>(rung_entry("naive"), p);
   sim->load(s);
@@ -118,7 +118,7 @@ TEST_P(Stability, AllParticlesInOneBoxMatchTheReference) {
   s.mass = 0.05f;
   for (float& x : s.x) x = u(rng);
   auto sim = make_rung<float>(entry(), p);
-  const SameStateErrors errors = same_state_errors(*sim, s, p);
+  const SameStateErrors errors = gated_state_errors(entry().info->gate, *sim, s, p);
   EXPECT_TRUE(errors.pass()) << errors.describe();
   EXPECT_EQ(sim->interacting_pairs().size(), 40u * 39 / 2);
 }
@@ -182,7 +182,7 @@ TEST_P(Stability, VerySmallHWithOverAHundredThousandParticles) {
 #endif
   auto sim = entry().make_float(RungConfig{p, n});
   const ParticleState<float> s = initial_state<float>(p);
-  const SameStateErrors errors = same_state_errors(*sim, s, p);
+  const SameStateErrors errors = gated_state_errors(entry().info->gate, *sim, s, p);
   EXPECT_TRUE(errors.pass()) << errors.describe();
   PhaseTimes times;
   sim->load(s);

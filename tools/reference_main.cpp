@@ -45,6 +45,7 @@ const RungInfo kReferenceInfo{"reference",
                               "naive",
                               "-",
                               true,
+                              Gate::naive,
                               "Naive's arithmetic bit for bit with O(n) neighbour lists (the accuracy reference)"};
 
 }  // namespace sph

@@ -50,27 +50,12 @@ class NoStateRung final : public Simulation<Real> {
   }
 
   [[nodiscard]] std::optional<CheckFailure> check() const override {
-    const CheckLimits limits = params_.check_limits();  // once, not per particle
-    for (std::size_t k = 0; k < current_.particles.size(); ++k) {
-      if (auto failure = check_struct_particle(current_.ids[k], current_.particles[k], limits)) return failure;
-    }
-    return std::nullopt;
+    return check_grid(current_, params_.check_limits());  // limits once, not per particle
   }
 
-  void store(ParticleState<Real>& out) const override {
-    out.resize(current_.particles.size());
-    out.mass = mass_;
-    for (std::size_t k = 0; k < current_.particles.size(); ++k)
-      store_particle(current_.particles[k], out, current_.ids[k]);
-  }
+  void store(ParticleState<Real>& out) const override { store_grid(current_, mass_, out); }
 
-  void positions(std::vector<float>& xy) const override {
-    xy.resize(2 * current_.particles.size());
-    for (std::size_t k = 0; k < current_.particles.size(); ++k) {
-      xy[2 * current_.ids[k]] = static_cast<float>(current_.particles[k].x);
-      xy[2 * current_.ids[k] + 1] = static_cast<float>(current_.particles[k].y);
-    }
-  }
+  void positions(std::vector<float>& xy) const override { grid_positions(current_, xy); }
 
   [[nodiscard]] std::vector<std::pair<std::uint32_t, std::uint32_t>> interacting_pairs() override {
     rebin_if_moved();

@@ -2,25 +2,37 @@
 # the benchmark, the sweep and the plots all read this list; `sph-<ident> --list` prints it.
 #
 # sph_rung(<ident> <ReportName> <serial|parallel> <parent ident or -> <report section> <float|float,double>
-#          "<one-line delta>")
+#          <naive|f64> "<one-line delta>")
+# The gate is how every timing (and the ladder tests) validates the rung on a state before it is timed
+# (common/validate.hpp): naive = within 1e-6 / 1e-5 of Naive's own bits in the same precision (the starter's
+# arithmetic, at most in another summation order); f64 = within 1e-5 / 1e-4 of the double-precision reference
+# (rungs that change the arithmetic itself: float sqrt, fused multiply-add, one division for two).
 # The rung's code is variants/<ident>.cpp and must end with SPH_RUNG_FLOAT(<ident>, Template) or
-# SPH_RUNG_FLOAT_AND_DOUBLE(<ident>, Template) to match the precisions given here.
+# SPH_RUNG_FLOAT_AND_DOUBLE(<ident>, Template) (or SPH_RUNG_FLOAT_TYPE(<ident>, Class)) to match the precisions
+# given here.
 
-sph_rung(naive Naive serial - III float,double "the starter: O(n^2) triangle loops over the state vector")
-sph_rung(binned Binned serial naive IV float,double "grid of h-boxes, half-shell pairs; grid allocated every step, O(n*boxes) nested assignment, copies in and out")
-sph_rung(singlealloc SingleAlloc serial binned V-A float,double "grid allocated once with room for n in every box; count and assign in one loop")
-sph_rung(struct Struct serial singlealloc V-A float,double "one array of 36-byte particle_t sorted by box, per-box offsets; O(n) memory")
-sph_rung(ptrmath PtrMath serial struct V-B float,double "grid build and copy back through incremented pointers instead of nested indexing")
-sph_rung(binnedlf BinnedLF serial ptrmath VI float,double "leapfrog and walls run over the binned particles, then one copy back")
-sph_rung(nostate NoState serial binnedlf VI float,double "no state vector: two grids, reshuffle one into the other each step and swap")
-sph_rung(static Static parallel nostate VII-A/B float,double "OpenMP over grid columns, schedule(static, 1): even columns, barrier, odd columns")
-sph_rung(padpart PadPart parallel static VII-C float,double "particle_t padded and aligned to a 64-byte cache line against false sharing")
-sph_rung(padbox PadBox parallel static VII-C float,double "36-byte particles, every box starting on a cache line, box head pointer table")
-sph_rung(chunk Chunk parallel padpart VIII-A float,double "schedule(static): one contiguous block of columns per thread")
-sph_rung(dynamic Dynamic parallel padpart VIII-A float,double "schedule(dynamic): columns to the next free thread")
-sph_rung(loadbal LoadBal parallel padpart VIII-B float,double "contiguous column ranges balanced by particle count each step (partitionJobs)")
+sph_rung(naive Naive serial - III float,double naive "the starter: O(n^2) triangle loops over the state vector")
+sph_rung(binned Binned serial naive IV float,double naive "grid of h-boxes, half-shell pairs; grid allocated every step, O(n*boxes) nested assignment, copies in and out")
+sph_rung(singlealloc SingleAlloc serial binned V-A float,double naive "grid allocated once with room for n in every box; count and assign in one loop")
+sph_rung(struct Struct serial singlealloc V-A float,double naive "one array of 36-byte particle_t sorted by box, per-box offsets; O(n) memory")
+sph_rung(ptrmath PtrMath serial struct V-B float,double naive "grid build and copy back through incremented pointers instead of nested indexing")
+sph_rung(binnedlf BinnedLF serial ptrmath VI float,double naive "leapfrog and walls run over the binned particles, then one copy back")
+sph_rung(nostate NoState serial binnedlf VI float,double naive "no state vector: two grids, reshuffle one into the other each step and swap")
+sph_rung(static Static parallel nostate VII-A/B float,double naive "OpenMP over grid columns, schedule(static, 1): even columns, barrier, odd columns")
+sph_rung(padpart PadPart parallel static VII-C float,double naive "particle_t padded and aligned to a 64-byte cache line against false sharing")
+sph_rung(padbox PadBox parallel static VII-C float,double naive "36-byte particles, every box starting on a cache line, box head pointer table")
+sph_rung(chunk Chunk parallel padpart VIII-A float,double naive "schedule(static): one contiguous block of columns per thread")
+sph_rung(dynamic Dynamic parallel padpart VIII-A float,double naive "schedule(dynamic): columns to the next free thread")
+sph_rung(loadbal LoadBal parallel padpart VIII-B float,double naive "contiguous column ranges balanced by particle count each step (partitionJobs)")
 
 # After the report (section IX, future work).
-sph_rung(morton Morton serial nostate IX float,double "NoState with boxes numbered along a Z-order (Morton) curve instead of column-major")
-sph_rung(parbin ParBin parallel loadbal VI float,double "LoadBal with the rebin (a parallel stable counting sort) and the state check in parallel too")
-sph_rung(bbox BBox serial nostate IX float,double "NoState with the grid fitted to the particles' bounding box at every rebin (boxes of side h + epsilon)")
+sph_rung(morton Morton serial nostate IX float,double naive "NoState with boxes numbered along a Z-order (Morton) curve instead of column-major")
+sph_rung(parbin ParBin parallel loadbal VI float,double naive "LoadBal with the rebin (a parallel stable counting sort) and the state check in parallel too")
+sph_rung(bbox BBox serial nostate IX float,double naive "NoState with the grid fitted to the particles' bounding box at every rebin (boxes of side h + epsilon)")
+
+# Past the report: the neighbour-list family, toward this machine's limit (README "At the machine's limit").
+sph_rung(verlet Verlet serial nostate ours float,double naive "NoState with CSR half neighbour lists within (1 + skin) h, rebuilt when a particle has moved skin h / 2")
+sph_rung(soa SoA serial verlet ours float naive "Verlet's lists over nine float arrays (structure of arrays), particles sorted along a Z-order curve at each rebuild")
+sph_rung(gather Gather serial soa ours float naive "SoA with full lists: each particle sums its own list and writes only itself")
+sph_rung(simd SIMD serial gather ours float f64 "Gather vectorised with Google Highway over sliced-ELLPACK lists: float sqrt, FMA, one division")
+sph_rung(simdpar SimdPar parallel simd ours float f64 "SIMD on every core: dynamic chunks of particles, the rebuild parallel too")

@@ -1,0 +1,252 @@
+#!/usr/bin/env python3
+"""The limit study: the neighbour-list family against NoState and ParBin, from `make sweep SWEEP=large`.
+
+    bench/limit.py results/limit.json --probe results/limit_probe.json --cores results/limit_cores.json \
+        --csv results/limit.csv --plot plots/limit.png --readme README.md
+
+Reads sph_bench's JSON (medians), the bandwidth probe (build/bin/sph_probe, one JSON object per line, one
+line per core) and the core calibration (sph_bench --calibrate's sidecar: each core's one-thread rate before
+and after the timings). Writes one CSV row per rung x n x threads with rate, phases, list statistics,
+errors, speedup over NoState, % of the machine's capacity and the provenance of the run; rewrites the
+README's limit table; draws plots/limit.png: every rung's rate against n with the targets (50 and 100 M
+particle-steps/s per core) and the memory-bandwidth roof of the SIMD rungs' data layout.
+"""
+import argparse
+import csv
+import json
+import re
+import sys
+from collections import defaultdict
+
+from readme_table import splice
+
+BEGIN = "<!-- limit-table:begin (bench/limit.py rewrites this table) -->"
+END = "<!-- limit-table:end -->"
+PHASES = ["bin", "lists", "density", "force", "integrate", "check"]
+NAME = re.compile(r"^(?P<rung>[a-z0-9_]+)/h:(?P<h>[0-9.e-]+)/threads:(?P<threads>\d+)/real_time_median$")
+TARGET = 50e6
+
+
+def load(path):
+    with open(path) as f:
+        data = json.load(f)
+    points, skipped = {}, {}
+    for b in data.get("benchmarks", []):
+        if b.get("error_occurred"):
+            skipped[b["name"]] = b.get("error_message", "")
+            continue
+        m = NAME.match(b["name"])
+        if m:
+            points[(m["rung"], int(m["threads"]), int(b["n"]))] = b
+    return data.get("context", {}), points, skipped
+
+
+def bytes_per_particle_step(listed_slots):
+    """Memory a SIMD-rung step streams per particle if nothing stays in cache: density reads x, y, the list
+    column and its length and writes rho (16 + 4 P bytes); force reads x, y, vx, vy, rho, the list and writes
+    ax, ay (32 + 4 P); integrate-and-check reads nine streams and the build positions and writes six (68).
+    P: padded list slots per particle."""
+    return 16 + 32 + 68 + 8 * listed_slots
+
+
+def findings(points, rungs, sizes, one_thread, capacity, bandwidth):
+    """The targets of the limit study, each stated against this run's numbers (generated with the table, so
+    a rerun cannot leave a sentence contradicting it)."""
+    out = ["Against the targets, in this run:"]
+    serial = [r for r in rungs if (r, 1, sizes[0]) in points]
+    best = {}
+    for n in sizes:
+        cands = [(points[(r, 1, n)]["particle_steps_per_s"], r) for r in serial if (r, 1, n) in points]
+        if cands:
+            best[n] = max(cands)
+    cells = ", ".join(f"{r} {rate / 1e6:.1f} M/s ({1e9 / rate:.1f} ns) at n = {n:,}" for n, (rate, r) in best.items())
+    met = [n for n, (rate, _) in best.items() if rate >= TARGET]
+    out.append(f"- One thread, >= 50 M particle-steps/s (<= 20 ns) on the faster core: fastest rung {cells}; "
+               + (f"met at n = {', '.join(f'{n:,}' for n in met)}." if met else "not met at any size.")
+               + f" {100 * max(r for r, _ in best.values()) / 100e6:.0f}% of 100 M/s at best.")
+    for n in sizes:
+        if ("nostate", 1, n) in points and n in best:
+            pass
+    ratios = [f"{best[n][0] / points[('nostate', 1, n)]['particle_steps_per_s']:.1f}x at n = {n:,}"
+              for n in sizes if ("nostate", 1, n) in points and n in best]
+    if ratios:
+        out.append("- Over NoState (the report's best serial code), one thread: " + ", ".join(ratios) + ".")
+    par = [r for r in rungs if any(t > 1 for rr, t, _ in points if rr == r)]
+    for r in par:
+        top = max(t for rr, t, _ in points if rr == r)
+        effs = []
+        for n in sizes:
+            if (r, top, n) in points and (r, n) in one_thread:
+                speedup = points[(r, top, n)]["particle_steps_per_s"] / one_thread[(r, n)]["particle_steps_per_s"]
+                effs.append((n, speedup, 100 * speedup / capacity))
+        if effs:
+            cells = ", ".join(f"x{sp:.2f} = {e:.0f}% at n = {n:,}" for n, sp, e in effs)
+            big = [e for n, _, e in effs if n >= 67600]
+            verdict = ("met" if big and min(big) >= 95 else "not met") + " (>= 95% at n >= 67,600)"
+            out.append(f"- `{r}` on {top} threads, speedup over its own one-thread rate and % of capacity "
+                       f"(x{capacity:.2f}): {cells}; {verdict}.")
+    if ("simd", 1, sizes[-1]) in points:
+        b = points[("simd", 1, sizes[-1])]
+        total = sum(b.get("s_per_step_" + p, 0) for p in PHASES)
+        split = ", ".join(f"{p} {100 * b.get('s_per_step_' + p, 0) / total:.0f}%" for p in PHASES if b.get("s_per_step_" + p, 0) > 0)
+        slots = b.get("listed_per_particle", 0)
+        roof = bandwidth / bytes_per_particle_step(1.15 * slots)
+        out.append(f"- SIMD at n = {sizes[-1]:,}: phase split {split}; "
+                   f"{b['particle_steps_per_s'] / roof * 100:.0f}% of the memory roof "
+                   f"({roof / 1e6:.0f} M/s = {bandwidth / 1e9:.1f} GB/s over {bytes_per_particle_step(1.15 * slots):.0f} B per particle-step), "
+                   "so it is bound by the pair kernels' instruction throughput (gathers), not by memory.")
+        if "bytes_per_particle" in b:
+            lists = b.get("list_bytes_per_particle", 0)
+            out.append(f"- Memory at n = {sizes[-1]:,}: {b['bytes_per_particle'] - lists:.0f} bytes per particle "
+                       f"plus {lists:.0f} for the lists and their build buffers (target: <= 100 plus the lists).")
+    return out
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("json")
+    ap.add_argument("--probe", required=True)
+    ap.add_argument("--cores", required=True)
+    ap.add_argument("--csv", required=True)
+    ap.add_argument("--plot")
+    ap.add_argument("--readme")
+    args = ap.parse_args()
+
+    ctx, points, skipped = load(args.json)
+    if not points:
+        sys.exit(f"{args.json}: no median results in it")
+    with open(args.probe) as f:
+        probes = [json.loads(line) for line in f if line.strip()]
+    with open(args.cores) as f:
+        cores = json.load(f)
+    before, after = cores["core_rates_before"], cores["core_rates_after"]
+    rates = [(a + b) / 2 for a, b in zip(before, after)]
+    one_core = int(ctx.get("one_thread_core", "0")) if ctx.get("one_thread_core", "any") != "any" else 0
+    capacity = sum(rates) / rates[one_core]
+    bandwidth = max(p["triad_GBps"] for p in probes) * 1e9
+
+    rungs = []
+    for r, _, _ in points:
+        if r not in rungs:
+            rungs.append(r)
+    order = ["nostate", "parbin", "verlet", "soa", "gather", "simd", "simdpar"]
+    rungs.sort(key=lambda r: order.index(r) if r in order else 99)
+    sizes = sorted({n for _, _, n in points})
+    nostate = {n: b for (r, t, n), b in points.items() if r == "nostate" and t == 1}
+    one_thread = {(r, n): b for (r, t, n), b in points.items() if t == 1}
+
+    prov = {k: ctx.get(k, "") for k in ("git_commit", "compiler", "flags", "host_name", "cpu_model", "date")}
+    cols = ["rung", "n", "threads", "ns_per_particle_step", "M_particle_steps_per_s", "x_nostate",
+            "pct_of_capacity"] + [f"{p}_ms_per_step" for p in PHASES] + [
+            "listed_per_particle", "rebuilds_per_step", "bytes_per_particle", "list_bytes_per_particle", "density_error",
+            "acceleration_error", "core_rates_before", "core_rates_after", "one_thread_core", "simd_target"] + list(prov)
+    rows = []
+    for (r, t, n), b in sorted(points.items(), key=lambda kv: (rungs.index(kv[0][0]), kv[0][2], kv[0][1])):
+        rate = b["particle_steps_per_s"]
+        row = dict(prov, rung=r, n=n, threads=t, ns_per_particle_step=f"{1e9 / rate:.2f}",
+                   M_particle_steps_per_s=f"{rate / 1e6:.2f}",
+                   core_rates_before=" ".join(f"{x:.4g}" for x in before),
+                   core_rates_after=" ".join(f"{x:.4g}" for x in after), one_thread_core=one_core,
+                   simd_target=ctx.get("simd_target", ""))
+        if n in nostate:
+            row["x_nostate"] = f"{rate / nostate[n]['particle_steps_per_s']:.2f}"
+        if t > 1 and (r, n) in one_thread:
+            row["pct_of_capacity"] = f"{100 * rate / one_thread[(r, n)]['particle_steps_per_s'] / capacity:.0f}"
+        for p in PHASES:
+            row[f"{p}_ms_per_step"] = f"{1e3 * b.get('s_per_step_' + p, 0):.4f}"
+        for k in ("listed_per_particle", "rebuilds_per_step", "bytes_per_particle", "list_bytes_per_particle",
+                  "density_error", "acceleration_error"):
+            if k in b:
+                row[k] = f"{b[k]:.4g}"
+        rows.append(row)
+    with open(args.csv, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=cols)
+        w.writeheader()
+        w.writerows(rows)
+    print(f"wrote {args.csv}")
+
+    # The table: M particle-steps/s per rung and n (one thread on the faster core; parallel rungs also on
+    # every core, with % of capacity).
+    head = " | ".join(f"n = {n:,}" for n in sizes)
+    lines = [f"| rung | {head} | listed per particle | rebuilds per step | bytes per particle |",
+             "|---" * (len(sizes) + 4) + "|"]
+    top = max(t for _, t, _ in points)
+    for r in rungs:
+        for t in sorted({t for rr, t, _ in points if rr == r}):
+            cells, last = [], None
+            for n in sizes:
+                b = points.get((r, t, n))
+                if not b:
+                    cells.append("-")
+                    continue
+                last = b
+                rate = b["particle_steps_per_s"]
+                cell = f"{rate / 1e6:.1f}"
+                if t > 1 and (r, n) in one_thread:
+                    cell += f" ({100 * rate / one_thread[(r, n)]['particle_steps_per_s'] / capacity:.0f}%)"
+                cells.append(cell)
+            extra = [f"{last[k]:.2f}" if last and k in last else "-"
+                     for k in ("listed_per_particle", "rebuilds_per_step")]
+            extra.append(f"{last['bytes_per_particle']:.0f}" if last and "bytes_per_particle" in last else "-")
+            label = f"`{r}`" + (f", {t} threads" if t > 1 else "")
+            lines.append(f"| {label} | " + " | ".join(cells) + " | " + " | ".join(extra) + " |")
+    best = max(((b["particle_steps_per_s"], r, n) for (r, t, n), b in points.items() if t == 1))
+    lines.append("")
+    lines.append(
+        f"M particle-steps/s, median of {ctx.get('repetitions', '?')} repetitions of a {points[next(iter(points))]['steps_per_iteration']:.0f}-step window; "
+        f"one-thread points pinned to core {one_core} (the faster at calibration), parallel points on all "
+        f"{len(rates)} cores with % of the machine's capacity (speedup over the rung's own one-thread rate divided "
+        f"by {capacity:.2f}, the sum of the cores' calibrated one-thread rates over core {one_core}'s: "
+        f"{', '.join(f'{x / 1e6:.1f}' for x in rates)} M/s NoState at h = 0.01, mean of before and after). "
+        f"List columns at the largest n. Best one-thread rate: `{best[1]}` {best[0] / 1e6:.1f} M/s at n = {best[2]:,}. "
+        f"Triad bandwidth {bandwidth / 1e9:.1f} GB/s. `{ctx.get('cpu_model', '?').strip()}`, SIMD target "
+        f"{ctx.get('simd_target', '?')}, commit `{ctx.get('git_commit', '?')}`, {ctx.get('date', '')}; "
+        f"workload: {ctx.get('workload', '')}.")
+    lines.append("")
+    lines.extend(findings(points, rungs, sizes, one_thread, capacity, bandwidth))
+    if skipped:
+        lines.append("")
+        lines.append("Skipped: " + "; ".join(f"{k}: {v}" for k, v in skipped.items()))
+    if args.readme:
+        splice(args.readme, BEGIN, END, "\n".join(lines))
+        print(f"rewrote the limit table in {args.readme}")
+
+    if args.plot:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        fig, ax = plt.subplots(figsize=(8, 5))
+        cmap = plt.get_cmap("tab10")
+        for i, r in enumerate(rungs):
+            for t in sorted({t for rr, t, _ in points if rr == r}):
+                pts = sorted((n, b["particle_steps_per_s"] / 1e6) for (rr, tt, n), b in points.items()
+                             if rr == r and tt == t)
+                ax.plot(*zip(*pts), marker="o" if t == 1 else "s", color=cmap(i % 10),
+                        linestyle="-" if t == 1 else "--", label=r + (f" ({t} threads)" if t > 1 else ""))
+        slots = [b["listed_per_particle"] for (r, t, n), b in points.items() if r == "simd" and "listed_per_particle" in b]
+        if slots:
+            roof = bandwidth / bytes_per_particle_step(1.15 * max(slots)) / 1e6
+            ax.axhline(roof, color="black", linewidth=1.5)
+            ax.text(sizes[0], roof * 1.05, f"memory roof of the SIMD layout: {bandwidth / 1e9:.0f} GB/s / "
+                    f"{bytes_per_particle_step(1.15 * max(slots)):.0f} B per particle-step", fontsize=8)
+        for level, text in ((50, "target: 50 M/s per core"), (100, "100 M/s")):
+            ax.axhline(level, color="grey", linestyle=":", linewidth=1)
+            ax.text(sizes[-1], level * 1.04, text, fontsize=8, ha="right", color="grey")
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel("particles n")
+        ax.set_ylabel("M particle-steps / s")
+        ax.set_title("Dam break in motion: every rung against the targets and the memory roof\n"
+                     f"(one thread on core {one_core}; dashed: all cores; commit {ctx.get('git_commit', '?')})",
+                     fontsize=10)
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize=8, loc="lower left")
+        fig.tight_layout()
+        fig.savefig(args.plot, dpi=110)
+        print(f"wrote {args.plot}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,296 @@
+// Highway's per-target compilation: foreach_target.h re-includes this file once per target, each time
+// with HWY_NAMESPACE naming that target; HWY_EXPORT / HWY_DYNAMIC_DISPATCH pick one at run time.
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "common/simd_kernels.cpp"
+#include "hwy/foreach_target.h"  // IWYU pragma: keep
+// clang-format off: foreach_target.h must come before highway.h
+#include "hwy/highway.h"
+// clang-format on
+
+#include <cmath>
+#include <limits>
+
+#include "common/integrate.hpp"
+#include "common/simd_kernels.hpp"
+
+HWY_BEFORE_NAMESPACE();
+namespace sph {
+namespace HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+// Two fields of the lanes' neighbours j, gathered as one 64-bit pair each from an array that interleaves them
+// (x0 y0 x1 y1 ...), then split into two vectors: half as many gathered elements as two 32-bit gathers,
+// and a gather's cost on this CPU grows with its elements.
+template <class D>
+HWY_INLINE void GatherPairs(D d, const float* HWY_RESTRICT interleaved, hn::Vec<hn::RebindToSigned<D>> j,
+                            hn::Vec<D>& first, hn::Vec<D>& second) {
+#if HWY_TARGET == HWY_SCALAR
+  // One lane: two 32-bit loads.
+  const auto twice = hn::Add(j, j);
+  first = hn::GatherIndex(d, interleaved, twice);
+  second = hn::GatherIndex(d, interleaved + 1, twice);
+#else
+  const hn::RebindToSigned<D> di;
+  const hn::Half<decltype(di)> half;
+  const hn::Rebind<std::int64_t, decltype(half)> d64;
+  const auto* base = reinterpret_cast<const std::int64_t*>(interleaved);
+  const auto lower = hn::BitCast(d, hn::GatherIndex(d64, base, hn::PromoteTo(d64, hn::LowerHalf(half, j))));
+  const auto upper = hn::BitCast(d, hn::GatherIndex(d64, base, hn::PromoteTo(d64, hn::UpperHalf(half, j))));
+  first = hn::ConcatEven(d, upper, lower);
+  second = hn::ConcatOdd(d, upper, lower);
+#endif
+}
+
+void DensityGroups(const SellLists& lists, const float* HWY_RESTRICT x, const float* HWY_RESTRICT y,
+                   const float* HWY_RESTRICT xy, float* HWY_RESTRICT rho, std::size_t g0, std::size_t g1,
+                   const SimdConstants& K) {
+  const hn::ScalableTag<float> d;
+  const hn::RebindToSigned<decltype(d)> di;
+  const std::size_t lanes = hn::Lanes(d);
+  const auto h2 = hn::Set(d, K.h2);
+  const auto scale = hn::Set(d, K.density_scale);
+  const auto self = hn::Set(d, K.self_density);
+  const auto zero = hn::Zero(d);
+  for (std::size_t g = g0; g < g1; ++g) {
+    const std::int32_t* column = lists.index.data() + lists.start[g];
+    const std::size_t width = lists.width(g);
+    for (std::size_t lane = 0; lane < kSimdGroup; lane += lanes) {
+      const std::size_t i = g * kSimdGroup + lane;
+      const auto xi = hn::LoadU(d, x + i);
+      const auto yi = hn::LoadU(d, y + i);
+      const auto length = hn::LoadU(di, lists.length.data() + i);
+      auto sum = zero;
+      for (std::size_t k = 0; k < width; ++k) {
+        const auto j = hn::LoadU(di, column + k * kSimdGroup + lane);
+        const auto listed = hn::RebindMask(d, hn::Lt(hn::Set(di, static_cast<std::int32_t>(k)), length));
+        hn::Vec<decltype(d)> xj, yj;
+        GatherPairs(d, xy, j, xj, yj);
+        const auto dx = hn::Sub(xi, xj);
+        const auto dy = hn::Sub(yi, yj);
+        const auto z = hn::Sub(h2, hn::MulAdd(dx, dx, hn::Mul(dy, dy)));
+        const auto inside = hn::And(listed, hn::Gt(z, zero));
+        sum = hn::Add(sum, hn::IfThenElseZero(inside, hn::Mul(hn::Mul(z, z), z)));
+      }
+      hn::StoreU(hn::MulAdd(scale, sum, self), d, rho + i);
+    }
+  }
+}
+
+template <bool Viscous>
+void ForceGroupsT(const SellLists& lists, const float* HWY_RESTRICT x, const float* HWY_RESTRICT y,
+                  const float* HWY_RESTRICT vx, const float* HWY_RESTRICT vy, const float* HWY_RESTRICT xy,
+                  const float* HWY_RESTRICT vxy, const float* HWY_RESTRICT rho, float* HWY_RESTRICT ax,
+                  float* HWY_RESTRICT ay, std::size_t g0, std::size_t g1, const SimdConstants& K) {
+  const hn::ScalableTag<float> d;
+  const hn::RebindToSigned<decltype(d)> di;
+  const std::size_t lanes = hn::Lanes(d);
+  const auto h2 = hn::Set(d, K.h2);
+  const auto inv_h = hn::Set(d, K.inv_h);
+  const auto h = hn::Set(d, 1.0f / K.inv_h);
+  const auto one = hn::Set(d, 1.0f);
+  const auto two = hn::Set(d, 2.0f);
+  const auto half = hn::Set(d, 0.5f);
+  const auto three_halves = hn::Set(d, 1.5f);
+  const auto c0 = hn::Set(d, K.force_scale);
+  const auto cp = hn::Set(d, K.pressure_scale);
+  const auto cv = hn::Set(d, K.viscosity_scale);
+  const auto rho2 = hn::Set(d, K.twice_rest_density);
+  const auto gravity = hn::Set(d, -K.gravity);
+  const auto zero = hn::Zero(d);
+  for (std::size_t g = g0; g < g1; ++g) {
+    const std::int32_t* column = lists.index.data() + lists.start[g];
+    const std::size_t width = lists.width(g);
+    for (std::size_t lane = 0; lane < kSimdGroup; lane += lanes) {
+      const std::size_t i = g * kSimdGroup + lane;
+      const auto xi = hn::LoadU(d, x + i);
+      const auto yi = hn::LoadU(d, y + i);
+      const auto vxi = hn::LoadU(d, vx + i);
+      const auto vyi = hn::LoadU(d, vy + i);
+      const auto rhoi = hn::LoadU(d, rho + i);
+      const auto length = hn::LoadU(di, lists.length.data() + i);
+      auto fx = zero, fy = zero;
+      for (std::size_t k = 0; k < width; ++k) {
+        const auto j = hn::LoadU(di, column + k * kSimdGroup + lane);
+        const auto listed = hn::RebindMask(d, hn::Lt(hn::Set(di, static_cast<std::int32_t>(k)), length));
+        hn::Vec<decltype(d)> xj, yj;
+        GatherPairs(d, xy, j, xj, yj);
+        const auto dx = hn::Sub(xi, xj);
+        const auto dy = hn::Sub(yi, yj);
+        const auto r2 = hn::MulAdd(dx, dx, hn::Mul(dy, dy));
+        const auto inside = hn::And(listed, hn::Lt(r2, h2));
+        const auto rhoj = hn::GatherIndex(d, rho, j);
+        // 1 / r from the reciprocal square-root estimate and one Newton step (no square root, no division);
+        // defined as 0 at r = 0, where the pressure term is zero (kernels.hpp) and q = 0.
+        const auto estimate = hn::ApproximateReciprocalSqrt(r2);
+        const auto refined =
+            hn::Mul(estimate, hn::NegMulAdd(hn::Mul(half, r2), hn::Mul(estimate, estimate), three_halves));
+        const auto inv_r = hn::IfThenElseZero(hn::Gt(r2, zero), refined);
+        const auto q = hn::Mul(hn::Mul(r2, inv_r), inv_h);
+        const auto u = hn::Sub(one, q);
+        // 1 / (rho_i rho_j) likewise: the reciprocal estimate and one Newton step.
+        const auto product = hn::Mul(rhoi, rhoj);
+        const auto guess = hn::ApproximateReciprocal(product);
+        const auto inv_product = hn::Mul(guess, hn::NegMulAdd(product, guess, two));
+        const auto w0 = hn::Mul(hn::Mul(c0, u), inv_product);
+        const auto pressure = hn::Mul(hn::Mul(w0, cp), hn::Sub(hn::Add(rhoi, rhoj), rho2));
+        const auto wp = hn::IfThenElseZero(inside, hn::Mul(hn::Mul(pressure, u), hn::Mul(h, inv_r)));  // u / q
+        if constexpr (Viscous) {
+          const auto wv = hn::IfThenElseZero(inside, hn::Mul(w0, cv));
+          hn::Vec<decltype(d)> vxj, vyj;
+          GatherPairs(d, vxy, j, vxj, vyj);
+          const auto dvx = hn::Sub(vxi, vxj);
+          const auto dvy = hn::Sub(vyi, vyj);
+          fx = hn::Add(fx, hn::MulAdd(wp, dx, hn::Mul(wv, dvx)));
+          fy = hn::Add(fy, hn::MulAdd(wp, dy, hn::Mul(wv, dvy)));
+        } else {
+          fx = hn::MulAdd(wp, dx, fx);
+          fy = hn::MulAdd(wp, dy, fy);
+        }
+      }
+      hn::StoreU(fx, d, ax + i);
+      hn::StoreU(hn::Add(fy, gravity), d, ay + i);
+    }
+  }
+}
+
+void ForceGroups(const SellLists& lists, const float* HWY_RESTRICT x, const float* HWY_RESTRICT y,
+                 const float* HWY_RESTRICT vx, const float* HWY_RESTRICT vy, const float* HWY_RESTRICT xy,
+                 const float* HWY_RESTRICT vxy, const float* HWY_RESTRICT rho, float* HWY_RESTRICT ax,
+                 float* HWY_RESTRICT ay, std::size_t g0, std::size_t g1, const SimdConstants& K) {
+  if (K.viscous)
+    ForceGroupsT<true>(lists, x, y, vx, vy, xy, vxy, rho, ax, ay, g0, g1, K);
+  else
+    ForceGroupsT<false>(lists, x, y, vx, vy, xy, vxy, rho, ax, ay, g0, g1, K);
+}
+
+// One particle as common/integrate.hpp integrates it, for the tail of a range and for checking lanes.
+inline void integrate_one(const SoaStreams& s, std::size_t i, bool first, double dt, bool walls) {
+  if (first) {
+    leapfrog_start_component(s.x[i], s.vxh[i], s.vx[i], s.ax[i], dt);
+    leapfrog_start_component(s.y[i], s.vyh[i], s.vy[i], s.ay[i], dt);
+  } else {
+    leapfrog_step_component(s.x[i], s.vxh[i], s.vx[i], s.ax[i], dt);
+    leapfrog_step_component(s.y[i], s.vyh[i], s.vy[i], s.ay[i], dt);
+  }
+  if (walls) reflect_walls<float>({{&s.x[i], &s.y[i]}, {&s.vx[i], &s.vy[i]}, {&s.vxh[i], &s.vyh[i]}});
+}
+
+inline bool surely_fine_one(const SoaStreams& s, std::size_t i, const FilterLimits& f) {
+  constexpr float big = std::numeric_limits<float>::max();
+  return s.x[i] >= f.lo && s.x[i] <= f.hi && s.y[i] >= f.lo && s.y[i] <= f.hi &&
+         s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i] <= f.speed2_limit && std::fabs(s.vxh[i]) <= big &&
+         std::fabs(s.vyh[i]) <= big && std::fabs(s.ax[i]) <= big && std::fabs(s.ay[i]) <= big &&
+         std::fabs(s.rho[i]) <= big;
+}
+
+// One component's leapfrog over lanes of doubles: operands promoted exactly, each right-hand side computed
+// in double and demoted (rounded to nearest) once, in the order of leapfrog_*_component.
+template <class DD, class DF>
+HWY_INLINE void LeapfrogLanes(DD dd, DF df, float* HWY_RESTRICT x, float* HWY_RESTRICT vh, float* HWY_RESTRICT v,
+                              const float* HWY_RESTRICT a, bool first, double dt_value) {
+  const auto dt = hn::Set(dd, dt_value);
+  const auto two = hn::Set(dd, 2.0);
+  const auto ad = hn::Mul(hn::PromoteTo(dd, hn::LoadU(df, a)), dt);  // a * dt
+  if (first) {
+    const auto vd = hn::PromoteTo(dd, hn::LoadU(df, v));
+    const auto vh_new = hn::DemoteTo(df, hn::Add(vd, hn::Div(ad, two)));  // vh = v + a dt / 2
+    hn::StoreU(hn::DemoteTo(df, hn::Add(vd, ad)), df, v);                 // v = v + a dt
+    hn::StoreU(vh_new, df, vh);
+    hn::StoreU(hn::DemoteTo(df, hn::Add(hn::PromoteTo(dd, hn::LoadU(df, x)), hn::Mul(hn::PromoteTo(dd, vh_new), dt))),
+               df, x);  // x = x + vh dt
+  } else {
+    const auto vh_new = hn::DemoteTo(df, hn::Add(hn::PromoteTo(dd, hn::LoadU(df, vh)), ad));  // vh = vh + a dt
+    const auto vh_d = hn::PromoteTo(dd, vh_new);
+    hn::StoreU(vh_new, df, vh);
+    hn::StoreU(hn::DemoteTo(df, hn::Add(vh_d, hn::Div(ad, two))), df, v);  // v = vh + a dt / 2
+    hn::StoreU(hn::DemoteTo(df, hn::Add(hn::PromoteTo(dd, hn::LoadU(df, x)), hn::Mul(vh_d, dt))), df,
+               x);  // x = x + vh dt
+  }
+}
+
+IntegrateResult Integrate(const SoaStreams& s, std::size_t begin, std::size_t end, bool first, double dt, bool walls,
+                          const FilterLimits& f) {
+  const hn::ScalableTag<double> dd;
+  const hn::Rebind<float, decltype(dd)> df;
+  const std::size_t lanes = hn::Lanes(dd);
+  const auto zero = hn::Zero(dd);
+  const auto one = hn::Set(dd, 1.0);
+  const auto lo = hn::Set(df, f.lo), hi = hn::Set(df, f.hi), speed2 = hn::Set(df, f.speed2_limit);
+  const auto big = hn::Set(df, std::numeric_limits<float>::max());
+  auto largest = hn::Zero(df);
+  auto fine = hn::Eq(largest, largest);  // all true
+  std::size_t i = begin;
+  for (; i + lanes <= end; i += lanes) {
+    LeapfrogLanes(dd, df, s.x + i, s.vxh + i, s.vx + i, s.ax + i, first, dt);
+    LeapfrogLanes(dd, df, s.y + i, s.vyh + i, s.vy + i, s.ay + i, first, dt);
+    if (walls) {
+      const auto xd = hn::PromoteTo(dd, hn::LoadU(df, s.x + i)), yd = hn::PromoteTo(dd, hn::LoadU(df, s.y + i));
+      const auto inside =
+          hn::And(hn::And(hn::Ge(xd, zero), hn::Le(xd, one)), hn::And(hn::Ge(yd, zero), hn::Le(yd, one)));
+      if (!hn::AllTrue(dd, inside)) {
+        for (std::size_t k = i; k < i + lanes; ++k)
+          reflect_walls<float>({{&s.x[k], &s.y[k]}, {&s.vx[k], &s.vy[k]}, {&s.vxh[k], &s.vyh[k]}});
+      }
+    }
+    const auto x = hn::LoadU(df, s.x + i), y = hn::LoadU(df, s.y + i);
+    const auto dx = hn::Sub(x, hn::LoadU(df, s.x0 + i)), dy = hn::Sub(y, hn::LoadU(df, s.y0 + i));
+    const auto moved = hn::Add(hn::Mul(dx, dx), hn::Mul(dy, dy));
+    largest = hn::IfThenElse(hn::Gt(moved, largest), moved, largest);
+    const auto vx = hn::LoadU(df, s.vx + i), vy = hn::LoadU(df, s.vy + i);
+    auto ok = hn::And(hn::And(hn::Ge(x, lo), hn::Le(x, hi)), hn::And(hn::Ge(y, lo), hn::Le(y, hi)));
+    ok = hn::And(ok, hn::Le(hn::Add(hn::Mul(vx, vx), hn::Mul(vy, vy)), speed2));
+    ok = hn::And(
+        ok, hn::And(hn::Le(hn::Abs(hn::LoadU(df, s.vxh + i)), big), hn::Le(hn::Abs(hn::LoadU(df, s.vyh + i)), big)));
+    ok = hn::And(ok,
+                 hn::And(hn::Le(hn::Abs(hn::LoadU(df, s.ax + i)), big), hn::Le(hn::Abs(hn::LoadU(df, s.ay + i)), big)));
+    ok = hn::And(ok, hn::Le(hn::Abs(hn::LoadU(df, s.rho + i)), big));
+    ok = hn::And(ok, hn::Eq(moved, moved));  // a NaN displacement is flagged too
+    fine = hn::And(fine, ok);
+  }
+  IntegrateResult result;
+  result.flagged = !hn::AllTrue(df, fine);
+  alignas(64) float lane_max[64] = {};
+  hn::StoreU(largest, df, lane_max);
+  for (std::size_t k = 0; k < lanes; ++k)
+    result.largest_displacement2 = std::max(result.largest_displacement2, lane_max[k]);
+  for (; i < end; ++i) {  // the tail, one particle at a time
+    integrate_one(s, i, first, dt, walls);
+    const float dx = s.x[i] - s.x0[i], dy = s.y[i] - s.y0[i];
+    const float moved = dx * dx + dy * dy;
+    result.largest_displacement2 = moved > result.largest_displacement2 ? moved : result.largest_displacement2;
+    result.flagged |= !surely_fine_one(s, i, f) || !(moved == moved);
+  }
+  return result;
+}
+
+const char* TargetName() { return hwy::TargetName(HWY_TARGET); }
+
+}  // namespace HWY_NAMESPACE
+}  // namespace sph
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace sph {
+HWY_EXPORT(DensityGroups);
+HWY_EXPORT(ForceGroups);
+HWY_EXPORT(TargetName);
+HWY_EXPORT(Integrate);
+
+IntegrateResult simd_integrate(const SoaStreams& s, std::size_t begin, std::size_t end, bool first, double dt,
+                               bool walls, const FilterLimits& filter) {
+  return HWY_DYNAMIC_DISPATCH(Integrate)(s, begin, end, first, dt, walls, filter);
+}
+
+void simd_density(const SellLists& lists, const PairStreams& s, float* rho, std::size_t g0, std::size_t g1,
+                  const SimdConstants& K) {
+  HWY_DYNAMIC_DISPATCH(DensityGroups)(lists, s.x, s.y, s.xy, rho, g0, g1, K);
+}
+
+void simd_forces(const SellLists& lists, const PairStreams& s, const float* rho, float* ax, float* ay, std::size_t g0,
+                 std::size_t g1, const SimdConstants& K) {
+  HWY_DYNAMIC_DISPATCH(ForceGroups)(lists, s.x, s.y, s.vx, s.vy, s.xy, s.vxy, rho, ax, ay, g0, g1, K);
+}
+
+const char* simd_target_name() { return HWY_DYNAMIC_DISPATCH(TargetName)(); }
+}  // namespace sph
+#endif

@@ -1,0 +1,21 @@
+// SIMD (after the report): Gather's full lists vectorised with Google Highway.
+//
+// Delta against Gather: the lists are stored in slices of 16 consecutive particles, column by column
+// (sliced ELLPACK, common/simd_kernels.hpp), so that a vector of particles loads its k-th neighbours'
+// indices with one load and gathers their fields; the pair kernels run 16 particles at a time on AVX-512
+// (8 on AVX2), chosen at run time. The arithmetic changes: float square root, one division where the
+// starter has two, the poly6 scale applied once to the sum, fused multiply-adds. So this rung is not
+// Naive to rounding but validated against the double-precision reference (the f64 gate: density 1e-5,
+// acceleration 1e-4 relative), and its place on the work-precision diagram says whether that costs
+// accuracy measurably (README).
+//
+// Expect: the pair passes 4-8x faster than Gather's; integrate and the rebuild unchanged, so they become
+// the larger share of the step.
+
+#include "variants/soa_lists.hpp"
+
+namespace sph {
+using Simd = SoaListRung<SellTraversal, false>;
+}  // namespace sph
+
+SPH_RUNG_FLOAT_TYPE(simd, sph::Simd)

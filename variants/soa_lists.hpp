@@ -1,0 +1,787 @@
+// The structure-of-arrays neighbour-list family (after the report): SoA, Gather, SIMD and SimdPar share
+// this implementation and differ only in their Traversal (how lists are stored and walked) and in whether
+// the passes run on threads. Each rung's file states its delta; this header is the machinery.
+//
+// Storage: float arrays x, y, vx, vy, vxh, vyh, ax, ay, rho (each particle's fields in nine streams, not one
+// 36-byte record), the original index of every slot, and the positions at the last list build. Arrays are
+// padded to a multiple of kSimdGroup with inert particles far outside the box (never listed) so that vector
+// loads of a last, partial group stay inside them.
+//
+// Rebuild (when the skin rule fires, common/verlet_skin.hpp): the particles are sorted by box along a
+// Z-order curve (boxes of side R = h (1 + skin), MortonRanks below), a stable counting sort, so that a
+// particle's neighbours sit near it in memory; then the Traversal builds its lists by scanning the 3 x 3
+// boxes around each particle. Both passes are deterministic functions of the previous order, so the
+// lists, and with them every sum, are the same at any thread count.
+//
+// Step: density, force (Traversal), then one pass that integrates (the shared leapfrog and walls),
+// measures the displacement since the build, and runs the state check's fast filter; a particle the
+// filter flags is checked exactly by common/check.hpp's check_particle, so the outcome is that of the
+// shared check. The check phase therefore costs nothing of its own: its time is inside integrate.
+//
+// Threads (Threaded = true): every pass is an OpenMP loop over chunks of particles handed out dynamically,
+// so a core that runs slower (this VM's two cores differ by up to 1.5x, README) takes fewer chunks instead of
+// holding the other at the barrier. A pass writes only its own particles, so there are no races and no
+// colouring; chunk boundaries do not change any result.
+#pragma once
+
+#include <omp.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <utility>
+#include <vector>
+
+#include "common/grid.hpp"
+#include "common/integrate.hpp"
+#include "common/kernels.hpp"
+#include "common/simd_kernels.hpp"
+#include "common/simulation.hpp"
+
+namespace sph {
+
+/// Boxes of side >= R numbered by their rank along a Z-order curve: dense indices 0 .. columns * rows - 1
+/// (no power-of-two padding, unlike the Morton rung's index space), computed once per grid.
+class MortonRanks {
+ public:
+  explicit MortonRanks(float radius) : grid_(radius) {
+    const std::size_t columns = static_cast<std::size_t>(grid_.columns());
+    rank_.assign(columns * columns, 0);
+    std::uint32_t next = 0;
+    std::size_t bits = 0;
+    while ((std::size_t{1} << bits) < columns) ++bits;
+    for (std::size_t code = 0; code < (std::size_t{1} << (2 * bits)); ++code) {
+      std::size_t c = 0, r = 0;
+      for (std::size_t b = 0; b < bits; ++b) {
+        r |= ((code >> (2 * b)) & 1) << b;
+        c |= ((code >> (2 * b + 1)) & 1) << b;
+      }
+      if (c < columns && r < columns) rank_[c * columns + r] = next++;
+    }
+  }
+  [[nodiscard]] int columns() const { return grid_.columns(); }
+  [[nodiscard]] std::size_t boxes() const { return rank_.size(); }
+  [[nodiscard]] int column_of(float x) const { return grid_.column_of(x); }
+  [[nodiscard]] std::uint32_t rank(int column, int row) const {
+    return rank_[static_cast<std::size_t>(column) * grid_.columns() + static_cast<std::size_t>(row)];
+  }
+  [[nodiscard]] std::size_t bytes() const { return rank_.size() * sizeof(std::uint32_t); }
+
+ private:
+  GridGeometry grid_;                // sizes, clamping and the rounding budget (common/grid.hpp)
+  std::vector<std::uint32_t> rank_;  // column * rows + row -> rank along the curve
+};
+
+/// The particles as nine float streams (plus ids and build positions), padded to whole groups.
+struct SoaParticles {
+  std::size_t n = 0;
+  std::vector<float> x, y, vx, vy, vxh, vyh, ax, ay, rho;
+  std::vector<std::uint32_t> ids;
+  std::vector<float> x0, y0;  // positions at the last list build
+
+  [[nodiscard]] std::size_t padded() const { return x.size(); }
+  /// The nine per-particle streams, for passes that treat them alike (the sort's permutation).
+  [[nodiscard]] std::array<std::vector<float>*, 9> fields() { return {&x, &y, &vx, &vy, &vxh, &vyh, &ax, &ay, &rho}; }
+  void resize(std::size_t count, float rho0) {
+    n = count;
+    const std::size_t pad = (count + kSimdGroup - 1) / kSimdGroup * kSimdGroup;
+    for (std::vector<float>* f : {&x, &y}) f->assign(pad, 4.0f);  // inert: far outside, never listed
+    for (std::vector<float>* f : {&vx, &vy, &vxh, &vyh, &ax, &ay}) f->assign(pad, 0.0f);
+    rho.assign(pad, rho0);
+    ids.resize(count);
+    x0.resize(count);
+    y0.resize(count);
+  }
+};
+
+/// Runs body(begin, end) over [0, n) in chunks: on the threads of the enclosing parallel region, handed out
+/// dynamically, when Threaded; else in order on the calling thread.
+template <bool Threaded, class Body>
+inline void for_chunks(std::size_t n, std::size_t chunk, Body&& body) {
+  const std::size_t chunks = (n + chunk - 1) / chunk;
+  if constexpr (Threaded) {
+#pragma omp for schedule(dynamic, 1)
+    for (std::size_t c = 0; c < chunks; ++c) body(c * chunk, std::min(n, (c + 1) * chunk));
+  } else {
+    for (std::size_t c = 0; c < chunks; ++c) body(c * chunk, std::min(n, (c + 1) * chunk));
+  }
+}
+
+/// Each thread's share of the step's passes: one contiguous range of particles (whole groups) per thread,
+/// the same range in every pass, so that a thread mostly reads what it wrote itself in the pass before (the
+/// two cores of this VM do not share a cache: data written by the other core arrives at memory latency;
+/// measured, handing chunks out dynamically made the density pass no faster on 2 threads than on 1). The
+/// ranges follow what each core delivers: every thread times its own work, and before each force pass the
+/// ranges are resized in proportion to the measured rates (smoothed), so a core slowed from outside the VM
+/// (up to 1.5x here, and which one changes) gets less, instead of holding the other at the barrier.
+class AdaptivePartition {
+ public:
+  /// Sizes the partition for `particles` (a multiple of kSimdGroup) and `threads`; an equal split when
+  /// either changed, else the ranges measured so far.
+  void prepare(std::size_t particles, int threads) {
+    if (particles == particles_ && threads == threads_) return;
+    particles_ = particles;
+    threads_ = threads;
+    share_.assign(static_cast<std::size_t>(threads), 1.0 / threads);
+    seconds_.assign(static_cast<std::size_t>(threads) * kPad, 0.0);
+    place();
+  }
+
+  /// Moves the ranges toward the measured rates (each thread's particles per second since the last call).
+  void rebalance() {
+    if (threads_ <= 1) return;
+    std::vector<double> rate(static_cast<std::size_t>(threads_));
+    double total = 0;
+    for (int t = 0; t < threads_; ++t) {
+      const double seconds = seconds_[static_cast<std::size_t>(t) * kPad];
+      const double count = static_cast<double>(end(t) - begin(t));
+      if (!(seconds > 0) || count == 0) return;  // not measured yet: keep the ranges
+      rate[t] = count / seconds;
+      total += rate[t];
+    }
+    for (int t = 0; t < threads_; ++t) {
+      share_[t] = 0.5 * share_[t] + 0.5 * rate[t] / total;  // smoothed: one noisy step does not swing it
+      seconds_[static_cast<std::size_t>(t) * kPad] = 0;
+    }
+    place();
+  }
+
+  [[nodiscard]] int threads() const { return threads_; }
+  [[nodiscard]] std::size_t begin(int t) const { return bounds_[static_cast<std::size_t>(t)]; }
+  [[nodiscard]] std::size_t end(int t) const { return bounds_[static_cast<std::size_t>(t) + 1]; }
+  /// Charges a thread's time for its range (called by that thread only; entries a cache line apart).
+  void charge(int t, double seconds) { seconds_[static_cast<std::size_t>(t) * kPad] += seconds; }
+
+ private:
+  static constexpr std::size_t kPad = 8;  // doubles per cache line: no false sharing between the timers
+
+  void place() {
+    const std::size_t groups = particles_ / kSimdGroup;
+    bounds_.assign(static_cast<std::size_t>(threads_) + 1, 0);
+    double cumulative = 0;
+    for (int t = 0; t < threads_; ++t) {
+      cumulative += share_[t];
+      const auto g = static_cast<std::size_t>(std::llround(cumulative * static_cast<double>(groups)));
+      bounds_[t + 1] = std::clamp(g, bounds_[t] / kSimdGroup, groups) * kSimdGroup;
+    }
+    bounds_[threads_] = particles_;
+  }
+
+  std::size_t particles_ = 0;
+  int threads_ = 0;
+  std::vector<double> share_, seconds_;
+  std::vector<std::size_t> bounds_;
+};
+
+/// Runs body(begin, end) over the calling thread's range of `partition` (inside a parallel region of
+/// partition.threads() threads, or serially with one), timing it for the next rebalance.
+template <class Body>
+inline void for_my_share(AdaptivePartition& partition, Body&& body) {
+  const int t = partition.threads() > 1 ? omp_get_thread_num() : 0;
+  const double start = omp_get_wtime();
+  body(partition.begin(t), partition.end(t));
+  partition.charge(t, omp_get_wtime() - start);
+}
+
+/// What a Traversal is given to build its lists: the sorted particles, each one's box (column, row), the
+/// box starts in rank order, and the list radius squared.
+struct ListBuildInput {
+  const SoaParticles& particles;
+  const MortonRanks& boxes;
+  const std::vector<std::uint32_t>& box_start;
+  const std::vector<std::int32_t>& column;
+  const std::vector<std::int32_t>& row;
+  float r2_list;
+};
+
+/// Calls visit(b) for each of the (up to) 3 x 3 boxes around slot s's box, in a fixed order.
+template <class Visit>
+inline void for_each_candidate_box(const ListBuildInput& in, std::size_t s, Visit&& visit) {
+  const int c = in.column[s], r = in.row[s], top = in.boxes.columns() - 1;
+  for (int cc = std::max(0, c - 1); cc <= std::min(top, c + 1); ++cc)
+    for (int rr = std::max(0, r - 1); rr <= std::min(top, r + 1); ++rr) visit(in.boxes.rank(cc, rr));
+}
+
+/// Calls visit(t) for every slot t of those boxes, in a fixed order.
+template <class Visit>
+inline void for_each_candidate(const ListBuildInput& in, std::size_t s, Visit&& visit) {
+  for_each_candidate_box(in, s, [&](std::uint32_t b) {
+    for (std::uint32_t t = in.box_start[b]; t < in.box_start[b + 1]; ++t) visit(t);
+  });
+}
+
+/// One pass over every particle's candidates (for_each_candidate): each chunk of particles appends the
+/// neighbours that keep(s, t) and lie closer than R to its own buffer, recording where each particle's run
+/// starts and how long it is. A list layout (CSR, sliced ELLPACK) then copies the runs into place. One
+/// distance test per candidate, no count-then-fill second search.
+struct ChunkedRuns {
+  std::vector<std::vector<std::uint32_t>> buffers;  // one per chunk, capacity kept across rebuilds
+  std::vector<std::uint32_t> local_start;           // per particle: its run's start in its chunk's buffer
+  std::vector<std::int32_t> length;                 // per (padded) particle: its run's length
+  std::size_t chunk = 1;
+
+  template <bool Threaded, class Keep>
+  void collect(const ListBuildInput& in, std::size_t chunk_size, Keep&& keep) {
+    const std::size_t n = in.particles.n;
+    const float* x = in.particles.x.data();
+    const float* y = in.particles.y.data();
+    chunk = chunk_size;
+    buffers.resize((n + chunk - 1) / chunk);
+    local_start.resize(n);
+    length.assign(in.particles.padded(), 0);
+#pragma omp parallel if (Threaded)
+    for_chunks<Threaded>(n, chunk, [&](std::size_t lo, std::size_t hi) {
+      std::vector<std::uint32_t>& buffer = buffers[lo / chunk];
+      std::size_t used = 0;
+      std::size_t s = lo;
+      while (s < hi) {
+        // The particles of one box are consecutive (sorted by box) and share their 3 x 3 candidate boxes:
+        // look the boxes up once per box, not once per particle. The lookups (rank, then box start, then
+        // the candidates' positions) are a chain of dependent loads, which is what a rebuild waits on.
+        std::uint32_t ranges[9][2];
+        int boxes = 0;
+        std::size_t candidates = 0;
+        for_each_candidate_box(in, s, [&](std::uint32_t b) {
+          ranges[boxes][0] = in.box_start[b];
+          ranges[boxes][1] = in.box_start[b + 1];
+          candidates += ranges[boxes][1] - ranges[boxes][0];
+          ++boxes;
+        });
+        std::size_t box_end = s + 1;
+        while (box_end < hi && in.column[box_end] == in.column[s] && in.row[box_end] == in.row[s]) ++box_end;
+        if (buffer.size() < used + candidates * (box_end - s)) buffer.resize(2 * (used + candidates * (box_end - s)));
+        std::uint32_t* out = buffer.data();
+        for (; s < box_end; ++s) {
+          // Branch-free compaction: every candidate is written, the end advances only if it is kept (about
+          // half are, in no predictable pattern).
+          local_start[s] = static_cast<std::uint32_t>(used);
+          const float xs = x[s], ys = y[s];
+          for (int k = 0; k < boxes; ++k) {
+            for (std::uint32_t t = ranges[k][0]; t < ranges[k][1]; ++t) {
+              const float dx = xs - x[t], dy = ys - y[t];
+              out[used] = t;
+              used += static_cast<std::size_t>((dx * dx + dy * dy < in.r2_list) & keep(s, t));
+            }
+          }
+          length[s] = static_cast<std::int32_t>(used - local_start[s]);
+        }
+      }
+    });
+  }
+  [[nodiscard]] const std::uint32_t* run(std::size_t s) const { return buffers[s / chunk].data() + local_start[s]; }
+  [[nodiscard]] std::size_t bytes() const {
+    std::size_t total = (local_start.capacity() + length.capacity()) * 4;
+    for (const auto& b : buffers) total += b.capacity() * 4;
+    return total;
+  }
+};
+
+/// CSR lists from the runs: offsets (n + 1) and one array of neighbours.
+template <bool Threaded, class Keep>
+inline void build_csr(const ListBuildInput& in, std::size_t chunk, Keep&& keep, ChunkedRuns& runs,
+                      std::vector<std::uint32_t>& offsets, std::vector<std::uint32_t>& neighbours) {
+  const std::size_t n = in.particles.n;
+  runs.collect<Threaded>(in, chunk, keep);
+  offsets.resize(n + 1);
+  offsets[0] = 0;
+  for (std::size_t s = 0; s < n; ++s) offsets[s + 1] = offsets[s] + static_cast<std::uint32_t>(runs.length[s]);
+  neighbours.resize(offsets[n]);
+#pragma omp parallel if (Threaded)
+  for_chunks<Threaded>(n, chunk, [&](std::size_t lo, std::size_t hi) {
+    for (std::size_t s = lo; s < hi; ++s) std::copy_n(runs.run(s), runs.length[s], neighbours.data() + offsets[s]);
+  });
+}
+
+/// The fast filter of the state check: true when check_particle would certainly accept the particle
+/// (finite, inside the tight box with margin, moving well under h per step). Everything it does not pass
+/// is checked exactly.
+struct CheckFilter {
+  float lo, hi, speed2_limit;
+  explicit CheckFilter(const CheckLimits& limits)
+      : lo(static_cast<float>(-0.9 * kEscapeTolerance)),
+        hi(static_cast<float>(1 + 0.9 * kEscapeTolerance)),
+        speed2_limit(static_cast<float>(0.98 * limits.h * limits.h / (limits.dt * limits.dt))) {}
+  [[nodiscard]] bool surely_fine(float x, float y, float vx, float vy, float vxh, float vyh, float ax, float ay,
+                                 float rho) const {
+    constexpr float big = std::numeric_limits<float>::max();
+    const bool inside = x >= lo && x <= hi && y >= lo && y <= hi;
+    const bool slow = vx * vx + vy * vy <= speed2_limit;
+    const bool finite = std::fabs(vxh) <= big && std::fabs(vyh) <= big && std::fabs(ax) <= big &&
+                        std::fabs(ay) <= big && std::fabs(rho) <= big;
+    return inside && slow && finite;
+  }
+};
+
+template <class Traversal, bool Threaded>
+class SoaListRung final : public Simulation<float> {
+ public:
+  explicit SoaListRung(const RungConfig& config)
+      : params_(config.params), skin_(config.params), boxes_(static_cast<float>(skin_.list_radius)) {}
+
+  void load(const ParticleState<float>& state) override {
+    mass_ = state.mass;
+    SoaParticles& p = current_;
+    p.resize(state.n, params_.rho0);
+    for (std::size_t i = 0; i < state.n; ++i) {
+      p.x[i] = state.x[2 * i], p.y[i] = state.x[2 * i + 1];
+      p.vx[i] = state.v[2 * i], p.vy[i] = state.v[2 * i + 1];
+      p.vxh[i] = state.vh[2 * i], p.vyh[i] = state.vh[2 * i + 1];
+      p.ax[i] = state.a[2 * i], p.ay[i] = state.a[2 * i + 1];
+      p.rho[i] = state.rho[i];
+      p.ids[i] = static_cast<std::uint32_t>(i);
+    }
+    checked_ = false;
+    PhaseTimes ignored;
+    PhaseStopwatch watch(ignored);
+    rebuild(watch);
+  }
+
+  void compute_forces(PhaseTimes& times) override {
+    PhaseStopwatch watch(times);
+    ++stats_.force_passes;
+    checked_ = false;
+    if (skin_.needs_rebuild(largest_displacement2_)) rebuild(watch);
+    share_.prepare(current_.padded(), Threaded ? omp_get_max_threads() : 1);
+    share_.rebalance();
+    const KernelConstants<float> K(mass_, params_);
+    traversal_.forces(current_, K, share_, watch, std::bool_constant<Threaded>{});
+  }
+
+  void integrate(bool first, double dt, PhaseTimes& times) override {
+    PhaseStopwatch watch(times);
+    SoaParticles& p = current_;
+    const CheckLimits limits = params_.check_limits();
+    const CheckFilter filter(limits);
+    const std::size_t n = p.n;
+    double largest = largest_displacement2_;
+    std::size_t first_bad = n;  // smallest slot the exact check refused
+    std::optional<CheckFailure> failure;
+    share_.prepare(p.padded(), Threaded ? omp_get_max_threads() : 1);
+    with_walls(params_.physics().walls, [&](auto walls) {
+#pragma omp parallel if (Threaded) num_threads(share_.threads()) reduction(max : largest)
+      {
+        for_my_share(share_, [&](std::size_t lo, std::size_t hi_padded) {
+          const std::size_t hi = std::min(hi_padded, n);
+          if (lo >= hi) return;
+          float chunk_largest = 0;
+          bool any_flagged = false;
+          if constexpr (Traversal::kSimdIntegrate) {
+            const SoaStreams streams{p.x.data(),  p.y.data(),  p.vx.data(),  p.vy.data(), p.vxh.data(), p.vyh.data(),
+                                     p.ax.data(), p.ay.data(), p.rho.data(), p.x0.data(), p.y0.data()};
+            const IntegrateResult r = simd_integrate(streams, lo, hi, first, dt, decltype(walls)::value,
+                                                     FilterLimits{filter.lo, filter.hi, filter.speed2_limit});
+            chunk_largest = r.largest_displacement2;
+            any_flagged = r.flagged;
+          } else {
+            // Leapfrog as whole-array passes over the chunk (the starter's per-component arithmetic, so the
+            // same bits as integrate_particle), then walls, displacement and the filter.
+            const std::size_t m = hi - lo;
+            if (first) {
+              leapfrog_start_arrays(m, &p.x[lo], &p.vxh[lo], &p.vx[lo], &p.ax[lo], dt);
+              leapfrog_start_arrays(m, &p.y[lo], &p.vyh[lo], &p.vy[lo], &p.ay[lo], dt);
+            } else {
+              leapfrog_step_arrays(m, &p.x[lo], &p.vxh[lo], &p.vx[lo], &p.ax[lo], dt);
+              leapfrog_step_arrays(m, &p.y[lo], &p.vyh[lo], &p.vy[lo], &p.ay[lo], dt);
+            }
+            for (std::size_t i = lo; i < hi; ++i) {
+              if constexpr (decltype(walls)::value) {
+                // reflect_walls tests the four walls in the starter's order; inside the box it does nothing.
+                if (!(p.x[i] >= 0 && p.x[i] <= 1 && p.y[i] >= 0 && p.y[i] <= 1))
+                  reflect_walls<float>({{&p.x[i], &p.y[i]}, {&p.vx[i], &p.vy[i]}, {&p.vxh[i], &p.vyh[i]}});
+              }
+              const float dx = p.x[i] - p.x0[i], dy = p.y[i] - p.y0[i];
+              const float moved = dx * dx + dy * dy;
+              chunk_largest = moved > chunk_largest ? moved : chunk_largest;
+              any_flagged |= !filter.surely_fine(p.x[i], p.y[i], p.vx[i], p.vy[i], p.vxh[i], p.vyh[i], p.ax[i], p.ay[i],
+                                                 p.rho[i]) ||
+                             !(moved == moved);
+            }
+          }
+          // A NaN position fails the filter, so the exact check below reports it (a NaN displacement is
+          // never the largest, but the run stops at that check).
+          largest = std::max(largest, static_cast<double>(chunk_largest));
+          if (any_flagged)
+            for (std::size_t i = lo; i < hi; ++i)
+              if (!filter.surely_fine(p.x[i], p.y[i], p.vx[i], p.vy[i], p.vxh[i], p.vyh[i], p.ax[i], p.ay[i], p.rho[i]))
+                note_exact_check(i, limits, first_bad, failure);
+        });
+      }
+    });
+    largest_displacement2_ = largest;
+    failure_ = std::move(failure);
+    checked_ = true;
+    watch.lap(Phase::integrate);
+  }
+
+  [[nodiscard]] std::optional<CheckFailure> check() const override {
+    if (checked_) return failure_;  // run inside integrate's pass
+    const CheckLimits limits = params_.check_limits();
+    const SoaParticles& p = current_;
+    for (std::size_t i = 0; i < p.n; ++i) {
+      if (auto failure = check_particle(p.ids[i], p.x[i], p.y[i], p.vx[i], p.vy[i], p.vxh[i], p.vyh[i], p.ax[i],
+                                        p.ay[i], p.rho[i], limits))
+        return failure;
+    }
+    return std::nullopt;
+  }
+
+  void store(ParticleState<float>& out) const override {
+    const SoaParticles& p = current_;
+    out.resize(p.n);
+    out.mass = mass_;
+    for (std::size_t s = 0; s < p.n; ++s) {
+      const std::uint32_t i = p.ids[s];
+      out.x[2 * i] = p.x[s], out.x[2 * i + 1] = p.y[s];
+      out.v[2 * i] = p.vx[s], out.v[2 * i + 1] = p.vy[s];
+      out.vh[2 * i] = p.vxh[s], out.vh[2 * i + 1] = p.vyh[s];
+      out.a[2 * i] = p.ax[s], out.a[2 * i + 1] = p.ay[s];
+      out.rho[i] = p.rho[s];
+    }
+  }
+
+  void positions(std::vector<float>& xy) const override {
+    const SoaParticles& p = current_;
+    xy.resize(2 * p.n);
+    for (std::size_t s = 0; s < p.n; ++s) xy[2 * p.ids[s]] = p.x[s], xy[2 * p.ids[s] + 1] = p.y[s];
+  }
+
+  [[nodiscard]] std::vector<std::pair<std::uint32_t, std::uint32_t>> interacting_pairs() override {
+    PhaseTimes ignored;
+    PhaseStopwatch watch(ignored);
+    if (skin_.needs_rebuild(largest_displacement2_)) rebuild(watch);
+    const float h2 = params_.h * params_.h;
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> out;
+    const SoaParticles& p = current_;
+    traversal_.for_each_listed([&](std::size_t s, std::size_t t) {
+      if (s >= t && Traversal::kFullLists) return;  // a full list holds each pair twice
+      const float dx = p.x[s] - p.x[t], dy = p.y[s] - p.y[t];
+      if (dx * dx + dy * dy < h2) out.emplace_back(std::min(p.ids[s], p.ids[t]), std::max(p.ids[s], p.ids[t]));
+    });
+    return out;
+  }
+
+  [[nodiscard]] ListStats list_stats() const override {
+    ListStats stats = stats_;
+    stats.listed = traversal_.listed();
+    std::size_t bytes = 0;
+    for (const std::vector<float>* f :
+         {&current_.x, &current_.y, &current_.vx, &current_.vy, &current_.vxh, &current_.vyh, &current_.ax,
+          &current_.ay, &current_.rho, &current_.x0, &current_.y0, &scratch_})
+      bytes += f->capacity() * sizeof(float);
+    bytes += (current_.ids.capacity() + scratch_ids_.capacity() + box_start_.capacity() + slot_of_.capacity()) *
+             sizeof(std::uint32_t);
+    bytes += (column_.capacity() + row_.capacity() + scratch_boxes_.capacity()) * sizeof(std::int32_t) + boxes_.bytes();
+    stats.list_bytes = traversal_.bytes();
+    stats.bytes = bytes + stats.list_bytes;
+    return stats;
+  }
+
+ private:
+  // Dynamic chunks: small enough that a slower core can hand back work, large enough to amortise the hand-out.
+  [[nodiscard]] std::size_t chunk() const {
+    const std::size_t threads = Threaded ? static_cast<std::size_t>(omp_get_max_threads()) : 1;
+    const std::size_t target = current_.padded() / (threads * 32);
+    return std::clamp<std::size_t>(target / kSimdGroup * kSimdGroup, 16 * kSimdGroup, 256 * kSimdGroup);
+  }
+
+  void note_exact_check(std::size_t i, const CheckLimits& limits, std::size_t& first_bad,
+                        std::optional<CheckFailure>& failure) const {
+    const SoaParticles& p = current_;
+    auto exact = check_particle(p.ids[i], p.x[i], p.y[i], p.vx[i], p.vy[i], p.vxh[i], p.vyh[i], p.ax[i], p.ay[i],
+                                p.rho[i], limits);
+    if (!exact) return;
+#pragma omp critical(sph_soa_lists_check)
+    if (i < first_bad) first_bad = i, failure = std::move(exact);
+  }
+
+  // Stable counting sort of the slots by box rank, every field permuted, then the Traversal's lists.
+  void rebuild(PhaseStopwatch& watch) {
+    SoaParticles& p = current_;
+    const std::size_t n = p.n;
+    const std::size_t boxes = boxes_.boxes();
+    column_.resize(n);
+    row_.resize(n);
+    slot_of_.resize(n);
+#pragma omp parallel if (Threaded)
+    for_chunks<Threaded>(n, chunk(), [&](std::size_t lo, std::size_t hi) {
+      for (std::size_t s = lo; s < hi; ++s) {
+        column_[s] = boxes_.column_of(p.x[s]);
+        row_[s] = boxes_.column_of(p.y[s]);
+      }
+    });
+    box_start_.assign(boxes + 1, 0);
+    for (std::size_t s = 0; s < n; ++s) ++box_start_[boxes_.rank(column_[s], row_[s]) + 1];
+    for (std::size_t b = 0; b < boxes; ++b) box_start_[b + 1] += box_start_[b];
+    {
+      std::vector<std::uint32_t>& next = scratch_ids_;  // each box's next free slot
+      next.assign(box_start_.begin(), box_start_.end() - 1);
+      for (std::size_t s = 0; s < n; ++s) slot_of_[s] = next[boxes_.rank(column_[s], row_[s])]++;
+    }
+    permute(p.ids, scratch_ids_);
+    for (std::vector<float>* field : p.fields()) permute(*field, scratch_);
+    permute(column_, scratch_boxes_);
+    permute(row_, scratch_boxes_);
+    std::copy(p.x.begin(), p.x.begin() + static_cast<std::ptrdiff_t>(n), p.x0.begin());
+    std::copy(p.y.begin(), p.y.begin() + static_cast<std::ptrdiff_t>(n), p.y0.begin());
+    watch.lap(Phase::bin);
+    const float r2_list = static_cast<float>(skin_.list_radius * skin_.list_radius);
+    traversal_.build(ListBuildInput{p, boxes_, box_start_, column_, row_, r2_list}, chunk(),
+                     std::bool_constant<Threaded>{});
+    largest_displacement2_ = 0;
+    ++stats_.rebuilds;
+    watch.lap(Phase::lists);
+  }
+
+  // field[slot_of[s]] = field[s] for the n real particles, through a scratch array (padding untouched).
+  template <class T>
+  void permute(std::vector<T>& field, std::vector<T>& scratch) {
+    const std::size_t n = current_.n;
+    scratch.resize(field.size());
+#pragma omp parallel if (Threaded)
+    for_chunks<Threaded>(n, chunk(), [&](std::size_t lo, std::size_t hi) {
+      for (std::size_t s = lo; s < hi; ++s) scratch[slot_of_[s]] = field[s];
+    });
+    std::copy(field.begin() + static_cast<std::ptrdiff_t>(n), field.end(),
+              scratch.begin() + static_cast<std::ptrdiff_t>(n));
+    field.swap(scratch);
+  }
+
+  Params params_;
+  SkinRule skin_;
+  MortonRanks boxes_;
+  float mass_ = 1;
+  SoaParticles current_;
+  Traversal traversal_;
+  AdaptivePartition share_;
+  std::vector<float> scratch_;
+  std::vector<std::uint32_t> scratch_ids_, box_start_, slot_of_;
+  std::vector<std::int32_t> column_, row_;  // each slot's box at the last build
+  std::vector<std::int32_t> scratch_boxes_;
+  double largest_displacement2_ = 0;
+  bool checked_ = false;
+  std::optional<CheckFailure> failure_;
+  ListStats stats_;
+};
+
+// ---- the traversals ---------------------------------------------------------------------------------
+
+/// CSR lists (offsets per particle, one array of neighbours), built from the runs of one candidate pass;
+/// Keep decides which candidates a particle's list takes.
+template <class Keep>
+struct CsrLists {
+  ChunkedRuns runs;
+  std::vector<std::uint32_t> offsets, neighbours;
+
+  template <class ThreadedTag>
+  void build(const ListBuildInput& in, std::size_t chunk, ThreadedTag) {
+    build_csr<ThreadedTag::value>(in, chunk, Keep{}, runs, offsets, neighbours);
+  }
+  template <class Visit>
+  void for_each_listed(Visit&& visit) const {
+    for (std::size_t s = 0; s + 1 < offsets.size(); ++s)
+      for (std::uint32_t k = offsets[s]; k < offsets[s + 1]; ++k) visit(s, neighbours[k]);
+  }
+  [[nodiscard]] std::size_t listed() const { return neighbours.size(); }
+  [[nodiscard]] std::size_t bytes() const { return (offsets.capacity() + neighbours.capacity()) * 4 + runs.bytes(); }
+};
+
+struct LaterSlots {  // half lists: each pair once, under its smaller slot
+  bool operator()(std::size_t s, std::uint32_t t) const { return t > s; }
+};
+struct OtherSlots {  // full lists: each pair under both of its particles
+  bool operator()(std::size_t s, std::uint32_t t) const { return t != s; }
+};
+
+/// SoA: CSR half lists (each pair once, under its smaller slot), the shared kernels, updates to both.
+struct HalfListTraversal : CsrLists<LaterSlots> {
+  static constexpr bool kFullLists = false;
+  static constexpr bool kSimdIntegrate = false;
+
+  template <class ThreadedTag>
+  void forces(SoaParticles& p, const KernelConstants<float>& K, AdaptivePartition&, PhaseStopwatch& watch,
+              ThreadedTag) {
+    static_assert(!ThreadedTag::value, "half lists scatter to both particles: serial only");
+    const std::size_t n = p.n;
+    float *x = p.x.data(), *y = p.y.data(), *rho = p.rho.data();
+    for (std::size_t s = 0; s < n; ++s) rho[s] = 0;
+    for (std::size_t s = 0; s < n; ++s) {
+      add_self_density(rho[s], K);
+      for (std::uint32_t k = offsets[s]; k < offsets[s + 1]; ++k) {
+        const std::uint32_t t = neighbours[k];
+        float w;
+        if (density_contribution(x[s] - x[t], y[s] - y[t], K, w)) rho[s] += w, rho[t] += w;
+      }
+    }
+    watch.lap(Phase::density);
+    float *vx = p.vx.data(), *vy = p.vy.data(), *ax = p.ax.data(), *ay = p.ay.data();
+    for (std::size_t s = 0; s < n; ++s) ax[s] = 0, ay[s] = -K.gravity;
+    with_pair_terms(K.viscous, [&](auto terms) {
+      for (std::size_t s = 0; s < n; ++s) {
+        for (std::uint32_t k = offsets[s]; k < offsets[s + 1]; ++k) {
+          const std::uint32_t t = neighbours[k];
+          float fx, fy;
+          if (force_contribution(terms, x[s] - x[t], y[s] - y[t], vx[s] - vx[t], vy[s] - vy[t], rho[s], rho[t], K, fx,
+                                 fy)) {
+            ax[s] += fx, ay[s] += fy;
+            ax[t] -= fx, ay[t] -= fy;
+          }
+        }
+      }
+    });
+    watch.lap(Phase::force);
+  }
+};
+
+/// Gather: CSR full lists (each pair twice); each particle sums its own list and writes only itself.
+struct FullListTraversal : CsrLists<OtherSlots> {
+  static constexpr bool kFullLists = true;
+  static constexpr bool kSimdIntegrate = false;
+
+  template <class ThreadedTag>
+  void forces(SoaParticles& p, const KernelConstants<float>& K, AdaptivePartition& share, PhaseStopwatch& watch,
+              ThreadedTag) {
+    constexpr bool threaded = ThreadedTag::value;
+    const std::size_t n = p.n;
+    const float *x = p.x.data(), *y = p.y.data(), *vx = p.vx.data(), *vy = p.vy.data();
+    float *rho = p.rho.data(), *ax = p.ax.data(), *ay = p.ay.data();
+#pragma omp parallel if (threaded) num_threads(share.threads())
+    {
+      for_my_share(share, [&](std::size_t lo, std::size_t hi_padded) {
+        const std::size_t hi = std::min(hi_padded, n);
+        for (std::size_t s = lo; s < hi; ++s) {
+          float sum = 0;
+          for (std::uint32_t k = offsets[s]; k < offsets[s + 1]; ++k) {
+            const std::uint32_t t = neighbours[k];
+            float w;
+            if (density_contribution(x[s] - x[t], y[s] - y[t], K, w)) sum += w;
+          }
+          add_self_density(sum, K);
+          rho[s] = sum;
+        }
+      });
+#pragma omp barrier
+#pragma omp master
+      watch.lap(Phase::density);
+      with_pair_terms(K.viscous, [&](auto terms) {
+        for_my_share(share, [&](std::size_t lo, std::size_t hi_padded) {
+          const std::size_t hi = std::min(hi_padded, n);
+          for (std::size_t s = lo; s < hi; ++s) {
+            float sx = 0, sy = -K.gravity;
+            for (std::uint32_t k = offsets[s]; k < offsets[s + 1]; ++k) {
+              const std::uint32_t t = neighbours[k];
+              float fx, fy;
+              if (force_contribution(terms, x[s] - x[t], y[s] - y[t], vx[s] - vx[t], vy[s] - vy[t], rho[s], rho[t], K,
+                                     fx, fy))
+                sx += fx, sy += fy;
+            }
+            ax[s] = sx, ay[s] = sy;
+          }
+        });
+      });
+    }
+    watch.lap(Phase::force);
+  }
+};
+
+/// SIMD: full lists in sliced ELLPACK (common/simd_kernels.hpp), walked by the Highway kernels.
+struct SellTraversal {
+  static constexpr bool kFullLists = true;
+  static constexpr bool kSimdIntegrate = true;  // the integrate-and-check pass in Highway too
+  ChunkedRuns runs;
+  SellLists lists;
+  std::vector<float> xy, vxy;  // positions and velocities interleaved, refreshed every step (PairStreams)
+  std::size_t real_entries = 0;
+
+  template <class ThreadedTag>
+  void build(const ListBuildInput& in, std::size_t chunk, ThreadedTag) {
+    constexpr bool threaded = ThreadedTag::value;
+    const std::size_t n = in.particles.n, padded = in.particles.padded();
+    const std::size_t groups = padded / kSimdGroup;
+    runs.collect<threaded>(in, chunk, [](std::size_t s, std::uint32_t t) { return t != s; });
+    lists.length = runs.length;
+    lists.start.resize(groups + 1);
+    lists.start[0] = 0;
+    real_entries = 0;
+    for (std::size_t g = 0; g < groups; ++g) {
+      std::int32_t width = 0;
+      for (std::size_t l = 0; l < kSimdGroup; ++l) width = std::max(width, lists.length[g * kSimdGroup + l]);
+      lists.start[g + 1] = lists.start[g] + static_cast<std::uint32_t>(width) * kSimdGroup;
+    }
+    for (std::size_t s = 0; s < n; ++s) real_entries += static_cast<std::size_t>(lists.length[s]);
+    lists.index.resize(lists.start[groups]);
+#pragma omp parallel if (threaded)
+    for_chunks<threaded>(padded, chunk, [&](std::size_t lo, std::size_t hi) {
+      for (std::size_t s = lo; s < hi; ++s) {
+        const std::size_t g = s / kSimdGroup, lane = s % kSimdGroup;
+        std::int32_t* column = lists.index.data() + lists.start[g] + lane;
+        std::size_t k = 0;
+        if (s < n)
+          for (const std::uint32_t *t = runs.run(s), *end = t + lists.length[s]; t != end; ++t)
+            column[kSimdGroup * k++] = static_cast<std::int32_t>(*t);
+        for (; k < lists.width(g); ++k) column[kSimdGroup * k] = static_cast<std::int32_t>(s);  // masked padding
+      }
+    });
+  }
+
+  template <class ThreadedTag>
+  void forces(SoaParticles& p, const KernelConstants<float>& K, AdaptivePartition& share, PhaseStopwatch& watch,
+              ThreadedTag) {
+    constexpr bool threaded = ThreadedTag::value;
+    SimdConstants S;
+    S.h2 = K.h2;
+    S.inv_h = 1.0f / K.h;
+    S.density_scale = K.density_scale;
+    S.self_density = static_cast<float>(K.self_density);
+    S.force_scale = K.force_scale;
+    S.pressure_scale = K.pressure_scale;
+    S.viscosity_scale = K.viscosity_scale;
+    S.twice_rest_density = K.twice_rest_density;
+    S.gravity = K.gravity;
+    S.viscous = K.viscous;
+    xy.resize(2 * p.padded());
+    vxy.resize(2 * p.padded());
+    const PairStreams streams{p.x.data(), p.y.data(), p.vx.data(), p.vy.data(), xy.data(), vxy.data()};
+#pragma omp parallel if (threaded) num_threads(share.threads())
+    {
+      for_my_share(share, [&](std::size_t lo, std::size_t hi) {
+        for (std::size_t i = lo; i < hi; ++i) {
+          xy[2 * i] = p.x[i], xy[2 * i + 1] = p.y[i];
+          vxy[2 * i] = p.vx[i], vxy[2 * i + 1] = p.vy[i];
+        }
+      });
+#pragma omp barrier  // the neighbours' interleaved copies are read across ranges
+      for_my_share(share, [&](std::size_t lo, std::size_t hi) {
+        simd_density(lists, streams, p.rho.data(), lo / kSimdGroup, hi / kSimdGroup, S);
+      });
+#pragma omp barrier
+#pragma omp master
+      watch.lap(Phase::density);
+      for_my_share(share, [&](std::size_t lo, std::size_t hi) {
+        simd_forces(lists, streams, p.rho.data(), p.ax.data(), p.ay.data(), lo / kSimdGroup, hi / kSimdGroup, S);
+      });
+    }
+    watch.lap(Phase::force);
+  }
+
+  template <class Visit>
+  void for_each_listed(Visit&& visit) const {
+    for (std::size_t g = 0; g < lists.groups(); ++g)
+      for (std::size_t l = 0; l < kSimdGroup; ++l) {
+        const std::size_t s = g * kSimdGroup + l;
+        for (std::int32_t k = 0; k < lists.length[s]; ++k)
+          visit(s,
+                static_cast<std::size_t>(lists.index[lists.start[g] + static_cast<std::size_t>(k) * kSimdGroup + l]));
+      }
+  }
+  [[nodiscard]] std::size_t listed() const { return real_entries; }
+  [[nodiscard]] std::size_t padded_entries() const { return lists.index.size(); }
+  [[nodiscard]] std::size_t bytes() const {
+    return (lists.index.capacity() + lists.length.capacity() + lists.start.capacity() + xy.capacity() +
+            vxy.capacity()) *
+               4 +
+           runs.bytes();
+  }
+};
+
+}  // namespace sph
