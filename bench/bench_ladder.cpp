@@ -36,6 +36,8 @@
 #include <vector>
 
 #include "bench/provenance.hpp"
+#include "common/box_pairs.hpp"
+#include "common/reference.hpp"
 #include "common/registry.hpp"
 #include "common/scene.hpp"
 #include "common/simd_kernels.hpp"
@@ -163,7 +165,28 @@ std::size_t& benchmark_point_count() {
 struct Workload {
   Params params;
   ParticleState<float> start;
+  double neighbours_per_particle = 0;       // others within h, on average (each pair counted for both)
+  double grid_candidates_per_particle = 0;  // pairs the half-shell over h-boxes tests, counted for both
 };
+
+/// Others within h per particle, and the candidates per particle of the report's half-shell traversal over
+/// boxes of side >= h (each pair counted for both particles): the work the traversal does against the work
+/// the physics needs.
+void count_neighbours(Workload& w) {
+  const std::size_t n = w.start.n;
+  w.neighbours_per_particle = static_cast<double>(find_neighbours(w.start, w.params.h).neighbours.size()) / n;
+  const GridGeometry grid(w.params.h);
+  std::vector<double> count(grid.boxes(), 0);
+  for (std::size_t i = 0; i < n; ++i) ++count[grid.box_of(w.start.x[2 * i], w.start.x[2 * i + 1])];
+  double pairs = 0;
+  for (int c = 0; c < grid.columns(); ++c)
+    for (int r = 0; r < grid.rows(); ++r) {
+      const double nb = count[grid.box_index(c, r)];
+      pairs += nb * (nb - 1) / 2;
+      for_each_higher_neighbour(grid, c, r, [&](std::size_t q) { pairs += nb * count[q]; });
+    }
+  w.grid_candidates_per_particle = 2 * pairs / static_cast<double>(n);
+}
 
 const Workload& workload(float h) {
   static std::map<float, std::unique_ptr<Workload>> cache;
@@ -191,6 +214,7 @@ const Workload& workload(float h) {
       std::exit(3);
     }
     warm->store(slot->start);
+    count_neighbours(*slot);
   }
   return *slot;
 }
@@ -314,6 +338,8 @@ void run_window(benchmark::State& bench, const RungEntry& entry, float h, int th
   const double steps = static_cast<double>(bench.iterations()) * window;
   const double particle_steps = steps * static_cast<double>(w.start.n);
   bench.counters["n"] = static_cast<double>(w.start.n);
+  bench.counters["neighbours_per_particle"] = w.neighbours_per_particle;
+  bench.counters["grid_candidates_per_particle"] = w.grid_candidates_per_particle;
   bench.counters["threads"] = threads;
   bench.counters["h"] = h;
   bench.counters["dt"] = w.params.dt;
@@ -330,6 +356,7 @@ void run_window(benchmark::State& bench, const RungEntry& entry, float h, int th
     bench.counters["bytes_per_particle"] = static_cast<double>(after.bytes) / static_cast<double>(w.start.n);
     bench.counters["list_bytes_per_particle"] = static_cast<double>(after.list_bytes) / static_cast<double>(w.start.n);
   }
+  if (errors.baseline_acceleration >= 0) bench.counters["naive_f64_acceleration_error"] = errors.baseline_acceleration;
   bench.counters["density_error"] = errors.density;
   bench.counters["acceleration_error"] = errors.acceleration;
   for (std::size_t p = 0; p < static_cast<std::size_t>(Phase::count); ++p)

@@ -85,16 +85,28 @@ def findings(points, rungs, sizes, one_thread, capacity, bandwidth):
             verdict = ("met" if big and min(big) >= 95 else "not met") + " (>= 95% at n >= 67,600)"
             out.append(f"- `{r}` on {top} threads, speedup over its own one-thread rate and % of capacity "
                        f"(x{capacity:.2f}): {cells}; {verdict}.")
+    gated = [(n, points[(r, 1, n)]) for r in ("simd",) for n in sizes if (r, 1, n) in points]
+    gated = [(n, b) for n, b in gated if "naive_f64_acceleration_error" in b]
+    if gated:
+        cells = ", ".join(f"{b['acceleration_error']:.2g} against float Naive's {b['naive_f64_acceleration_error']:.2g} "
+                          f"at n = {n:,}" for n, b in gated)
+        out.append("- Accuracy on the timed state (f64 gate: error against the double-precision reference, "
+                   f"acceleration relative to the pair-force scale): SIMD {cells}; densities within "
+                   f"{max(b['density_error'] for _, b in gated):.2g}.")
     if ("simd", 1, sizes[-1]) in points:
         b = points[("simd", 1, sizes[-1])]
         total = sum(b.get("s_per_step_" + p, 0) for p in PHASES)
-        split = ", ".join(f"{p} {100 * b.get('s_per_step_' + p, 0) / total:.0f}%" for p in PHASES if b.get("s_per_step_" + p, 0) > 0)
+        split = ", ".join(f"{p} {100 * b.get('s_per_step_' + p, 0) / total:.0f}%" for p in PHASES
+                          if b.get("s_per_step_" + p, 0) > 1e-3 * total)
         slots = b.get("listed_per_particle", 0)
         roof = bandwidth / bytes_per_particle_step(1.15 * slots)
-        out.append(f"- SIMD at n = {sizes[-1]:,}: phase split {split}; "
-                   f"{b['particle_steps_per_s'] / roof * 100:.0f}% of the memory roof "
-                   f"({roof / 1e6:.0f} M/s = {bandwidth / 1e9:.1f} GB/s over {bytes_per_particle_step(1.15 * slots):.0f} B per particle-step), "
-                   "so it is bound by the pair kernels' instruction throughput (gathers), not by memory.")
+        pct = 100 * b["particle_steps_per_s"] / roof
+        bound = ("far below it, so memory bandwidth is not what bounds it: the pair kernels' instruction "
+                 "throughput is (gathers, one per neighbour field and lane)" if pct < 50 else
+                 "close to it: memory bandwidth bounds it")
+        out.append(f"- SIMD at n = {sizes[-1]:,}: phase split {split} (the check runs inside integrate); "
+                   f"{pct:.0f}% of the memory roof ({roof / 1e6:.0f} M/s = {bandwidth / 1e9:.1f} GB/s over "
+                   f"{bytes_per_particle_step(1.15 * slots):.0f} B per particle-step), {bound}.")
         if "bytes_per_particle" in b:
             lists = b.get("list_bytes_per_particle", 0)
             out.append(f"- Memory at n = {sizes[-1]:,}: {b['bytes_per_particle'] - lists:.0f} bytes per particle "
@@ -137,9 +149,9 @@ def main():
 
     prov = {k: ctx.get(k, "") for k in ("git_commit", "compiler", "flags", "host_name", "cpu_model", "date")}
     cols = ["rung", "n", "threads", "ns_per_particle_step", "M_particle_steps_per_s", "x_nostate",
-            "pct_of_capacity"] + [f"{p}_ms_per_step" for p in PHASES] + [
+            "pct_of_capacity", "neighbours_per_particle", "grid_candidates_per_particle"] + [f"{p}_ms_per_step" for p in PHASES] + [
             "listed_per_particle", "rebuilds_per_step", "bytes_per_particle", "list_bytes_per_particle", "density_error",
-            "acceleration_error", "core_rates_before", "core_rates_after", "one_thread_core", "simd_target"] + list(prov)
+            "acceleration_error", "naive_f64_acceleration_error", "core_rates_before", "core_rates_after", "one_thread_core", "simd_target"] + list(prov)
     rows = []
     for (r, t, n), b in sorted(points.items(), key=lambda kv: (rungs.index(kv[0][0]), kv[0][2], kv[0][1])):
         rate = b["particle_steps_per_s"]
@@ -155,7 +167,8 @@ def main():
         for p in PHASES:
             row[f"{p}_ms_per_step"] = f"{1e3 * b.get('s_per_step_' + p, 0):.4f}"
         for k in ("listed_per_particle", "rebuilds_per_step", "bytes_per_particle", "list_bytes_per_particle",
-                  "density_error", "acceleration_error"):
+                  "density_error", "acceleration_error", "naive_f64_acceleration_error", "neighbours_per_particle",
+                  "grid_candidates_per_particle"):
             if k in b:
                 row[k] = f"{b[k]:.4g}"
         rows.append(row)
@@ -168,8 +181,8 @@ def main():
     # The table: M particle-steps/s per rung and n (one thread on the faster core; parallel rungs also on
     # every core, with % of capacity).
     head = " | ".join(f"n = {n:,}" for n in sizes)
-    lines = [f"| rung | {head} | listed per particle | rebuilds per step | bytes per particle |",
-             "|---" * (len(sizes) + 4) + "|"]
+    lines = [f"| rung | {head} | candidates per particle | ns per pair | rebuilds per step | bytes per particle |",
+             "|---" * (len(sizes) + 5) + "|"]
     top = max(t for _, t, _ in points)
     for r in rungs:
         for t in sorted({t for rr, t, _ in points if rr == r}):
@@ -185,9 +198,16 @@ def main():
                 if t > 1 and (r, n) in one_thread:
                     cell += f" ({100 * rate / one_thread[(r, n)]['particle_steps_per_s'] / capacity:.0f}%)"
                 cells.append(cell)
-            extra = [f"{last[k]:.2f}" if last and k in last else "-"
-                     for k in ("listed_per_particle", "rebuilds_per_step")]
-            extra.append(f"{last['bytes_per_particle']:.0f}" if last and "bytes_per_particle" in last else "-")
+            extra = []
+            if last:
+                candidates = last.get("listed_per_particle", last.get("grid_candidates_per_particle", 0))
+                extra.append(f"{candidates:.1f}")
+                per_pair = 1e9 / last["particle_steps_per_s"] / max(last.get("neighbours_per_particle", 1), 1e-9)
+                extra.append(f"{per_pair:.1f}")
+                extra.append(f"{last['rebuilds_per_step']:.3f}" if "rebuilds_per_step" in last else "-")
+                extra.append(f"{last['bytes_per_particle']:.0f}" if "bytes_per_particle" in last else "-")
+            else:
+                extra = ["-"] * 4
             label = f"`{r}`" + (f", {t} threads" if t > 1 else "")
             lines.append(f"| {label} | " + " | ".join(cells) + " | " + " | ".join(extra) + " |")
     best = max(((b["particle_steps_per_s"], r, n) for (r, t, n), b in points.items() if t == 1))
@@ -198,7 +218,10 @@ def main():
         f"{len(rates)} cores with % of the machine's capacity (speedup over the rung's own one-thread rate divided "
         f"by {capacity:.2f}, the sum of the cores' calibrated one-thread rates over core {one_core}'s: "
         f"{', '.join(f'{x / 1e6:.1f}' for x in rates)} M/s NoState at h = 0.01, mean of before and after). "
-        f"List columns at the largest n. Best one-thread rate: `{best[1]}` {best[0] / 1e6:.1f} M/s at n = {best[2]:,}. "
+        f"Columns after the rates at the largest n: candidates per particle (list entries for the list rungs, "
+        f"the half-shell's tested pairs for NoState and ParBin; each pair counted for both particles) against "
+        f"{min(points.items(), key=lambda kv: kv[0][2])[1].get('neighbours_per_particle', 0):.1f} neighbours within h per "
+        f"particle at n = {sizes[0]:,}; ns per pair is ns per particle-step over neighbours within h. Best one-thread rate: `{best[1]}` {best[0] / 1e6:.1f} M/s at n = {best[2]:,}. "
         f"Triad bandwidth {bandwidth / 1e9:.1f} GB/s. `{ctx.get('cpu_model', '?').strip()}`, SIMD target "
         f"{ctx.get('simd_target', '?')}, commit `{ctx.get('git_commit', '?')}`, {ctx.get('date', '')}; "
         f"workload: {ctx.get('workload', '')}.")

@@ -141,7 +141,10 @@ def table(ctx, points, order):
     lines.append(f"Median of {ctx.get('repetitions', 'the')} repetitions, one thread, "
                  f"`{ctx.get('cpu_model', '?').strip()}` ({ctx.get('cores', '?')} cores), commit "
                  f"`{ctx.get('git_commit', '?')}`, {ctx.get('date', '')}; workload: {ctx.get('workload', '')}. "
-                 "Errors: same-state comparison with Naive on the timed state (tolerances 1e-6 and 1e-5).")
+                 "Errors: each rung's gate on the timed state (naive: against Naive's own bits, tolerances 1e-6 and "
+                 "1e-5; f64, the SIMD rungs: against the double-precision reference, common/validate.hpp)."
+                 + (f" One-thread points pinned to core {ctx.get('one_thread_core')} (the faster at calibration)."
+                    if ctx.get("one_thread_core", "any") != "any" else ""))
     return "\n".join(lines)
 
 
