@@ -87,25 +87,26 @@ void pin_to(int core) {
 /// interleaved over 5 rounds, median per core: what each core delivers now. On this VM one core is at times
 /// 1.5x slower than the other, and which one changes (README), so a parallel figure is read against the
 /// sum of these (the machine's capacity), not against twice one core.
-std::vector<double> calibrate_cores() {
+std::vector<double> calibrate_cores(int rounds = 5, int steps = 40) {
   const int processors = machine_processors();
   Params p = workload_params(1e-2f);
-  const ParticleState<float> start = initial_state<float>(p);
+  static const ParticleState<float> start = initial_state<float>(p);
   std::vector<std::vector<double>> rates(processors);
+  const int saved_threads = omp_get_max_threads();
   omp_set_num_threads(1);
-  for (int round = 0; round < 5; ++round) {
+  for (int round = 0; round < rounds; ++round) {
     for (int core = 0; core < processors; ++core) {
       pin_to(core);
       auto sim = find_rung_entry("nostate").make_float(RungConfig{p, start.n});
       sim->load(start);
       PhaseTimes ignored;
       const auto t0 = WallClock::now();
-      constexpr int kSteps = 40;
-      for (int s = 0; s < kSteps; ++s) timed_step(*sim, s == 0, p.dt, ignored);
-      rates[core].push_back(kSteps * static_cast<double>(start.n) / seconds_since(t0));
+      for (int s = 0; s < steps; ++s) timed_step(*sim, s == 0, p.dt, ignored);
+      rates[core].push_back(steps * static_cast<double>(start.n) / seconds_since(t0));
     }
   }
   pin_to(-1);
+  omp_set_num_threads(saved_threads);
   std::vector<double> medians;
   for (auto& r : rates) {
     std::sort(r.begin(), r.end());
@@ -124,6 +125,17 @@ std::string format_rates(const std::vector<double>& rates) {
 int& pinned_core() {
   static int core = -1;
   return core;
+}
+
+/// --calibrate: the cores are measured again next to every timed point (3 rounds of 20 steps, about 50 ms),
+/// because which core is slow changes within minutes (measured: the two swapped during one 9-minute sweep).
+bool& calibrate_each_point() {
+  static bool on = false;
+  return on;
+}
+bool& pin_to_fastest() {
+  static bool on = false;
+  return on;
 }
 
 Scene& workload_scene() {
@@ -295,6 +307,12 @@ void run_window(benchmark::State& bench, const RungEntry& entry, float h, int th
     bench.SkipWithError(skip->second.c_str());
     return;
   }
+  // The cores now: a one-thread point runs on the faster (with --pin-core=fastest) and records that core's
+  // rate; a parallel point records the sum of both, the capacity it is read against (bench/limit.py).
+  std::vector<double> cores_now;
+  if (calibrate_each_point() || pin_to_fastest()) cores_now = calibrate_cores(3, 20);
+  if (pin_to_fastest() && threads == 1)
+    pinned_core() = static_cast<int>(std::max_element(cores_now.begin(), cores_now.end()) - cores_now.begin());
   omp_set_num_threads(threads);
   // One-thread points on a named core; parallel ones on all cores. Every thread of the team is unpinned:
   // a pool thread started while the main thread was pinned inherited its single core, and two threads on
@@ -338,6 +356,15 @@ void run_window(benchmark::State& bench, const RungEntry& entry, float h, int th
   const double steps = static_cast<double>(bench.iterations()) * window;
   const double particle_steps = steps * static_cast<double>(w.start.n);
   bench.counters["n"] = static_cast<double>(w.start.n);
+  if (!cores_now.empty()) {
+    if (threads == 1 && pinned_core() >= 0) {
+      bench.counters["core"] = pinned_core();
+      bench.counters["core_rate"] = cores_now[static_cast<std::size_t>(pinned_core())];
+    }
+    double capacity = 0;
+    for (double r : cores_now) capacity += r;
+    bench.counters["capacity_rate"] = capacity;
+  }
   bench.counters["neighbours_per_particle"] = w.neighbours_per_particle;
   bench.counters["grid_candidates_per_particle"] = w.grid_candidates_per_particle;
   bench.counters["threads"] = threads;
@@ -465,7 +492,11 @@ int main(int argc, char** argv) {
       options.pin_core == -2
           ? static_cast<int>(std::max_element(rates_before.begin(), rates_before.end()) - rates_before.begin())
           : options.pin_core;
-  benchmark::AddCustomContext("one_thread_core", pinned_core() < 0 ? "any" : std::to_string(pinned_core()));
+  calibrate_each_point() = options.calibrate;
+  pin_to_fastest() = options.pin_core == -2;
+  benchmark::AddCustomContext("one_thread_core", options.pin_core == -2 ? "fastest"
+                                                 : pinned_core() < 0    ? "any"
+                                                                        : std::to_string(pinned_core()));
   plan_affordability(options, selected);
   for (const RungEntry* selected_entry : selected) {
     const RungEntry& entry = *selected_entry;

@@ -41,6 +41,16 @@ def load(path):
     return data.get("context", {}), points, skipped
 
 
+def efficiency(par, one, capacity):
+    """Parallel efficiency against the machine's capacity: the parallel rate over the capacity measured next to
+    it (capacity_rate, the sum of the cores' calibrated rates), against the one-thread rate over the rate of the
+    core it ran on (core_rate), both measured next to their own timings. Without those counters, the run's
+    overall capacity ratio. 1.0 = the cores' whole capacity used."""
+    if "capacity_rate" in par and "core_rate" in one:
+        return (par["particle_steps_per_s"] / par["capacity_rate"]) / (one["particle_steps_per_s"] / one["core_rate"])
+    return par["particle_steps_per_s"] / one["particle_steps_per_s"] / capacity
+
+
 def bytes_per_particle_step(listed_slots):
     """Memory a SIMD-rung step streams per particle if nothing stays in cache: density reads x, y, the list
     column and its length and writes rho (16 + 4 P bytes); force reads x, y, vx, vy, rho, the list and writes
@@ -77,14 +87,16 @@ def findings(points, rungs, sizes, one_thread, capacity, bandwidth):
         effs = []
         for n in sizes:
             if (r, top, n) in points and (r, n) in one_thread:
-                speedup = points[(r, top, n)]["particle_steps_per_s"] / one_thread[(r, n)]["particle_steps_per_s"]
-                effs.append((n, speedup, 100 * speedup / capacity))
+                par, one = points[(r, top, n)], one_thread[(r, n)]
+                speedup = par["particle_steps_per_s"] / one["particle_steps_per_s"]
+                ratio = par.get("capacity_rate", 0) / one["core_rate"] if "core_rate" in one else capacity
+                effs.append((n, speedup, ratio, 100 * efficiency(par, one, capacity)))
         if effs:
-            cells = ", ".join(f"x{sp:.2f} = {e:.0f}% at n = {n:,}" for n, sp, e in effs)
-            big = [e for n, _, e in effs if n >= 67600]
+            cells = ", ".join(f"x{sp:.2f} of a possible x{ratio:.2f} = {e:.0f}% at n = {n:,}" for n, sp, ratio, e in effs)
+            big = [e for n, _, _, e in effs if n >= 67600]
             verdict = ("met" if big and min(big) >= 95 else "not met") + " (>= 95% at n >= 67,600)"
-            out.append(f"- `{r}` on {top} threads, speedup over its own one-thread rate and % of capacity "
-                       f"(x{capacity:.2f}): {cells}; {verdict}.")
+            out.append(f"- `{r}` on {top} threads, speedup over its own one-thread rate against the capacity measured "
+                       f"next to each timing: {cells}; {verdict}.")
     gated = [(n, points[(r, 1, n)]) for r in ("simd",) for n in sizes if (r, 1, n) in points]
     gated = [(n, b) for n, b in gated if "naive_f64_acceleration_error" in b]
     if gated:
@@ -133,8 +145,8 @@ def main():
         cores = json.load(f)
     before, after = cores["core_rates_before"], cores["core_rates_after"]
     rates = [(a + b) / 2 for a, b in zip(before, after)]
-    one_core = int(ctx.get("one_thread_core", "0")) if ctx.get("one_thread_core", "any") != "any" else 0
-    capacity = sum(rates) / rates[one_core]
+    one_core = ctx.get("one_thread_core", "any")
+    capacity = sum(rates) / max(rates) if one_core in ("fastest", "any") else sum(rates) / rates[int(one_core)]
     bandwidth = max(p["triad_GBps"] for p in probes) * 1e9
 
     rungs = []
@@ -158,12 +170,13 @@ def main():
         row = dict(prov, rung=r, n=n, threads=t, ns_per_particle_step=f"{1e9 / rate:.2f}",
                    M_particle_steps_per_s=f"{rate / 1e6:.2f}",
                    core_rates_before=" ".join(f"{x:.4g}" for x in before),
-                   core_rates_after=" ".join(f"{x:.4g}" for x in after), one_thread_core=one_core,
+                   core_rates_after=" ".join(f"{x:.4g}" for x in after),
+                   one_thread_core=int(b["core"]) if "core" in b else one_core,
                    simd_target=ctx.get("simd_target", ""))
         if n in nostate:
             row["x_nostate"] = f"{rate / nostate[n]['particle_steps_per_s']:.2f}"
         if t > 1 and (r, n) in one_thread:
-            row["pct_of_capacity"] = f"{100 * rate / one_thread[(r, n)]['particle_steps_per_s'] / capacity:.0f}"
+            row["pct_of_capacity"] = f"{100 * efficiency(b, one_thread[(r, n)], capacity):.0f}"
         for p in PHASES:
             row[f"{p}_ms_per_step"] = f"{1e3 * b.get('s_per_step_' + p, 0):.4f}"
         for k in ("listed_per_particle", "rebuilds_per_step", "bytes_per_particle", "list_bytes_per_particle",
@@ -196,7 +209,7 @@ def main():
                 rate = b["particle_steps_per_s"]
                 cell = f"{rate / 1e6:.1f}"
                 if t > 1 and (r, n) in one_thread:
-                    cell += f" ({100 * rate / one_thread[(r, n)]['particle_steps_per_s'] / capacity:.0f}%)"
+                    cell += f" ({100 * efficiency(b, one_thread[(r, n)], capacity):.0f}%)"
                 cells.append(cell)
             extra = []
             if last:
@@ -213,11 +226,13 @@ def main():
     best = max(((b["particle_steps_per_s"], r, n) for (r, t, n), b in points.items() if t == 1))
     lines.append("")
     lines.append(
-        f"M particle-steps/s, median of {ctx.get('repetitions', '?')} repetitions of a {points[next(iter(points))]['steps_per_iteration']:.0f}-step window; "
-        f"one-thread points pinned to core {one_core} (the faster at calibration), parallel points on all "
-        f"{len(rates)} cores with % of the machine's capacity (speedup over the rung's own one-thread rate divided "
-        f"by {capacity:.2f}, the sum of the cores' calibrated one-thread rates over core {one_core}'s: "
-        f"{', '.join(f'{x / 1e6:.1f}' for x in rates)} M/s NoState at h = 0.01, mean of before and after). "
+        f"M particle-steps/s, median of {ctx.get('repetitions', '?')} repetitions of a "
+        f"{points[next(iter(points))]['steps_per_iteration']:.0f}-step window; one-thread points pinned to the core "
+        f"that was faster just before each (`{one_core}`), parallel points on all {len(rates)} cores with % of the "
+        "machine's capacity: the parallel rate over the sum of the cores' one-thread rates measured just before it, "
+        "against the one-thread rate over its core's rate measured just before it (NoState, h = 0.01, pinned). "
+        f"Cores at the start and end of the run: {', '.join(f'{x / 1e6:.1f}' for x in before)} and "
+        f"{', '.join(f'{x / 1e6:.1f}' for x in after)} M/s. "
         f"Columns after the rates at the largest n: candidates per particle (list entries for the list rungs, "
         f"the half-shell's tested pairs for NoState and ParBin; each pair counted for both particles) against "
         f"{min(points.items(), key=lambda kv: kv[0][2])[1].get('neighbours_per_particle', 0):.1f} neighbours within h per "
@@ -262,7 +277,7 @@ def main():
         ax.set_xlabel("particles n")
         ax.set_ylabel("M particle-steps / s")
         ax.set_title("Dam break in motion: every rung against the targets and the memory roof\n"
-                     f"(one thread on core {one_core}; dashed: all cores; commit {ctx.get('git_commit', '?')})",
+                     f"(one thread on the faster core; dashed: all cores; commit {ctx.get('git_commit', '?')})",
                      fontsize=10)
         ax.grid(True, which="both", alpha=0.3)
         ax.legend(fontsize=8, loc="lower left")

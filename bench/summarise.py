@@ -143,8 +143,8 @@ def table(ctx, points, order):
                  f"`{ctx.get('git_commit', '?')}`, {ctx.get('date', '')}; workload: {ctx.get('workload', '')}. "
                  "Errors: each rung's gate on the timed state (naive: against Naive's own bits, tolerances 1e-6 and "
                  "1e-5; f64, the SIMD rungs: against the double-precision reference, common/validate.hpp)."
-                 + (f" One-thread points pinned to core {ctx.get('one_thread_core')} (the faster at calibration)."
-                    if ctx.get("one_thread_core", "any") != "any" else ""))
+                 + (f" One-thread points pinned to core `{ctx.get('one_thread_core')}` (fastest: the faster just "
+                    "before each point)." if ctx.get("one_thread_core", "any") != "any" else ""))
     return "\n".join(lines)
 
 
@@ -165,7 +165,14 @@ def parallel_table(ctx, points, order, parallel):
         for n, ms, _ in med.get((rung, top), []):
             vs_nostate = f"x{nostate[n] / ms:.2f}" if n in nostate else "-"
             vs_own = f"x{one[n] / ms:.2f}" if n in one else "-"
-            eff = f", {100 * one[n] / ms / capacity:.0f}%" if capacity and n in one else ""
+            eff = ""
+            if n in one:
+                par_b = next((b for nn, _, b in med.get((rung, top), []) if nn == n), {})
+                one_b = next((b for nn, _, b in med.get((rung, 1), []) if nn == n), {})
+                if "capacity_rate" in par_b and "core_rate" in one_b:
+                    eff = f", {100 * (one[n] / ms) * one_b['core_rate'] / par_b['capacity_rate']:.0f}%"
+                elif capacity:
+                    eff = f", {100 * one[n] / ms / capacity:.0f}%"
             cells.append(f"{ms:.3g} ({vs_nostate}, {vs_own}{eff})")
         if cells:
             lines.append(f"| `{rung}` | " + " | ".join(cells) + " |")
@@ -174,10 +181,11 @@ def parallel_table(ctx, points, order, parallel):
                  f"({ctx.get('cores', '?')} cores, so {top} threads is the most that is not oversubscribed), commit "
                  f"`{ctx.get('git_commit', '?')}`, {ctx.get('date', '')}. Every point was validated (its gate) "
                  "before it was timed; every parallel rung computes the same bits at every thread count."
-                 + (f" Capacity: the cores' one-thread rates ({ctx.get('core_rates_before')} particle-steps/s, "
-                    f"NoState pinned to each core) sum to {capacity:.2f}x the rate of core "
-                    f"{ctx.get('one_thread_core')}, where the one-thread points ran; % of capacity is the speedup "
-                    "over the rung's own one-thread time divided by that." if capacity else ""))
+                 + (" % of capacity: the speedup over the rung's own one-thread time, divided by the ratio of the "
+                    "machine's capacity (the sum of the cores' one-thread NoState rates, measured just before the "
+                    "parallel timing) to the rate of the core the one-thread timing ran on (measured just before "
+                    f"it); cores at the start: {ctx.get('core_rates_before')} particle-steps/s."
+                    if ctx.get("core_rates_before") else ""))
     return "\n".join(lines)
 
 
@@ -189,7 +197,7 @@ def capacity_ratio(ctx):
     if not rates or core == "any":
         return None
     r = [float(x) for x in rates.split(",")]
-    return sum(r) / r[int(core)]
+    return sum(r) / (max(r) if core == "fastest" else r[int(core)])
 
 
 def plots(points, order, outdir, serial):
