@@ -34,7 +34,8 @@ view: all deps-plots
 ## make sweep: validate then time every rung x size x threads; results/sweep.{json,csv}, README tables, plots/
 ##             SWEEP=full adds sizes down to h = 6.5e-4 (about 1e6 particles; an hour or more)
 ##             SWEEP=large: the O(n) rungs that matter at scale (NoState, ParBin and the neighbour-list family) from
-##             16,900 to 1.08e6 particles, cores calibrated, one-thread points on the faster core; results/limit.*,
+##             16,900 to 1.08e6 particles (warmed 0.1 s by SimdPar), cores calibrated next to every point, one-thread
+##             points on the core that is faster just then; results/limit.*,
 ##             plots/limit.png, the README's limit table (about 15 minutes on 2 cores)
 SWEEP             ?= default
 SWEEP_SIZES_default = 0.05,0.03,0.02,0.01,0.0075,0.005
@@ -54,7 +55,7 @@ sweep: all deps-plots
 	$(BUILD)/bin/sph_probe --core=0 > $(LIMIT_OUT)_probe.json
 	$(BUILD)/bin/sph_probe --core=1 >> $(LIMIT_OUT)_probe.json || true
 	SPH_CALIBRATION_OUT=$(LIMIT_OUT)_cores.json $(BUILD)/bin/sph_bench --sizes=$(LIMIT_SIZES) --rungs=$(LIMIT_RUNGS) \
-	  --progress --calibrate --pin-core=fastest --warm-rung=simdpar --warm-seconds=0.02 --window=40 \
+	  --progress --calibrate --pin-core=fastest --warm-rung=simdpar --window=40 \
 	  --benchmark_repetitions=$(LIMIT_REPS) --benchmark_report_aggregates_only=true --benchmark_min_time=0.1 \
 	  --benchmark_enable_random_interleaving=true --benchmark_context=repetitions=$(LIMIT_REPS) \
 	  --benchmark_out=$(LIMIT_OUT).json --benchmark_out_format=json
