@@ -81,6 +81,22 @@ def findings(points, rungs, sizes, one_thread, capacity, bandwidth):
               for n in sizes if ("nostate", 1, n) in points and n in best]
     if ratios:
         out.append("- Over NoState (the report's best serial code), one thread: " + ", ".join(ratios) + ".")
+    ladder = [("nostate", "verlet"), ("verlet", "soa"), ("soa", "gather"), ("gather", "simd")]
+    for n in sizes:
+        steps = []
+        for parent, child in ladder:
+            if (parent, 1, n) in points and (child, 1, n) in points:
+                a, b = points[(parent, 1, n)], points[(child, 1, n)]
+                # integrate and check are one group: the list family checks inside its integrate pass
+                groups = {"rebuild": ("bin", "lists"), "density": ("density",), "force": ("force",),
+                          "integrate and check": ("integrate", "check")}
+                ms = {g: (1e3 * sum(a.get("s_per_step_" + p, 0) for p in ps),
+                          1e3 * sum(b.get("s_per_step_" + p, 0) for p in ps)) for g, ps in groups.items()}
+                phase = max(ms, key=lambda g: abs(ms[g][0] - ms[g][1]))
+                steps.append(f"{child} x{b['particle_steps_per_s'] / a['particle_steps_per_s']:.2f} over {parent} "
+                             f"(most in {phase}: {ms[phase][0]:.3g} to {ms[phase][1]:.3g} ms/step)")
+        if steps and n in (sizes[1] if len(sizes) > 1 else sizes[0], sizes[-1]):
+            out.append(f"- What each step bought at n = {n:,} (one thread): " + "; ".join(steps) + ".")
     par = [r for r in rungs if any(t > 1 for rr, t, _ in points if rr == r)]
     for r in par:
         top = max(t for rr, t, _ in points if rr == r)
@@ -163,7 +179,7 @@ def main():
     cols = ["rung", "n", "threads", "ns_per_particle_step", "M_particle_steps_per_s", "x_nostate",
             "pct_of_capacity", "neighbours_per_particle", "grid_candidates_per_particle"] + [f"{p}_ms_per_step" for p in PHASES] + [
             "listed_per_particle", "rebuilds_per_step", "bytes_per_particle", "list_bytes_per_particle", "density_error",
-            "acceleration_error", "naive_f64_acceleration_error", "core_rates_before", "core_rates_after", "one_thread_core", "simd_target"] + list(prov)
+            "acceleration_error", "naive_f64_acceleration_error", "core_rate", "capacity_rate", "core_rates_before", "core_rates_after", "one_thread_core", "simd_target"] + list(prov)
     rows = []
     for (r, t, n), b in sorted(points.items(), key=lambda kv: (rungs.index(kv[0][0]), kv[0][2], kv[0][1])):
         rate = b["particle_steps_per_s"]
@@ -181,7 +197,7 @@ def main():
             row[f"{p}_ms_per_step"] = f"{1e3 * b.get('s_per_step_' + p, 0):.4f}"
         for k in ("listed_per_particle", "rebuilds_per_step", "bytes_per_particle", "list_bytes_per_particle",
                   "density_error", "acceleration_error", "naive_f64_acceleration_error", "neighbours_per_particle",
-                  "grid_candidates_per_particle"):
+                  "grid_candidates_per_particle", "core_rate", "capacity_rate"):
             if k in b:
                 row[k] = f"{b[k]:.4g}"
         rows.append(row)

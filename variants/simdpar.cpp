@@ -10,6 +10,8 @@
 //
 // Expect: close to the machine's capacity (the sum of the cores' one-thread rates) at n >= 67,600; below
 // it at 16,900, where a step is a few hundred microseconds and the barriers' cost shows.
+// Measured (results/limit.csv at 3b09b9a): on 2 threads 78% of the machine's capacity at 16,900, 92% / 104% / 91%
+// at 67,600 / 270,400 / 1.08e6 (capacity measured next to each timing; 104% is that measurement's noise).
 
 #include "variants/soa_lists.hpp"
 

@@ -11,6 +11,9 @@
 // rest through the cache with them. Z-order keeps the 3 x 3 boxes of a list within a few cache lines'
 // reach once the particles outgrow L2 (about 70,000 at 36 bytes).
 // Expect: little change at 16,900 (all in L2), a gain from 67,600 on, growing to 1e6.
+// Measured (results/limit.csv at 3b09b9a): no gain: 0.98x Verlet at 67,600, 0.93x at 1.08e6. The streams and the
+// Z-order sort pay off only once the kernels are vectorised (SIMD); the half lists' scattered updates to both
+// particles, not the record layout, bound this rung.
 
 #include "variants/soa_lists.hpp"
 

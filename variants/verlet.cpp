@@ -17,6 +17,9 @@
 // so it keeps the naive gate (its results are Naive's to rounding, not bit for bit).
 //
 // Expect: the pair loops about 2x faster than NoState's; the rebuild amortised over 5-10 steps.
+// Measured (results/limit.csv, make sweep SWEEP=large at 3b09b9a, one thread on the faster core): 1.8x
+// NoState at 67,600 and at 1.08e6 particles; the force pass 3.9 -> 1.7 ms per step at 67,600; 3.2 list entries per
+// particle against NoState's 14.8 candidate pairs, one rebuild every ~10 steps.
 
 #include <algorithm>
 #include <utility>
