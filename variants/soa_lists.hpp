@@ -136,14 +136,25 @@ class AdaptivePartition {
     for (int t = 0; t < threads_; ++t) {
       const double seconds = seconds_[static_cast<std::size_t>(t) * kPad];
       const double count = static_cast<double>(end(t) - begin(t));
-      if (!(seconds > 0) || count == 0) return;  // not measured yet: keep the ranges
+      if (!(seconds > 0)) return;  // not measured yet: keep the ranges
+      if (count == 0) {            // a thread left without work can never measure itself: start over
+        share_.assign(share_.size(), 1.0 / threads_);
+        std::fill(seconds_.begin(), seconds_.end(), 0.0);
+        place();
+        return;
+      }
       rate[t] = count / seconds;
       total += rate[t];
     }
     for (int t = 0; t < threads_; ++t) {
-      share_[t] = 0.5 * share_[t] + 0.5 * rate[t] / total;  // smoothed: one noisy step does not swing it
+      // Smoothed, so one noisy step does not swing it, and never below a tenth of an equal share, so that a
+      // thread descheduled for a while (oversubscription) keeps some work and is measured again.
+      share_[t] = std::max(0.1 / threads_, 0.5 * share_[t] + 0.5 * rate[t] / total);
       seconds_[static_cast<std::size_t>(t) * kPad] = 0;
     }
+    double sum = 0;
+    for (double x : share_) sum += x;
+    for (double& x : share_) x /= sum;
     place();
   }
 
