@@ -84,8 +84,8 @@ void pin_to(int core) {
 }
 
 /// The one-thread rate (particle-steps per second) of a fixed small workload, pinned to each core in turn,
-/// interleaved over 5 rounds, median per core: what each core delivers now. On this VM one core is at times
-/// 1.5x slower than the other, and which one changes (README), so a parallel figure is read against the
+/// interleaved over 5 rounds, median per core: what each core delivers now. On this VM the cores differ and
+/// which one is slower changes (results/limit_cores.json), so a parallel figure is read against the
 /// sum of these (the machine's capacity), not against twice one core.
 std::vector<double> calibrate_cores(int rounds = 5, int steps = 40) {
   const int processors = machine_processors();
@@ -128,7 +128,7 @@ int& pinned_core() {
 }
 
 /// --calibrate: the cores are measured again next to every timed point (3 rounds of 20 steps, about 50 ms),
-/// because which core is slow changes within minutes (measured: the two swapped during one 9-minute sweep).
+/// because which core is slow changes within minutes (results/limit_cores.json: the two swapped during one sweep).
 bool& calibrate_each_point() {
   static bool on = false;
   return on;
@@ -316,7 +316,7 @@ void run_window(benchmark::State& bench, const RungEntry& entry, float h, int th
   omp_set_num_threads(threads);
   // One-thread points on a named core; parallel ones on all cores. Every thread of the team is unpinned:
   // a pool thread started while the main thread was pinned inherited its single core, and two threads on
-  // one core would time the scheduler's slices (measured: 17x slower).
+  // one core would time the scheduler's slices (many times slower, seen in development runs).
   if (threads == 1) {
     pin_to(pinned_core());
   } else {
@@ -440,8 +440,7 @@ Options parse_options(int& argc, char** argv) {
         }
       } else if (arg.rfind("--warm-rung=", 0) == 0) {
         o.warm_rung = value("--warm-rung=");
-        const RungInfo& info = find_rung(o.warm_rung);
-        (void)info;
+        find_rung(o.warm_rung);  // throws, naming the known rungs
       } else if (arg == "--progress") {
         o.progress = true;
       } else if (arg.rfind("--max-threads=", 0) == 0) {

@@ -74,9 +74,6 @@ def findings(points, rungs, sizes, one_thread, capacity, bandwidth):
     out.append(f"- One thread, >= 50 M particle-steps/s (<= 20 ns) on the faster core: fastest rung {cells}; "
                + (f"met at n = {', '.join(f'{n:,}' for n in met)}." if met else "not met at any size.")
                + f" {100 * max(r for r, _ in best.values()) / 100e6:.0f}% of 100 M/s at best.")
-    for n in sizes:
-        if ("nostate", 1, n) in points and n in best:
-            pass
     ratios = [f"{best[n][0] / points[('nostate', 1, n)]['particle_steps_per_s']:.1f}x at n = {n:,}"
               for n in sizes if ("nostate", 1, n) in points and n in best]
     if ratios:

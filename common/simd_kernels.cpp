@@ -175,14 +175,6 @@ inline void integrate_one(const SoaStreams& s, std::size_t i, bool first, double
   if (walls) reflect_walls<float>({{&s.x[i], &s.y[i]}, {&s.vx[i], &s.vy[i]}, {&s.vxh[i], &s.vyh[i]}});
 }
 
-inline bool surely_fine_one(const SoaStreams& s, std::size_t i, const FilterLimits& f) {
-  constexpr float big = std::numeric_limits<float>::max();
-  return s.x[i] >= f.lo && s.x[i] <= f.hi && s.y[i] >= f.lo && s.y[i] <= f.hi &&
-         s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i] <= f.speed2_limit && std::fabs(s.vxh[i]) <= big &&
-         std::fabs(s.vyh[i]) <= big && std::fabs(s.ax[i]) <= big && std::fabs(s.ay[i]) <= big &&
-         std::fabs(s.rho[i]) <= big;
-}
-
 // One component's leapfrog over lanes of doubles: operands promoted exactly, each right-hand side computed
 // in double and demoted (rounded to nearest) once, in the order of leapfrog_*_component.
 template <class DD, class DF>
@@ -258,7 +250,9 @@ IntegrateResult Integrate(const SoaStreams& s, std::size_t begin, std::size_t en
     const float dx = s.x[i] - s.x0[i], dy = s.y[i] - s.y0[i];
     const float moved = dx * dx + dy * dy;
     result.largest_displacement2 = moved > result.largest_displacement2 ? moved : result.largest_displacement2;
-    result.flagged |= !surely_fine_one(s, i, f) || !(moved == moved);
+    result.flagged |=
+        !f.surely_fine(s.x[i], s.y[i], s.vx[i], s.vy[i], s.vxh[i], s.vyh[i], s.ax[i], s.ay[i], s.rho[i]) ||
+        !(moved == moved);
   }
   return result;
 }

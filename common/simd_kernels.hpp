@@ -20,9 +20,13 @@
 // same on every x86-64.
 #pragma once
 
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <vector>
+
+#include "check.hpp"
 
 namespace sph {
 
@@ -73,10 +77,26 @@ struct SoaStreams {
   const float *x0, *y0;  // positions at the last list build
 };
 
-/// The state check's fast filter (variants/soa_lists.hpp, CheckFilter): inside [lo, hi]^2, speed^2 at most
+/// The state check's fast filter: inside [lo, hi]^2, speed^2 at most
 /// speed2_limit, every field finite. A particle that fails it is checked exactly by the caller.
 struct FilterLimits {
   float lo, hi, speed2_limit;
+
+  /// Margins inside check_particle's tight box and speed limit, so that "surely fine" implies "accepted".
+  static FilterLimits from(const CheckLimits& limits) {
+    return {static_cast<float>(-0.9 * kEscapeTolerance), static_cast<float>(1 + 0.9 * kEscapeTolerance),
+            static_cast<float>(0.98 * limits.h * limits.h / (limits.dt * limits.dt))};
+  }
+  /// The scalar filter (the vector one in simd_kernels.cpp tests the same, lane by lane).
+  [[nodiscard]] bool surely_fine(float x, float y, float vx, float vy, float vxh, float vyh, float ax, float ay,
+                                 float rho) const {
+    constexpr float big = std::numeric_limits<float>::max();
+    const bool inside = x >= lo && x <= hi && y >= lo && y <= hi;
+    const bool slow = vx * vx + vy * vy <= speed2_limit;
+    const bool finite = std::fabs(vxh) <= big && std::fabs(vyh) <= big && std::fabs(ax) <= big &&
+                        std::fabs(ay) <= big && std::fabs(rho) <= big;
+    return inside && slow && finite;
+  }
 };
 
 struct IntegrateResult {

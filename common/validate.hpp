@@ -17,10 +17,10 @@ namespace sph {
 ///    fused multiply-add, reordered products): density within 1e-5; acceleration within 1e-4 or within twice
 ///    the error of float Naive itself on the same state, whichever is larger. The second bound is needed
 ///    because the starter's float arithmetic is itself far from double in the force: rho_i + rho_j - 2 rho0
-///    cancels to a few units out of 2000, so float keeps about four digits of it. Measured on the
-///    benchmark's warm dam (f64_state_errors): float Naive is 1.8e-4 (n = 4225) and 4.0e-4 (n = 16,900) off
-///    in acceleration, 1.4e-7 and 1.9e-7 in density. So "within 2x" means "not measurably less accurate
-///    than the starter", and any missing pair or wrong term (a 1e-2..1 error) still fails.
+///    cancels to a few units out of 2000, so float keeps about four digits of it. On the benchmark's
+///    warm dam float Naive is 4.5e-4 (n = 16,900) to 4.1e-3 (n = 1.08e6) off in acceleration
+///    (results/limit.csv, column naive_f64_acceleration_error, make sweep SWEEP=large). So "within 2x" means "not
+///    measurably less accurate than the starter", and any missing pair or wrong term (a 1e-2..1 error) still fails.
 enum class Gate { naive, f64 };
 const char* gate_name(Gate gate);
 

@@ -114,6 +114,19 @@ ObservedRun<Real> run_observed(const RungEntry& entry, const Params& params, lon
   return run;
 }
 
+/// Every pair (i < j) closer than h, by the float test r2 < h2 the rungs use: the neighbour-set tests' truth.
+inline std::vector<std::pair<std::uint32_t, std::uint32_t>> brute_force_pairs(const ParticleState<float>& s, float h) {
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
+  const float h2 = h * h;
+  for (std::uint32_t i = 0; i < s.n; ++i) {
+    for (std::uint32_t j = i + 1; j < s.n; ++j) {
+      const float dx = s.x[2 * i] - s.x[2 * j], dy = s.x[2 * i + 1] - s.x[2 * j + 1];
+      if (dx * dx + dy * dy < h2) pairs.emplace_back(i, j);
+    }
+  }
+  return pairs;
+}
+
 inline std::string bin(const std::string& name) { return std::string(SPH_BIN_DIR) + "/" + name; }
 
 /// A fresh directory under the system temp dir, removed when the object goes.

@@ -28,18 +28,6 @@ class Ladder : public ::testing::TestWithParam<std::string> {
 
 // ---- neighbour sets ---------------------------------------------------------------------------------
 
-Pairs brute_force_pairs(const ParticleState<float>& s, float h) {
-  Pairs pairs;
-  const float h2 = h * h;
-  for (std::uint32_t i = 0; i < s.n; ++i) {
-    for (std::uint32_t j = i + 1; j < s.n; ++j) {
-      const float dx = s.x[2 * i] - s.x[2 * j], dy = s.x[2 * i + 1] - s.x[2 * j + 1];
-      if (dx * dx + dy * dy < h2) pairs.emplace_back(i, j);
-    }
-  }
-  return pairs;
-}
-
 ParticleState<float> from_points(const std::vector<std::pair<float, float>>& points) {
   ParticleState<float> s(points.size());
   s.mass = 0.05f;

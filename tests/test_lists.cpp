@@ -16,16 +16,6 @@ namespace {
 
 using Pairs = std::vector<std::pair<std::uint32_t, std::uint32_t>>;
 
-Pairs brute_force_pairs(const ParticleState<float>& s, float h) {
-  Pairs pairs;
-  for (std::uint32_t i = 0; i < s.n; ++i)
-    for (std::uint32_t j = i + 1; j < s.n; ++j) {
-      const float dx = s.x[2 * i] - s.x[2 * j], dy = s.x[2 * i + 1] - s.x[2 * j + 1];
-      if (dx * dx + dy * dy < h * h) pairs.emplace_back(i, j);
-    }
-  return pairs;
-}
-
 // Pairs of particles that start just outside the list radius (1 + skin) h, or just inside it, and race
 // head-on toward each other, each moving `step_fraction` h per step: 0.99 is the largest speed the state
 // check allows (|v| dt <= h), 0.149 just under the skin rule's trigger of skin h / 2 per particle (two

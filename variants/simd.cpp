@@ -11,8 +11,9 @@
 //
 // Expect: the pair passes 4-8x faster than Gather's; integrate and the rebuild unchanged, so they become
 // the larger share of the step.
-// Measured (results/limit.csv at 3b09b9a): 2.6x Gather at 67,600 (force 3.3 -> 0.77 ms per step), 3.6x NoState;
-// 35 M particle-steps/s at 16,900-67,600, 23 at 1.08e6; errors on the work-precision diagram equal float NoState's.
+// Measured (results/limit.csv at 3b09b9a): 2.6x Gather at 67,600 (force 3.3 -> 0.77 ms per step), 3.3x NoState;
+// 35 M particle-steps/s at 16,900, 32 at 67,600, 22 at 1.08e6; errors on the work-precision diagram
+// (results/accuracy_limit_t0.03.csv) equal float NoState's.
 
 #include "variants/soa_lists.hpp"
 

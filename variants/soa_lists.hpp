@@ -19,9 +19,9 @@
 // shared check. The check phase therefore costs nothing of its own: its time is inside integrate.
 //
 // Threads (Threaded = true): every pass is an OpenMP loop over chunks of particles handed out dynamically,
-// so a core that runs slower (this VM's two cores differ by up to 1.5x, README) takes fewer chunks instead of
-// holding the other at the barrier. A pass writes only its own particles, so there are no races and no
-// colouring; chunk boundaries do not change any result.
+// so a core that runs slower (this VM's cores differ, and which is slower changes: results/limit_cores.json) takes
+// fewer chunks instead of holding the other at the barrier. A pass writes only its own particles, so there are no races
+// and no colouring; chunk boundaries do not change any result.
 #pragma once
 
 #include <omp.h>
@@ -111,10 +111,11 @@ inline void for_chunks(std::size_t n, std::size_t chunk, Body&& body) {
 /// Each thread's share of the step's passes: one contiguous range of particles (whole groups) per thread,
 /// the same range in every pass, so that a thread mostly reads what it wrote itself in the pass before (the
 /// two cores of this VM do not share a cache: data written by the other core arrives at memory latency;
-/// measured, handing chunks out dynamically made the density pass no faster on 2 threads than on 1). The
+/// in development runs, not kept, handing chunks out dynamically made the density pass no faster on 2
+/// threads than on 1). The
 /// ranges follow what each core delivers: every thread times its own work, and before each force pass the
 /// ranges are resized in proportion to the measured rates (smoothed), so a core slowed from outside the VM
-/// (up to 1.5x here, and which one changes) gets less, instead of holding the other at the barrier.
+/// (which one changes: results/limit_cores.json) gets less, instead of holding the other at the barrier.
 class AdaptivePartition {
  public:
   /// Sizes the partition for `particles` (a multiple of kSimdGroup) and `threads`; an equal split when
@@ -304,26 +305,6 @@ inline void build_csr(const ListBuildInput& in, std::size_t chunk, Keep&& keep, 
   });
 }
 
-/// The fast filter of the state check: true when check_particle would certainly accept the particle
-/// (finite, inside the tight box with margin, moving well under h per step). Everything it does not pass
-/// is checked exactly.
-struct CheckFilter {
-  float lo, hi, speed2_limit;
-  explicit CheckFilter(const CheckLimits& limits)
-      : lo(static_cast<float>(-0.9 * kEscapeTolerance)),
-        hi(static_cast<float>(1 + 0.9 * kEscapeTolerance)),
-        speed2_limit(static_cast<float>(0.98 * limits.h * limits.h / (limits.dt * limits.dt))) {}
-  [[nodiscard]] bool surely_fine(float x, float y, float vx, float vy, float vxh, float vyh, float ax, float ay,
-                                 float rho) const {
-    constexpr float big = std::numeric_limits<float>::max();
-    const bool inside = x >= lo && x <= hi && y >= lo && y <= hi;
-    const bool slow = vx * vx + vy * vy <= speed2_limit;
-    const bool finite = std::fabs(vxh) <= big && std::fabs(vyh) <= big && std::fabs(ax) <= big &&
-                        std::fabs(ay) <= big && std::fabs(rho) <= big;
-    return inside && slow && finite;
-  }
-};
-
 template <class Traversal, bool Threaded>
 class SoaListRung final : public Simulation<float> {
  public:
@@ -363,7 +344,7 @@ class SoaListRung final : public Simulation<float> {
     PhaseStopwatch watch(times);
     SoaParticles& p = current_;
     const CheckLimits limits = params_.check_limits();
-    const CheckFilter filter(limits);
+    const FilterLimits filter = FilterLimits::from(limits);
     const std::size_t n = p.n;
     double largest = largest_displacement2_;
     std::size_t first_bad = n;  // smallest slot the exact check refused
@@ -380,8 +361,7 @@ class SoaListRung final : public Simulation<float> {
           if constexpr (Traversal::kSimdIntegrate) {
             const SoaStreams streams{p.x.data(),  p.y.data(),  p.vx.data(),  p.vy.data(), p.vxh.data(), p.vyh.data(),
                                      p.ax.data(), p.ay.data(), p.rho.data(), p.x0.data(), p.y0.data()};
-            const IntegrateResult r = simd_integrate(streams, lo, hi, first, dt, decltype(walls)::value,
-                                                     FilterLimits{filter.lo, filter.hi, filter.speed2_limit});
+            const IntegrateResult r = simd_integrate(streams, lo, hi, first, dt, decltype(walls)::value, filter);
             chunk_largest = r.largest_displacement2;
             any_flagged = r.flagged;
           } else {
@@ -786,7 +766,6 @@ struct SellTraversal {
       }
   }
   [[nodiscard]] std::size_t listed() const { return real_entries; }
-  [[nodiscard]] std::size_t padded_entries() const { return lists.index.size(); }
   [[nodiscard]] std::size_t bytes() const {
     return (lists.index.capacity() + lists.length.capacity() + lists.start.capacity() + xy.capacity() +
             vxy.capacity()) *

@@ -9,11 +9,11 @@
 // integrate measures as it moves the particles. Between rebuilds a particle stays in its slot, so frames
 // and the check read the particles as NoState does.
 //
-// Why: NoState visits about 8 candidate pairs per particle to find about 2.5 within h, in short loops over
-// boxes of about 1.7 particles; a list of about 4 candidates per particle (half of (1 + skin)^2 / 1 of the
-// full disc at the default skin) is one tight loop. What it costs: a rebuild (sort and list search over
-// boxes of side R, 1.69x the area of NoState's) every few steps, and 4 bytes per listed pair.
-// The arithmetic of each pair is the starter's; a particle's sum runs in list order instead of box order,
+// Why: NoState's half-shell tests 7.2 candidate pairs per particle to find 2.8 within h (results/limit.csv at
+// 3b09b9a, n = 16,900: 14.4 and 5.6 counted for both particles), in short loops over boxes of about 1.7
+// particles; a half list holds 3.3 entries per particle at the default skin, walked in one tight loop. What it costs: a
+// rebuild (sort and list search over boxes of side R, 1.69x the area of NoState's) every few steps, and 4 bytes per
+// listed pair. The arithmetic of each pair is the starter's; a particle's sum runs in list order instead of box order,
 // so it keeps the naive gate (its results are Naive's to rounding, not bit for bit).
 //
 // Expect: the pair loops about 2x faster than NoState's; the rebuild amortised over 5-10 steps.
@@ -48,13 +48,7 @@ class Verlet final : public Simulation<Real> {
   void compute_forces(PhaseTimes& times) override {
     PhaseStopwatch watch(times);
     ++stats_.force_passes;
-    if (skin_.needs_rebuild(largest_displacement2_)) {
-      reshuffle(grid_, current_, next_, box_end_);
-      std::swap(current_, next_);
-      watch.lap(Phase::bin);
-      build_lists();
-      watch.lap(Phase::lists);
-    }
+    rebuild_if_moved(watch);
     const KernelConstants<Real> K(mass_, params_);
     P* const p = current_.particles.data();
     const std::size_t n = current_.particles.size();
@@ -118,11 +112,9 @@ class Verlet final : public Simulation<Real> {
 
   /// The listed pairs within h, rebuilding first exactly when compute_forces would.
   [[nodiscard]] std::vector<std::pair<std::uint32_t, std::uint32_t>> interacting_pairs() override {
-    if (skin_.needs_rebuild(largest_displacement2_)) {
-      reshuffle(grid_, current_, next_, box_end_);
-      std::swap(current_, next_);
-      build_lists();
-    }
+    PhaseTimes ignored;
+    PhaseStopwatch watch(ignored);
+    rebuild_if_moved(watch);
     const Real h2 = static_cast<Real>(params_.h) * static_cast<Real>(params_.h);
     std::vector<std::pair<std::uint32_t, std::uint32_t>> out;
     const P* p = current_.particles.data();
@@ -148,6 +140,16 @@ class Verlet final : public Simulation<Real> {
   }
 
  private:
+  // The skin rule: re-sort into boxes and rebuild the lists once a particle has moved skin h / 2.
+  void rebuild_if_moved(PhaseStopwatch& watch) {
+    if (!skin_.needs_rebuild(largest_displacement2_)) return;
+    reshuffle(grid_, current_, next_, box_end_);
+    std::swap(current_, next_);
+    watch.lap(Phase::bin);
+    build_lists();
+    watch.lap(Phase::lists);
+  }
+
   // The half-shell over boxes of side R, recording for every slot the later slots closer than R.
   void build_lists() {
     const std::size_t n = current_.particles.size();
