@@ -98,10 +98,12 @@ RunSummary run_simulation(const Params& params, const RungInfo& info, RungFactor
   // once the particles are placed), then the output file; only then the O(n) mass normalisation.
   ParticleState<Real> state = place_particles<Real>(params.scene, params.h);
   std::unique_ptr<Simulation<Real>> sim = make(RungConfig{params, state.n});
-  // The companions first: a run refused for one of them leaves no frame file behind.
+  // Every output path is checked before any of them is created: a run refused for one leaves no other behind.
+  if (!params.observables.empty()) check_creatable(params.observables, "--observables");
+  if (!params.final_state.empty()) check_creatable(params.final_state, "--final-state");
+  if (params.write_output) check_creatable(params.output, "-o (output file)");
   std::unique_ptr<ObservablesWriter> observables;
   if (!params.observables.empty()) observables = std::make_unique<ObservablesWriter>(params.observables);
-  if (!params.final_state.empty()) check_writable(params.final_state);
   std::unique_ptr<SphViewWriter> writer;
   if (params.write_output) writer = std::make_unique<SphViewWriter>(params.output);
   normalise_mass(state, params);

@@ -1,5 +1,8 @@
 #include "observables.hpp"
 
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -58,7 +61,25 @@ void frame_densities(ParticleState<Real>& state, const Params& params) {
   reference_density(state, params);
 }
 
-void check_writable(const std::string& path) { std::fclose(open_for_writing(path)); }
+void check_creatable(const std::string& path, const std::string& what) {
+  auto refuse = [&](const std::string& why) {
+    throw std::runtime_error(what + " '" + path + "' cannot be written: " + why);
+  };
+  if (path.empty()) refuse("empty path");
+  struct stat info {};
+  if (::stat(path.c_str(), &info) == 0) {
+    if (S_ISDIR(info.st_mode)) refuse("it is a directory");
+    if (::access(path.c_str(), W_OK) != 0) refuse(std::strerror(errno));
+    return;
+  }
+  if (errno != ENOENT) refuse(std::strerror(errno));
+  // A new file: its directory must exist and take new entries.
+  const std::size_t slash = path.find_last_of('/');
+  const std::string dir = slash == std::string::npos ? "." : (slash == 0 ? "/" : path.substr(0, slash));
+  if (::stat(dir.c_str(), &info) != 0) refuse("its directory '" + dir + "': " + std::strerror(errno));
+  if (!S_ISDIR(info.st_mode)) refuse("'" + dir + "' is not a directory");
+  if (::access(dir.c_str(), W_OK | X_OK) != 0) refuse("its directory '" + dir + "': " + std::strerror(errno));
+}
 
 ObservablesWriter::ObservablesWriter(const std::string& path) : file_(open_for_writing(path)) {
   std::fprintf(file_, "%s\n", kObservablesHeader);

@@ -49,9 +49,11 @@ class ObservablesWriter {
   std::FILE* file_ = nullptr;
 };
 
-/// Creates (truncates) `path` and closes it: refuses an unwritable --final-state before any work, without
-/// writing a state that the end of the run replaces. Throws std::runtime_error with the OS reason.
-void check_writable(const std::string& path);
+/// Refuses, before any file is created, an output path that could not be written: a directory, an existing
+/// file without write permission, or a parent directory that is missing or not writable. Creates nothing, so
+/// a run refused for its third output leaves neither of the other two behind. Throws std::runtime_error
+/// naming `what` (the flag), the path and the reason.
+void check_creatable(const std::string& path, const std::string& what);
 
 /// The final state as CSV (id,x,y,vx,vy,rho,p with p = k (rho - rho0)), for profiles such as the
 /// hydrostatic pressure of the `still` scene. Throws std::runtime_error when the file cannot be written.

@@ -3,8 +3,13 @@
 // work done: not even the output file is created).
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
+#include "common/observables.hpp"
 #include "common/params.hpp"
 #include "common/sphview.hpp"
 #include "support.hpp"
@@ -102,24 +107,25 @@ TEST_P(BadInputRefused, ExitTwoWithAMessageAndNoOutputFile) {
 
 INSTANTIATE_TEST_SUITE_P(
     Spec8, BadInputRefused,
-    ::testing::Values(BadInputCase{"-s 0", "-s (particle size h) got '0'; accepted: 0 < h <= 1"},
-                      BadInputCase{"-s -0.05", "0 < h <= 1"}, BadInputCase{"-s 1.5", "0 < h <= 1"},
-                      BadInputCase{"-s abc", "-s got 'abc'"}, BadInputCase{"-s 0.05x", "-s got '0.05x'"},
-                      BadInputCase{"-s ''", "-s got ''"}, BadInputCase{"-s nan", "finite"},
-                      BadInputCase{"-s inf", "finite"}, BadInputCase{"-t 0", "dt > 0"},
-                      BadInputCase{"-t -1e-4", "dt > 0"}, BadInputCase{"-t 1e-4junk", "-t got '1e-4junk'"},
-                      BadInputCase{"-F 0", "-F (frames) got '0'"}, BadInputCase{"-F 1.5", "-F got '1.5'"},
-                      BadInputCase{"-F 99999999999", "below 2^31"}, BadInputCase{"-f 0", "-f (steps per frame)"},
-                      BadInputCase{"-f -3", "-f (steps per frame)"}, BadInputCase{"-d 0", "rho0 > 0"},
-                      BadInputCase{"-d -1000", "rho0 > 0"}, BadInputCase{"-k -1", "k >= 0"},
-                      BadInputCase{"-v -0.1", "mu >= 0"}, BadInputCase{"-g 1e39", "float range"},
-                      BadInputCase{"-s 1e-5", "fit memory"}, BadInputCase{"--threads 0", "--threads"},
-                      BadInputCase{"--scene lake", "--scene got 'lake'"}, BadInputCase{"--bogus", "unknown option"},
-                      BadInputCase{"-s", "-s needs a value"}, BadInputCase{"--json=yes", "takes no value"},
-                      BadInputCase{"--perturb -1e-6", "0 <= EPS <= 0.5"}, BadInputCase{"--perturb 1", "0 <= EPS"},
-                      BadInputCase{"--seed -2", "[0, 2^32)"}, BadInputCase{"--scene blob -g 3", "is weightless"},
-                      BadInputCase{"--observables /nonexistent-dir/o.csv", "cannot open '/nonexistent-dir/o.csv'"},
-                      BadInputCase{"--final-state /nonexistent-dir/f.csv", "cannot open '/nonexistent-dir/f.csv'"}));
+    ::testing::Values(
+        BadInputCase{"-s 0", "-s (particle size h) got '0'; accepted: 0 < h <= 1"},
+        BadInputCase{"-s -0.05", "0 < h <= 1"}, BadInputCase{"-s 1.5", "0 < h <= 1"},
+        BadInputCase{"-s abc", "-s got 'abc'"}, BadInputCase{"-s 0.05x", "-s got '0.05x'"},
+        BadInputCase{"-s ''", "-s got ''"}, BadInputCase{"-s nan", "finite"}, BadInputCase{"-s inf", "finite"},
+        BadInputCase{"-t 0", "dt > 0"}, BadInputCase{"-t -1e-4", "dt > 0"},
+        BadInputCase{"-t 1e-4junk", "-t got '1e-4junk'"}, BadInputCase{"-F 0", "-F (frames) got '0'"},
+        BadInputCase{"-F 1.5", "-F got '1.5'"}, BadInputCase{"-F 99999999999", "below 2^31"},
+        BadInputCase{"-f 0", "-f (steps per frame)"}, BadInputCase{"-f -3", "-f (steps per frame)"},
+        BadInputCase{"-d 0", "rho0 > 0"}, BadInputCase{"-d -1000", "rho0 > 0"}, BadInputCase{"-k -1", "k >= 0"},
+        BadInputCase{"-v -0.1", "mu >= 0"}, BadInputCase{"-g 1e39", "float range"},
+        BadInputCase{"-s 1e-5", "fit memory"}, BadInputCase{"--threads 0", "--threads"},
+        BadInputCase{"--scene lake", "--scene got 'lake'"}, BadInputCase{"--bogus", "unknown option"},
+        BadInputCase{"-s", "-s needs a value"}, BadInputCase{"--json=yes", "takes no value"},
+        BadInputCase{"--perturb -1e-6", "0 <= EPS <= 0.5"}, BadInputCase{"--perturb 1", "0 <= EPS"},
+        BadInputCase{"--seed -2", "[0, 2^32)"}, BadInputCase{"--scene blob -g 3", "is weightless"},
+        BadInputCase{"--observables /nonexistent-dir/o.csv", "--observables '/nonexistent-dir/o.csv' cannot be"},
+        BadInputCase{"--final-state /nonexistent-dir/f.csv", "--final-state '/nonexistent-dir/f.csv' cannot"},
+        BadInputCase{"--final-state /", "'/' cannot be written: it is a directory"}));
 
 // --perturb moves frame 0 by at most eps spacings, the same seed gives the same file, another seed another.
 TEST(CommandLine, PerturbationIsBoundedAndReproducible) {
@@ -147,7 +153,44 @@ TEST(CommandLine, PerturbationIsBoundedAndReproducible) {
 TEST(CommandLine, UnopenableOutputFileIsRefusedWithExitTwo) {
   const CommandResult r = run_command(bin("sph-naive") + " -o /nonexistent-dir/sub/run.out");
   EXPECT_EQ(r.exit_status, 2) << r.output;
-  EXPECT_NE(r.output.find("cannot open output file '/nonexistent-dir/sub/run.out'"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("-o (output file) '/nonexistent-dir/sub/run.out' cannot be written"), std::string::npos)
+      << r.output;
+}
+
+// Every output path is checked before any is created: whichever of the three is bad, none of the other two
+// is left behind (a run refused for --final-state once left the --observables file it had already opened).
+TEST(CommandLine, OneUnwritableOutputLeavesNoOtherOutputBehind) {
+  const char* const flags[] = {"-o", "--observables", "--final-state"};
+  for (const char* bad : flags) {
+    TempDir dir;
+    std::string args;
+    std::vector<std::string> good;
+    for (const char* flag : flags) {
+      const std::string path = std::string(flag) == bad ? "/nonexistent-dir/x" : dir.file(std::string(flag + 1) + ".f");
+      if (std::string(flag) != bad) good.push_back(path);
+      args += std::string(" ") + flag + " " + path;
+    }
+    const CommandResult r = run_command(bin("sph-naive") + " -F 2" + args);
+    EXPECT_EQ(r.exit_status, 2) << bad << ": " << r.output;
+    EXPECT_NE(
+        r.output.find(std::string(bad) + (std::string(bad) == "-o" ? " (output file)" : "") + " '/nonexistent-dir/x'"),
+        std::string::npos)
+        << r.output;
+    for (const std::string& path : good) EXPECT_FALSE(std::filesystem::exists(path)) << bad << " left " << path;
+  }
+}
+
+// The check refuses what it must and passes what it must not refuse: a new file in a writable directory, an
+// existing writable file (replaced by the run), a bare file name in the working directory.
+TEST(CommandLine, CreatableCheckPassesGoodPaths) {
+  TempDir dir;
+  EXPECT_NO_THROW(check_creatable(dir.file("new.csv"), "--observables"));
+  EXPECT_FALSE(std::filesystem::exists(dir.file("new.csv"))) << "the check created the file";
+  { std::ofstream(dir.file("old.csv")) << "x"; }
+  EXPECT_NO_THROW(check_creatable(dir.file("old.csv"), "--observables"));
+  EXPECT_NO_THROW(check_creatable("relative-name.csv", "-o"));
+  EXPECT_THROW(check_creatable(dir.file("old.csv") + "/below-a-file", "-o"), std::runtime_error);
+  EXPECT_THROW(check_creatable("", "-o"), std::runtime_error);
 }
 
 }  // namespace
