@@ -2,10 +2,11 @@
 //
 // Workload (common/workload.hpp): the default dam break at size h with dt scaled to keep c0 dt / h at
 // or below its h = 1e-2 value, warmed up for 0.1 simulated seconds by Static so the column is
-// falling; every rung is then validated on that state against Naive (same-state densities and
-// accelerations, common/validate.hpp) and a failure stops the run with a non-zero exit before anything
-// is timed. Each iteration loads the warm state (untimed) and runs a window of steps (forces,
-// leapfrog, walls, state check; no output), timed in wall-clock time.
+// falling; every point is then validated on that state by its rung's gate (same-state densities and
+// accelerations against Naive or the double reference, common/validate.hpp) before anything is timed, and
+// a failure stops the run with exit 3: nothing is timed after it, and before the first timing nothing is. Each
+// iteration loads the warm state (untimed) and runs a window of steps (forces, leapfrog, walls, state check; no
+// output), timed in wall-clock time.
 //
 //   build/bin/sph_bench [--sizes=0.05,0.02,0.01,0.005] [--rungs=naive,nostate] [--window=10]
 //                       [--max-threads=N] [--max-step-seconds=S] [--scene=dam] [--progress]
@@ -17,6 +18,7 @@
 // $SPH_CALIBRATION_OUT; --pin-core: where one-thread points run (fastest: the faster core of the calibration);
 // --warm-rung / --warm-seconds: the warm-up (the large sweep warms with SimdPar for 0.02 s); --skin: the list
 // rungs' skin (Params::skin).
+// --fault=RUNG: a test hook; RUNG is built with h 1% too large, so its gate must stop the run (exit 3).
 // --max-step-seconds: a point whose validation step took longer is skipped (with its measured step
 // time as the reason), never extrapolated: how the sweep keeps Naive to the sizes it can afford.
 #include <benchmark/benchmark.h>
@@ -62,6 +64,7 @@ struct Options {
   int pin_core = -1;                     // --pin-core=K: one-thread points run pinned to core K; -2: the fastest
   std::string warm_rung = "static";      // --warm-rung: the rung that warms the dam up before timing
   double warm_seconds = kWarmupSeconds;  // --warm-seconds: how long it falls before timing
+  std::string fault_rung;                // --fault=RUNG (a test hook): RUNG is built with h 1% too large
 };
 
 // ---- the machine's cores ------------------------------------------------------------------------------
@@ -168,7 +171,6 @@ void report_progress(const std::string& name, std::size_t n) {
                static_cast<int>(benchmark_point_count()));
 }
 
-bool validation_failed = false;
 std::size_t& benchmark_point_count() {
   static std::size_t count = 0;
   return count;
@@ -233,6 +235,30 @@ const Workload& workload(float h) {
 
 std::string point_key(const RungEntry& entry, float h) { return entry.info->ident + "/" + std::to_string(h); }
 
+/// --fault=RUNG: the rung that is deliberately built wrong, so that a test can show the gate stopping the run.
+std::string& fault_rung() {
+  static std::string rung;
+  return rung;
+}
+
+/// The rung as the sweep builds it, on the workload's state: with the workload's parameters, except the
+/// --fault rung, whose h is 1% too large (its densities and forces are then wrong by far more than any gate
+/// allows, while it still runs like any rung).
+std::unique_ptr<Simulation<float>> make_point_rung(const RungEntry& entry, const Workload& w) {
+  Params params = w.params;
+  if (entry.info->ident == fault_rung()) params.h *= 1.01f;
+  return entry.make_float(RungConfig{params, w.start.n});
+}
+
+/// Stops the sweep: a rung that fails its gate is never timed, nor is anything after it.
+[[noreturn]] void stop_on_validation_failure(const RungEntry& entry, float h, std::size_t n,
+                                             const SameStateErrors& errors) {
+  std::fprintf(stderr, "sph_bench: VALIDATION FAILED (gate %s): %s at h = %g (n = %zu): %s; nothing more is timed\n",
+               gate_name(entry.info->gate), entry.info->ident.c_str(), static_cast<double>(h), n,
+               errors.describe().c_str());
+  std::exit(3);
+}
+
 /// Points skipped for cost, with their reasons (filled by plan_affordability before any timing).
 std::map<std::string, std::string>& unaffordable() {
   static std::map<std::string, std::string> skips;
@@ -260,7 +286,7 @@ void plan_affordability(const Options& options, const std::vector<const RungEntr
       why.precision(3);
       std::unique_ptr<Simulation<float>> sim;
       try {
-        sim = entry->make_float(RungConfig{w.params, w.start.n});
+        sim = make_point_rung(*entry, w);
       } catch (const BadInput&) {
         continue;  // the rung refuses the size itself; run_window records its own message
       }
@@ -295,6 +321,29 @@ void plan_affordability(const Options& options, const std::vector<const RungEntr
   }
 }
 
+/// Before anything is timed, every point that will be timed is validated on its state by its gate (parallel
+/// rungs on all their threads): a failure stops the sweep with exit 3 and no timings at all.
+void validate_every_point(const Options& options, const std::vector<const RungEntry*>& rungs, int max_threads) {
+  for (const RungEntry* entry : rungs) {
+    for (float h : options.sizes) {
+      if (unaffordable().count(point_key(*entry, h))) continue;
+      const Workload& w = workload(h);
+      omp_set_num_threads(entry->info->kind == RungKind::serial ? 1 : max_threads);
+      std::unique_ptr<Simulation<float>> sim;
+      try {
+        sim = make_point_rung(*entry, w);
+      } catch (const BadInput&) {
+        continue;  // the rung refuses the size itself; run_window records its message
+      }
+      const SameStateErrors errors = gated_state_errors(entry->info->gate, *sim, w.start, w.params);
+      if (!errors.pass()) stop_on_validation_failure(*entry, h, w.start.n, errors);
+      if (options.progress)
+        std::fprintf(stderr, "sph_bench: %s at h = %g (n = %zu) passed the %s gate\n", entry->info->ident.c_str(),
+                     static_cast<double>(h), w.start.n, gate_name(entry->info->gate));
+    }
+  }
+}
+
 void run_window(benchmark::State& bench, const RungEntry& entry, float h, int threads, const Options& options) {
   const int window = options.window;
   const Workload& w = workload(h);
@@ -325,20 +374,16 @@ void run_window(benchmark::State& bench, const RungEntry& entry, float h, int th
   }
   std::unique_ptr<Simulation<float>> sim;
   try {
-    sim = entry.make_float(RungConfig{w.params, w.start.n});
+    sim = make_point_rung(entry, w);
   } catch (const BadInput& e) {
     bench.SkipWithError((std::string("skipped: ") + e.what()).c_str());
     return;
   }
-  // Validated on every invocation (Google Benchmark calls this once per repetition): cheap next to
-  // the timing, and it is also what first touches a fresh rung's memory outside the timed loop.
+  // Validated again on every invocation (Google Benchmark calls this once per repetition), at this thread
+  // count: cheap next to the timing, and it is also what first touches a fresh rung's memory outside the
+  // timed loop. Every point already passed before the first timing (validate_every_point).
   const SameStateErrors errors = gated_state_errors(entry.info->gate, *sim, w.start, w.params);
-  if (!errors.pass()) {
-    validation_failed = true;
-    bench.SkipWithError(
-        ("VALIDATION FAILED (gate " + std::string(gate_name(entry.info->gate)) + "): " + errors.describe()).c_str());
-    return;
-  }
+  if (!errors.pass()) stop_on_validation_failure(entry, h, w.start.n, errors);
 
   PhaseTimes phases;
   const ListStats before = sim->list_stats();
@@ -441,6 +486,9 @@ Options parse_options(int& argc, char** argv) {
       } else if (arg.rfind("--warm-rung=", 0) == 0) {
         o.warm_rung = value("--warm-rung=");
         find_rung(o.warm_rung);  // throws, naming the known rungs
+      } else if (arg.rfind("--fault=", 0) == 0) {
+        o.fault_rung = value("--fault=");
+        find_rung(o.fault_rung);
       } else if (arg == "--progress") {
         o.progress = true;
       } else if (arg.rfind("--max-threads=", 0) == 0) {
@@ -496,7 +544,9 @@ int main(int argc, char** argv) {
   benchmark::AddCustomContext("one_thread_core", options.pin_core == -2 ? "fastest"
                                                  : pinned_core() < 0    ? "any"
                                                                         : std::to_string(pinned_core()));
+  fault_rung() = options.fault_rung;
   plan_affordability(options, selected);
+  validate_every_point(options, selected, max_threads);
   for (const RungEntry* selected_entry : selected) {
     const RungEntry& entry = *selected_entry;
     const RungInfo& info = *entry.info;
@@ -537,10 +587,6 @@ int main(int argc, char** argv) {
         std::fclose(f);
       }
     }
-  }
-  if (validation_failed) {
-    std::fprintf(stderr, "sph_bench: a rung failed validation against Naive; its timings were not taken\n");
-    return 3;
   }
   return 0;
 }

@@ -22,6 +22,10 @@ target_compile_definitions(sph_tests PRIVATE
 # oversubscribed OpenMP barrier from spinning away the other test's time slice.
 gtest_discover_tests(sph_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 ENVIRONMENT "OMP_WAIT_POLICY=passive")
 
+add_test(NAME BenchHarness.AFailedGateStopsTheSweepBeforeAnyTiming
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/harness_gate.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(BenchHarness.AFailedGateStopsTheSweepBeforeAnyTiming PROPERTIES TIMEOUT 300
+                     ENVIRONMENT "OMP_WAIT_POLICY=passive")
 add_test(NAME BenchPipeline.JsonCsvTablesAndFigures
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench_pipeline.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
 set_tests_properties(BenchPipeline.JsonCsvTablesAndFigures PROPERTIES TIMEOUT 300 ENVIRONMENT "OMP_WAIT_POLICY=passive")

@@ -10,6 +10,7 @@
 
 #include "common/grid.hpp"
 #include "common/kernels.hpp"
+#include "common/memory.hpp"
 #include "common/reference.hpp"
 #include "common/scene.hpp"
 #include "common/sphview.hpp"
@@ -120,6 +121,21 @@ void expect_same_state_agreement(const RungEntry& entry) {
 TEST_P(Ladder, SameStateDensitiesAndAccelerationsMatchNaive) {
   expect_same_state_agreement<float>(entry());
   if (entry().make_double) expect_same_state_agreement<double>(entry());
+}
+
+// The gate the sweep calls (gated_state_errors, bench/bench_ladder.cpp) must be able to reject the rung in
+// front of it, not only hand-edited numbers: each rung built with h 1% too large (what sph_bench --fault
+// does) is a wrong rung that still runs, and its own gate refuses it on the fallen dam.
+TEST_P(Ladder, TheGateRejectsThisRungBuiltWrong) {
+  static const ParticleState<float> dam = fallen_dam<float>(Params{});
+  Params right;
+  Params wrong = right;
+  wrong.h *= 1.01f;
+  auto sim = make_rung<float>(entry(), wrong);
+  const SameStateErrors e = gated_state_errors(entry().info->gate, *sim, dam, right);
+  EXPECT_FALSE(e.pass()) << "a rung with the wrong h passed its " << gate_name(entry().info->gate)
+                         << " gate: " << e.describe();
+  EXPECT_GT(e.density, 10 * e.density_tolerance) << e.describe();
 }
 
 TEST(LadderTolerances, TheSameStateComparisonRejectsSmallErrors) {
@@ -234,6 +250,31 @@ TEST(SingleAlloc, RefusesAReservationBeyondItsBudgetBeforeAnyWork) {
             std::string::npos)
       << r.output;
   EXPECT_FALSE(std::filesystem::exists(dir.file("x.out")));
+}
+
+// The threshold itself: at h = 0.01 (9801 boxes) the largest n whose reservation (an id and nine reals per
+// slot, in every box) fits the budget is accepted, one particle more is refused. The rung only reserves on
+// load, so constructing it at these counts costs nothing.
+TEST(SingleAlloc, TheBudgetIsExactlyWhereTheReservationStopsFitting) {
+  Params p;
+  p.h = 0.01f;
+  const double boxes = static_cast<double>(GridGeometry(p.h).boxes());
+  const double budget = std::min(4.0 * (1 << 30), memory_budget_bytes());
+  auto check = [&](auto real, const char* precision) {
+    const double slot = sizeof(std::uint32_t) + 9 * sizeof(real);
+    const auto largest = static_cast<std::size_t>(std::floor(budget / (boxes * slot)));
+    const RungEntry& entry = find_rung_entry("singlealloc");
+    auto make = [&](std::size_t n) {
+      if constexpr (sizeof(real) == sizeof(float))
+        return entry.make_float(RungConfig{p, n});
+      else
+        return entry.make_double(RungConfig{p, n});
+    };
+    EXPECT_NO_THROW(make(largest)) << precision << ": n = " << largest << " fits " << budget << " bytes";
+    EXPECT_THROW(make(largest + 1), BadInput) << precision << ": n = " << largest + 1 << " does not";
+  };
+  check(float{}, "float");
+  check(double{}, "double");
 }
 
 }  // namespace

@@ -9,7 +9,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
+#include <map>
+#include <optional>
 #include <random>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <vector>
 
 #include "common/grid.hpp"
 #include "common/reference.hpp"
@@ -236,29 +243,75 @@ TEST_P(Stability, CornerReflectionEscapeIsTheStartersAndIsAllowed) {
 // ---- beyond the stability limit ---------------------------------------------------------------------------
 
 // dt = 2e-3 at h = 0.05: c0 dt / h = 1.26, four times SPEC's acoustic limit and above the largest stable
-// value measured for every scene and rung (README "Stability"). The run must end with a failed
-// check (exit 3) naming the step, the particle and the value, the acoustic diagnosis on stderr, and only
-// whole frames, all finite, behind it: not a crash, not NaN frames.
+// value measured for every scene and rung (docs/stability.md). The run must end with a failed check (exit
+// 3) whose message names the step, the particle, the field and its value, the acoustic diagnosis on stderr,
+// exactly the whole frames written before that step, all finite, and a --final-state file that holds the
+// state the check refused: the named particle with the named value. Each of these is read from the
+// executable's own output and checked against an independent count or file, so each can fail.
+struct ReportedFailure {
+  long long step = 0;
+  std::size_t particle = 0;
+  std::string field;
+  double value = 0;
+};
+
+std::optional<ReportedFailure> parse_failure(const std::string& output) {
+  std::smatch m;
+  static const std::regex pattern(
+      R"(state check failed at step (\d+) \(t = [^)]*\): particle (\d+), (\w+) = ([-+0-9.eEnaif]+) \()");
+  if (!std::regex_search(output, m, pattern)) return std::nullopt;
+  return ReportedFailure{std::stoll(m[1]), std::stoul(m[2]), m[3], std::stod(m[4])};
+}
+
 TEST_P(Stability, TimeStepBeyondTheLimitIsReportedAtTheStepItHappens) {
   TempDir dir;
-  const std::string out = dir.file("unstable.out");
-  const CommandResult r = run_command(bin("sph-" + GetParam()) + " -t 2e-3 -f 5 -F 200 -o " + out);
+  const std::string out = dir.file("unstable.out"), state = dir.file("refused.csv");
+  const int steps_per_frame = 5;
+  const CommandResult r = run_command(bin("sph-" + GetParam()) + " -t 2e-3 -f " + std::to_string(steps_per_frame) +
+                                      " -F 200 -o " + out + " --final-state " + state);
   ASSERT_EQ(r.exit_status, 3) << r.output;
-  EXPECT_NE(r.output.find("state check failed at step"), std::string::npos) << r.output;
+  const auto reported = parse_failure(r.output);
+  ASSERT_TRUE(reported) << "no step, particle, field and value in: " << r.output;
   EXPECT_NE(r.output.find("beyond the acoustic stability limit: c0*dt/h = 1.26"), std::string::npos) << r.output;
+
+  // The frames: frame 0, then (after the starter's separate first step) one after every steps_per_frame
+  // steps, frame f after step 1 + f steps_per_frame; so a failure at step S >= 2 leaves
+  // 1 + (S - 2) / steps_per_frame of them, all finite and in the box.
   const SphViewFile file = read_sphview(out);
-  ASSERT_GE(file.frames.size(), 1u);
-  EXPECT_LT(file.frames.size(), 200u);
+  ASSERT_GE(reported->step, 2);
+  EXPECT_EQ(static_cast<long long>(file.frames.size()), 1 + (reported->step - 2) / steps_per_frame)
+      << "failure at step " << reported->step;
   for (const auto& frame : file.frames)
     for (float x : frame) ASSERT_TRUE(std::isfinite(x) && x > -0.01f && x < 1.01f);
+  EXPECT_NE(r.output.find(std::to_string(file.frames.size()) + " whole frames were written"), std::string::npos)
+      << r.output;
 
-  // In-process, the failure's step is the first whose state is bad: the step before passed the check.
+  // The refused state: the reported particle's row holds the reported value (to the message's 9 digits).
+  std::ifstream csv(state);
+  std::string line;
+  ASSERT_TRUE(std::getline(csv, line)) << "empty --final-state";
+  ASSERT_EQ(line, "id,x,y,vx,vy,rho,p");
+  std::vector<double> row;
+  while (std::getline(csv, line)) {
+    if (std::stoul(line) != reported->particle) continue;
+    std::stringstream fields(line);
+    for (std::string f; std::getline(fields, f, ',');) row.push_back(std::stod(f));
+  }
+  ASSERT_EQ(row.size(), 7u) << "particle " << reported->particle << " not in " << state;
+  const std::map<std::string, double> value_of = {{"x", row[1]},   {"y", row[2]},
+                                                  {"vx", row[3]},  {"vy", row[4]},
+                                                  {"rho", row[5]}, {"speed", std::hypot(row[3], row[4])}};
+  ASSERT_TRUE(value_of.count(reported->field)) << "field " << reported->field << " is not in the CSV";
+  EXPECT_NEAR(value_of.at(reported->field), reported->value, 1e-6 * std::abs(reported->value) + 1e-12)
+      << "the --final-state file is not the state the check refused";
+
+  // In-process, the same rung fails at the same step, and the step before it passed the check.
   Params p;
   p.dt = 2e-3f;
   const auto run = run_observed<float>(entry(), p, 1000, 1);
   ASSERT_TRUE(run.failure);
-  EXPECT_GE(run.failure->step, 2);
-  EXPECT_EQ(static_cast<long long>(run.frames.size()), run.failure->step) << "one observed state per passed step";
+  EXPECT_EQ(run.failure->step, reported->step);
+  EXPECT_EQ(run.failure->particle, reported->particle);
 }
 
 INSTANTIATE_TEST_SUITE_P(Registry, Stability, ::testing::ValuesIn(rung_idents()), rung_param_name);
