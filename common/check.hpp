@@ -3,7 +3,7 @@
 // The starter asserted `x >= 0 || x <= 1`, which is always true. Ours fires on:
 //  - NaN or Inf in any field of any particle (position, velocities, acceleration, density);
 //  - a position outside the unit square by more than max(kEscapeTolerance, kEscapeFractionOfH h)
-//    + kWallDefectPerSpeedStep |v| dt on either axis;
+//    + kWallDefectPerSpeedStep (|vx| + |vy|) dt on either axis;
 //  - a particle that moves more than h in one step (|v| dt > h): it crosses a whole kernel radius between
 //    two force evaluations, so its neighbours were never the ones it met. In this weakly compressible
 //    scheme that means a speed far beyond any flow speed (|v| > h / dt, above c0 = sqrt(k) whenever

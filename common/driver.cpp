@@ -56,7 +56,7 @@ std::string CheckFailure::describe() const {
     out << ": |v| dt > h, |v| above " << allowance << " (a blow-up: the step is too large for this run)";
   if (reason == "outside the box")
     out << "; allowed [" << -allowance << ", " << 1 + allowance
-        << "] (max(1e-4, h / 100) + |v| dt / 2: the walls' corner defect)";
+        << "] (max(1e-4, h / 100) + (|vx| + |vy|) dt / 2: the walls' corner defect)";
   return out.str();
 }
 

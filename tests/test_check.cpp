@@ -65,7 +65,7 @@ TEST(StateCheck, RejectsAParticleThatMovesMoreThanHInOneStep) {
   EXPECT_NEAR(failure->value, 501.0, 1e-9);
 }
 
-// The allowance beyond the walls: max(1e-4, h / 100) for a particle touching the wall, plus |v| dt / 2
+// The allowance beyond the walls: max(1e-4, h / 100) for a particle touching the wall, plus (|vx| + |vy|) dt / 2
 // for the walls' corner defect, which grows with the step (common/check.hpp); none without walls.
 TEST(StateCheck, TheAllowanceGrowsWithSpeedAndStepAndNoFurther) {
   // |vx| + |vy| = 10, h = 0.05: at dt = 1e-4 the allowance is 5e-4 + 5e-4, at dt = 1e-5 it is 5.5e-4.

@@ -1,8 +1,11 @@
 # The one registry of rungs, in ladder order. The build, the tests (through the generated registry),
 # the benchmark, the sweep and the plots all read this list; `sph-<ident> --list` prints it.
 #
-# sph_rung(<ident> <ReportName> <serial|parallel> <parent ident or -> <report section> <float|float,double>
+# sph_rung(<ident> <ReportName> <serial|parallel> <parent ident or -> <section> <float|float,double>
 #          <naive|f64> "<one-line delta>")
+# <section> is the report's section for its own rungs (III .. VIII-B); a rung after the report starts with
+# "after": after-IX for the report's future work (section IX), after-VI for what section VI left undone,
+# after for ours.
 # The gate is how every timing (and the ladder tests) validates the rung on a state before it is timed
 # (common/validate.hpp): naive = within 1e-6 / 1e-5 of Naive's own bits in the same precision (the starter's
 # arithmetic, at most in another summation order); f64 = within 1e-5 / 1e-4 of the double-precision reference
@@ -26,13 +29,13 @@ sph_rung(dynamic Dynamic parallel padpart VIII-A float,double naive "schedule(dy
 sph_rung(loadbal LoadBal parallel padpart VIII-B float,double naive "contiguous column ranges balanced by particle count each step (partitionJobs)")
 
 # After the report (section IX, future work).
-sph_rung(morton Morton serial nostate IX float,double naive "NoState with boxes numbered along a Z-order (Morton) curve instead of column-major")
-sph_rung(parbin ParBin parallel loadbal VI float,double naive "LoadBal with the rebin (a parallel stable counting sort) and the state check in parallel too")
-sph_rung(bbox BBox serial nostate IX float,double naive "NoState with the grid fitted to the particles' bounding box at every rebin (boxes of side h + epsilon)")
+sph_rung(morton Morton serial nostate after-IX float,double naive "NoState with boxes numbered along a Z-order (Morton) curve instead of column-major")
+sph_rung(parbin ParBin parallel loadbal after-VI float,double naive "LoadBal with the rebin (a parallel stable counting sort) and the state check in parallel too")
+sph_rung(bbox BBox serial nostate after-IX float,double naive "NoState with the grid fitted to the particles' bounding box at every rebin (boxes of side h + epsilon)")
 
 # Past the report: the neighbour-list family, toward this machine's limit (README "At the machine's limit").
-sph_rung(verlet Verlet serial nostate ours float,double naive "NoState with CSR half neighbour lists within (1 + skin) h, rebuilt when a particle has moved skin h / 2")
-sph_rung(soa SoA serial verlet ours float naive "Verlet's lists over nine float arrays (structure of arrays), particles sorted along a Z-order curve at each rebuild")
-sph_rung(gather Gather serial soa ours float naive "SoA with full lists: each particle sums its own list and writes only itself")
-sph_rung(simd SIMD serial gather ours float f64 "Gather vectorised with Google Highway over sliced-ELLPACK lists: float sqrt, FMA, one division")
-sph_rung(simdpar SimdPar parallel simd ours float f64 "SIMD on every core: dynamic chunks of particles, the rebuild parallel too")
+sph_rung(verlet Verlet serial nostate after float,double naive "NoState with CSR half neighbour lists within (1 + skin) h, rebuilt when a particle has moved skin h / 2")
+sph_rung(soa SoA serial verlet after float naive "Verlet's lists over nine float arrays (structure of arrays), particles sorted along a Z-order curve at each rebuild")
+sph_rung(gather Gather serial soa after float naive "SoA with full lists: each particle sums its own list and writes only itself")
+sph_rung(simd SIMD serial gather after float f64 "Gather vectorised with Google Highway over sliced-ELLPACK lists: float sqrt, FMA, one division")
+sph_rung(simdpar SimdPar parallel simd after float f64 "SIMD on every core: one contiguous range of particles per thread, resized by its measured rate; the rebuild parallel too")
