@@ -158,6 +158,9 @@ target_link_libraries(sph-reference-f64 PRIVATE sph_core)
 target_compile_definitions(sph-reference-f64 PRIVATE SPH_REFERENCE_REAL=double)
 add_executable(sph-compare tools/compare.cpp)
 target_link_libraries(sph-compare PRIVATE sph_core)
+# sph-convert: a run as VTK XML PolyData frames and a .pvd collection, for ParaView (tools/convert.cpp).
+add_executable(sph-convert tools/convert.cpp)
+target_link_libraries(sph-convert PRIVATE sph_core)
 
 # ---- benchmark ---------------------------------------------------------------------------------------
 find_package(benchmark REQUIRED)

@@ -6,8 +6,10 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <limits>
+#include <set>
 #include <sstream>
 
 #include "json.hpp"
@@ -136,11 +138,12 @@ ObservablesTable parse_observables_csv(std::istream& in, const std::string& name
   ++line_number;
   if (!line.empty() && line.back() == '\r') line.pop_back();
   obs.columns = split_fields(line);
+  // A set, not a search of the columns before each one: a corrupt header of many thousand fields must not
+  // take quadratic time to refuse.
+  std::set<std::string> seen;
   for (std::size_t i = 0; i < obs.columns.size(); ++i) {
     if (obs.columns[i].empty()) throw fail("header column " + std::to_string(i + 1) + " has no name");
-    if (std::find(obs.columns.begin(), obs.columns.begin() + static_cast<std::ptrdiff_t>(i), obs.columns[i]) !=
-        obs.columns.begin() + static_cast<std::ptrdiff_t>(i))
-      throw fail("column '" + obs.columns[i] + "' appears twice in the header");
+    if (!seen.insert(obs.columns[i]).second) throw fail("column '" + obs.columns[i] + "' appears twice in the header");
   }
   for (const std::string& required : required_observable_columns())
     if (std::find(obs.columns.begin(), obs.columns.end(), required) == obs.columns.end())
@@ -189,6 +192,10 @@ ObservablesTable parse_observables_csv(std::istream& in, const std::string& name
 }
 
 ObservablesTable read_observables_csv(const std::string& path) {
+  // A directory opens as an ifstream on Linux and would read as an empty file: say what it is instead.
+  std::error_code error;
+  if (std::filesystem::is_directory(path, error))
+    throw CompareError(path + " is a directory, not an observables CSV file");
   std::ifstream in(path);
   if (!in) throw CompareError(path + ": cannot open observables file: " + std::strerror(errno));
   return parse_observables_csv(in, path);
@@ -253,32 +260,32 @@ FrameComparison compare_frame(const std::vector<float>& a, const std::vector<flo
   return fc;
 }
 
-Comparison compare_runs(const SphViewFile& a, const SphViewFile& b, const CompareSettings& settings,
-                        const ObservablesTable* observables_a, const ObservablesTable* observables_b) {
+namespace {
+
+// Everything both forms of compare_runs check and fill in before the first frame: the settings, the
+// particle counts, the common prefix and the observables, which need only the frame count. A refusal
+// therefore comes before any frame is read.
+Comparison start_comparison(std::uint32_t n_a, std::uint32_t n_b, std::size_t frames_a, std::size_t frames_b,
+                            const CompareSettings& settings, const ObservablesTable* observables_a,
+                            const ObservablesTable* observables_b) {
   if (!(settings.h > 0) || !(spacing_for(settings.h) > 0) || !(settings.dt_frame > 0) ||
       !(settings.horizon_threshold >= 0))
     throw CompareError("compare_runs: settings out of range (h > 0, dt_frame > 0, horizon_threshold >= 0)");
-  if (a.n != b.n)
-    throw CompareError("A has n=" + std::to_string(a.n) + " particles, B has n=" + std::to_string(b.n) +
+  if (n_a != n_b)
+    throw CompareError("A has n=" + std::to_string(n_a) + " particles, B has n=" + std::to_string(n_b) +
                        ": not the same scene/h");
-  if (a.n == 0) throw CompareError("the files have no particles (n = 0): nothing to compare");
+  if (n_a == 0) throw CompareError("the files have no particles (n = 0): nothing to compare");
   Comparison c;
   c.settings = settings;
-  c.n = a.n;
+  c.n = n_a;
   c.spacing = spacing_for(settings.h);
-  c.frames_a = a.frames.size();
-  c.frames_b = b.frames.size();
+  c.frames_a = frames_a;
+  c.frames_b = frames_b;
   const std::size_t common = std::min(c.frames_a, c.frames_b);
   if (common == 0)
     throw CompareError("no frame to compare: A has " + std::to_string(c.frames_a) + " frames, B has " +
                        std::to_string(c.frames_b));
   c.frames.reserve(common);
-  for (std::size_t f = 0; f < common; ++f) {
-    c.frames.push_back(compare_frame(a.frames[f], b.frames[f], c.spacing));
-    const double rms = c.frames.back().rms;
-    // "not <= threshold" rather than "> threshold": a NaN RMS (a run blew up) is past the horizon too.
-    if (!c.horizon && !(rms <= settings.horizon_threshold)) c.horizon = f;
-  }
 
   if (observables_a && observables_b) {
     for (const ObservablesTable* obs : {observables_a, observables_b}) {
@@ -308,6 +315,39 @@ Comparison compare_runs(const SphViewFile& a, const SphViewFile& b, const Compar
       }
       c.observables.push_back(std::move(series));
     }
+  }
+  return c;
+}
+
+// The next frame of both runs: its metrics, and the horizon if this is where it falls.
+void add_frame(Comparison& c, const std::vector<float>& a, const std::vector<float>& b) {
+  c.frames.push_back(compare_frame(a, b, c.spacing));
+  const double rms = c.frames.back().rms;
+  // "not <= threshold" rather than "> threshold": a NaN RMS (a run blew up) is past the horizon too.
+  if (!c.horizon && !(rms <= c.settings.horizon_threshold)) c.horizon = c.frames.size() - 1;
+}
+
+}  // namespace
+
+Comparison compare_runs(const SphViewFile& a, const SphViewFile& b, const CompareSettings& settings,
+                        const ObservablesTable* observables_a, const ObservablesTable* observables_b) {
+  Comparison c = start_comparison(a.n, b.n, a.frames.size(), b.frames.size(), settings, observables_a, observables_b);
+  const std::size_t common = std::min(c.frames_a, c.frames_b);
+  for (std::size_t f = 0; f < common; ++f) add_frame(c, a.frames[f], b.frames[f]);
+  return c;
+}
+
+Comparison compare_runs(SphViewReader& a, SphViewReader& b, const CompareSettings& settings,
+                        const ObservablesTable* observables_a, const ObservablesTable* observables_b) {
+  if (a.frames_read() != 0 || b.frames_read() != 0)
+    throw std::logic_error("compare_runs: a reader has already been read from");
+  Comparison c = start_comparison(a.n(), b.n(), a.frames(), b.frames(), settings, observables_a, observables_b);
+  const std::size_t common = std::min(c.frames_a, c.frames_b);
+  std::vector<float> frame_a, frame_b;  // the only frames held: one of each run
+  for (std::size_t f = 0; f < common; ++f) {
+    if (!a.next_frame(frame_a) || !b.next_frame(frame_b))
+      throw std::logic_error("compare_runs: a reader ended before the frame count it reported");
+    add_frame(c, frame_a, frame_b);
   }
   return c;
 }

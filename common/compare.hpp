@@ -61,7 +61,7 @@ inline const std::vector<std::string>& required_observable_columns() {
 /// columns that is not a number, or a frame number that is negative, fractional or repeated. "nan" and
 /// "inf" are accepted as values: a run that blew up writes them, and that is data, not a malformed file.
 ObservablesTable parse_observables_csv(std::istream& in, const std::string& name);
-/// Opens and parses `path`; throws CompareError when it cannot be opened.
+/// Opens and parses `path`; throws CompareError when it cannot be opened or is a directory.
 ObservablesTable read_observables_csv(const std::string& path);
 
 // ---- per-frame metrics ---------------------------------------------------------------------------------
@@ -120,6 +120,14 @@ struct Comparison {
 /// Compares the common prefix of frames. Throws CompareError when n differs, n is 0 or there is no
 /// common frame. The observables are used only when both are given.
 Comparison compare_runs(const SphViewFile& a, const SphViewFile& b, const CompareSettings& settings,
+                        const ObservablesTable* observables_a = nullptr,
+                        const ObservablesTable* observables_b = nullptr);
+
+/// The same comparison streamed from two files, one frame of each in memory at a time, so that only the
+/// per-frame metrics are kept however long the runs are: what sph-compare uses. The readers must be
+/// fresh (no frame read yet). Throws CompareError as above before any frame is read, and SphViewError
+/// when a file cannot deliver a frame its size promised.
+Comparison compare_runs(SphViewReader& a, SphViewReader& b, const CompareSettings& settings,
                         const ObservablesTable* observables_a = nullptr,
                         const ObservablesTable* observables_b = nullptr);
 

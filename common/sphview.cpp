@@ -1,8 +1,12 @@
 #include "sphview.hpp"
 
+#include <sys/stat.h>
+
+#include <algorithm>
 #include <bit>
 #include <cerrno>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <sstream>
@@ -23,7 +27,11 @@ std::uint32_t get_u32(const unsigned char* in) {
          std::uint32_t{in[3]};
 }
 
+// The raw bytes, for the byte-for-byte comparison. A directory opens as an ifstream on Linux and then throws
+// std::ios_failure from inside the iterator at the first read: refuse it here, as the reader does.
 std::vector<unsigned char> read_bytes(const std::string& path) {
+  std::error_code error;
+  if (std::filesystem::is_directory(path, error)) throw SphViewError(path + " is a directory, not an SPHView01 file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw SphViewError(path + ": cannot open: " + std::strerror(errno));
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
@@ -71,36 +79,133 @@ void SphViewWriter::close() {
   file_ = nullptr;
 }
 
-SphViewFile read_sphview(const std::string& path) {
-  const std::vector<unsigned char> bytes = read_bytes(path);
-  if (bytes.size() < kSphViewHeaderBytes)
-    throw SphViewError(path + ": truncated header (" + std::to_string(bytes.size()) + " of 18 bytes)");
-  if (std::memcmp(bytes.data(), kSphViewMagic, 10) != 0)
-    throw SphViewError(path + ": not an SPHView01 file (the first line is not 'SPHView01')");
-  SphViewFile file;
-  file.n = get_u32(bytes.data() + 10);
-  file.scale = std::bit_cast<float>(get_u32(bytes.data() + 14));
-  const std::size_t frame_bytes = kSphViewParticleBytes * file.n;
-  const std::size_t body = bytes.size() - kSphViewHeaderBytes;
-  if (file.n == 0) {
-    if (body != 0) throw SphViewError(path + ": n = 0 but the file has frame data");
-    return file;
+namespace {
+
+// The starter's n is a signed int: a count from 2^31 on reads as negative there, whatever the file holds.
+constexpr std::uint32_t kFirstNegativeCount = std::uint32_t{1} << 31;
+// Frames are decoded this many particles at a time, so the read buffer stays small at any n.
+constexpr std::size_t kChunkParticles = 4096;
+
+// The first bytes of a file that is not SPHView01, printable, for the refusal: a text file, an image, a
+// CSV given by mistake are told apart by them.
+std::string quoted_prefix(const unsigned char* bytes, std::size_t count) {
+  std::string out = "\"";
+  for (std::size_t i = 0; i < count; ++i) {
+    const unsigned char c = bytes[i];
+    if (c == '\n') {
+      out += "\\n";
+    } else if (c == '"' || c == '\\') {
+      out += '\\';
+      out += static_cast<char>(c);
+    } else if (c >= 0x20 && c < 0x7f) {
+      out += static_cast<char>(c);
+    } else {
+      char hex[8];
+      std::snprintf(hex, sizeof hex, "\\x%02x", c);
+      out += hex;
+    }
   }
-  if (body % frame_bytes != 0) {
-    std::ostringstream msg;
-    msg << path << ": truncated: " << body / frame_bytes << " whole frames then " << body % frame_bytes << " of "
-        << frame_bytes << " bytes of a partial frame";
-    throw SphViewError(msg.str());
+  return out + "\"";
+}
+
+}  // namespace
+
+SphViewReader::SphViewReader(const std::string& path) : path_(path) {
+  // stat before open: opening a FIFO would block until a writer came, and a directory opens fine on Linux
+  // and only fails at the first read.
+  struct stat info {};
+  if (::stat(path.c_str(), &info) != 0) throw SphViewError(path + ": cannot open: " + std::strerror(errno));
+  if (S_ISDIR(info.st_mode)) throw SphViewError(path + " is a directory, not an SPHView01 file");
+  if (!S_ISREG(info.st_mode))
+    throw SphViewError(path +
+                       " is not a regular file (a device, pipe or socket): an SPHView01 file's frame "
+                       "count comes from its size");
+  file_ = std::fopen(path.c_str(), "rb");
+  if (!file_) throw SphViewError(path + ": cannot open: " + std::strerror(errno));
+  // The size of what was opened, not of what the path named a moment ago.
+  if (::fstat(fileno(file_), &info) != 0 || !S_ISREG(info.st_mode)) {
+    std::fclose(file_);
+    file_ = nullptr;
+    throw SphViewError(path + ": cannot read its size: " + std::strerror(errno));
   }
-  const unsigned char* in = bytes.data() + kSphViewHeaderBytes;
-  for (std::size_t f = 0; f < body / frame_bytes; ++f) {
-    std::vector<float> xy(2 * std::size_t{file.n});
-    for (std::size_t i = 0; i < file.n; ++i, in += kSphViewParticleBytes) {
+  const auto size = static_cast<std::uint64_t>(info.st_size);
+  try {
+    unsigned char header[kSphViewHeaderBytes];
+    const std::size_t want = static_cast<std::size_t>(std::min<std::uint64_t>(size, kSphViewHeaderBytes));
+    if (std::fread(header, 1, want, file_) != want)
+      throw SphViewError(path + ": cannot read the header: " + std::strerror(errno));
+    // The magic first, on whatever is there: a short text file is foreign before it is truncated.
+    const std::size_t magic_bytes = std::min<std::size_t>(want, 10);
+    if (std::memcmp(header, kSphViewMagic, magic_bytes) != 0)
+      throw SphViewError(path + ": not an SPHView01 file (it starts with " + quoted_prefix(header, magic_bytes) +
+                         ", not \"SPHView01\\n\"; " + std::to_string(size) + " bytes)");
+    if (want < kSphViewHeaderBytes)
+      throw SphViewError(path + ": truncated header (" + std::to_string(want) + " of 18 bytes)");
+    n_ = get_u32(header + 10);
+    scale_ = std::bit_cast<float>(get_u32(header + 14));
+
+    const std::uint64_t body = size - kSphViewHeaderBytes;
+    const std::uint64_t frame_bytes = std::uint64_t{kSphViewParticleBytes} * n_;  // < 2^36: no overflow
+    const std::string holds = std::to_string(body) + " bytes after its 18-byte header";
+    const std::string count = "header says n = " + std::to_string(n_) + " particles";
+    const std::string frame_size = " (" + std::to_string(frame_bytes) + " bytes a frame)";
+    if (n_ == 0) throw SphViewError(path + ": " + count + ", and a run has at least one; the file has " + holds);
+    if (n_ >= kFirstNegativeCount)
+      throw SphViewError(path + ": " + count + frame_size + ", which is negative (" +
+                         std::to_string(static_cast<std::int64_t>(n_) - (std::int64_t{1} << 32)) +
+                         ") as the starter's signed 32-bit count; the file has " + holds);
+    if (body > 0 && body < frame_bytes)
+      throw SphViewError(path + ": " + count + frame_size + " but the file has " + holds +
+                         ": not even one whole frame");
+    if (body % frame_bytes != 0) {
+      std::ostringstream msg;
+      msg << path << ": truncated: " << body / frame_bytes << " whole frames then " << body % frame_bytes << " of "
+          << frame_bytes << " bytes of a partial frame (n = " << n_ << ")";
+      throw SphViewError(msg.str());
+    }
+    frames_ = static_cast<std::size_t>(body / frame_bytes);
+  } catch (...) {
+    std::fclose(file_);
+    file_ = nullptr;
+    throw;
+  }
+}
+
+SphViewReader::~SphViewReader() {
+  if (file_) std::fclose(file_);
+}
+
+bool SphViewReader::next_frame(std::vector<float>& xy) {
+  if (frames_read_ == frames_) return false;
+  // n has been checked against the file's size: this allocation is at most the file's own size.
+  xy.resize(2 * std::size_t{n_});
+  chunk_.resize(kSphViewParticleBytes * std::min<std::size_t>(n_, kChunkParticles));
+  for (std::size_t first = 0; first < n_; first += kChunkParticles) {
+    const std::size_t count = std::min<std::size_t>(n_ - first, kChunkParticles);
+    const std::size_t want = kSphViewParticleBytes * count;
+    if (std::fread(chunk_.data(), 1, want, file_) != want) {
+      const std::string why = std::ferror(file_) ? std::strerror(errno) : "it ended early (did it shrink?)";
+      throw SphViewError(path_ + ": cannot read frame " + std::to_string(frames_read_) + " of the " +
+                         std::to_string(frames_) + " its size promised: " + why);
+    }
+    const unsigned char* in = chunk_.data();
+    for (std::size_t i = first; i < first + count; ++i, in += kSphViewParticleBytes) {
       xy[2 * i] = std::bit_cast<float>(get_u32(in));
       xy[2 * i + 1] = std::bit_cast<float>(get_u32(in + 4));
     }
-    file.frames.push_back(std::move(xy));
   }
+  ++frames_read_;
+  return true;
+}
+
+SphViewFile read_sphview(const std::string& path) {
+  SphViewReader reader(path);
+  SphViewFile file;
+  file.n = reader.n();
+  file.scale = reader.scale();
+  file.frames.reserve(reader.frames());
+  std::vector<float> xy;
+  while (reader.next_frame(xy)) file.frames.push_back(xy);
   return file;
 }
 
@@ -119,7 +224,8 @@ FirstDifference first_difference(const std::string& path_a, const std::string& p
   } else if (at == common) {
     where << "file lengths differ (" << a.size() << " vs " << b.size() << " bytes); the common prefix is identical";
   } else {
-    const std::uint32_t n = get_u32(a.data() + 10);
+    // A header with n = 0 has no frames to place the byte in (and would divide by zero below).
+    const std::uint32_t n = std::max<std::uint32_t>(get_u32(a.data() + 10), 1);
     const std::size_t offset = at - kSphViewHeaderBytes;
     const std::size_t frame = offset / (kSphViewParticleBytes * n);
     const std::size_t particle = (offset / kSphViewParticleBytes) % n;

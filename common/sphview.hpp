@@ -38,9 +38,50 @@ class SphViewWriter {
   std::vector<unsigned char> buffer_;
 };
 
+/// Every refusal of an input file: one line that names the file, what is wrong and what the file holds
+/// (its size, the header's count), so that a tool can print it as it is and exit 2.
 class SphViewError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
+};
+
+/// Reads an SPHView01 file frame by frame, holding one frame at a time (the caller's vector), so that
+/// runs of any length can be compared or converted in bounded memory.
+///
+/// The constructor checks everything that the header and the file's size can tell before any frame is
+/// read: that the path is a regular file that opens, the magic, a whole header, a particle count that is
+/// neither 0 nor negative as the starter's signed int and that fits the file (a frame of 12 n bytes), and
+/// that the frames are whole. No allocation depends on the header's n until n has been checked against
+/// the file's size, so a hostile header costs no memory. A header with no frame after it is valid: it is
+/// what a run leaves that stopped before its first frame.
+class SphViewReader {
+ public:
+  /// Throws SphViewError (one line, naming the file) on every bad input.
+  explicit SphViewReader(const std::string& path);
+  ~SphViewReader();
+  SphViewReader(const SphViewReader&) = delete;
+  SphViewReader& operator=(const SphViewReader&) = delete;
+
+  [[nodiscard]] const std::string& path() const { return path_; }
+  [[nodiscard]] std::uint32_t n() const { return n_; }
+  [[nodiscard]] float scale() const { return scale_; }
+  /// The whole frames the file holds, from its size when it was opened.
+  [[nodiscard]] std::size_t frames() const { return frames_; }
+  /// The frames next_frame has returned so far (the index of the next one).
+  [[nodiscard]] std::size_t frames_read() const { return frames_read_; }
+
+  /// Reads the next frame into xy (resized to 2n: x0, y0, x1, y1, ...); false after the last frame.
+  /// Throws SphViewError when the file cannot deliver a frame its size promised (it shrank, a read error).
+  bool next_frame(std::vector<float>& xy);
+
+ private:
+  std::FILE* file_ = nullptr;
+  std::string path_;
+  std::uint32_t n_ = 0;
+  float scale_ = 1;
+  std::size_t frames_ = 0;
+  std::size_t frames_read_ = 0;
+  std::vector<unsigned char> chunk_;  // a bounded read buffer: frames are decoded a chunk of particles at a time
 };
 
 /// A whole SPHView01 file in memory.
@@ -50,8 +91,8 @@ struct SphViewFile {
   std::vector<std::vector<float>> frames;  // each 2n: x0, y0, x1, y1, ...
 };
 
-/// Reads and validates a file; throws SphViewError saying what is wrong (bad magic, truncated header,
-/// a partial last frame with its byte count).
+/// Reads a whole file through SphViewReader (for the tests and small files; tools stream instead).
+/// Throws SphViewError as the reader does.
 SphViewFile read_sphview(const std::string& path);
 
 /// Where two files first differ, for explaining a mismatch against the reference.

@@ -9,6 +9,7 @@ add_executable(sph_tests
   test_lists.cpp
   test_parallel.cpp
   test_physics.cpp
+  test_readers.cpp
   test_scenes.cpp
   test_stability.cpp
   test_reference.cpp

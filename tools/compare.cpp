@@ -59,8 +59,13 @@ Metrics, per frame:
            and density statistics (mean, min, max, relative RMS) of each run.
   Relative differences are (B - A) / max(|A|, |B|), 0 when both are 0.
 
-Exit status: 0 when compared; 2 for bad input (a missing, unreadable or non-SPHView01 file, different
-particle counts, no common frame, a malformed observables file, a bad option value).
+The files are read frame by frame, one frame of each in memory at a time, so runs of any length compare
+in the memory of two frames and the per-frame metrics.
+
+Exit status: 0 when compared; 2 for bad input, said in one line on stderr (a missing, unreadable or
+non-SPHView01 file, a directory, a truncated file or frame, a header whose particle count is 0, negative
+as a signed int or too large for the file, different particle counts, no common frame, a missing or
+malformed observables file, a bad option value); 1 when the output cannot be written.
 )";
 }
 
@@ -189,18 +194,19 @@ int run(int argc, char** argv) {
   sph::Comparison comparison;
   std::ofstream csv;
   try {
-    // The files are the bulk of the memory (n = 1e5 particles x 400 frames is 320 MB of coordinates per
-    // run); they go at the end of this block, and only the per-frame metrics are kept for the output.
-    const sph::SphViewFile a = sph::read_sphview(options.path_a);
-    const sph::SphViewFile b = sph::read_sphview(options.path_b);
+    // Both files stream, one frame of each in memory at a time: the memory is the per-frame metrics,
+    // however long the runs are (reading them whole took 1.1 GB for 1e5 particles x 400 frames). The
+    // readers check both headers and sizes before the observables are read and any frame is compared.
+    sph::SphViewReader a(options.path_a);
+    sph::SphViewReader b(options.path_b);
     const std::optional<sph::ObservablesTable> obs_a = load_observables(options.observables_a, options.path_a);
     const std::optional<sph::ObservablesTable> obs_b = load_observables(options.observables_b, options.path_b);
     comparison = sph::compare_runs(a, b, options.settings, obs_a ? &*obs_a : nullptr, obs_b ? &*obs_b : nullptr);
     comparison.path_a = options.path_a;
     comparison.path_b = options.path_b;
 
-    if (a.frames.size() != b.frames.size())
-      warn("A has " + std::to_string(a.frames.size()) + " frames, B has " + std::to_string(b.frames.size()) +
+    if (comparison.frames_a != comparison.frames_b)
+      warn("A has " + std::to_string(comparison.frames_a) + " frames, B has " + std::to_string(comparison.frames_b) +
            ": comparing the first " + std::to_string(comparison.frames_compared()));
     if (obs_a.has_value() != obs_b.has_value())
       warn(std::string("only ") + (obs_a ? "A" : "B") + " has an observables file (" +
@@ -243,7 +249,9 @@ int run(int argc, char** argv) {
     std::cerr << kProgram << ": error: " << e.what() << "\n";
     return 2;
   } catch (const std::bad_alloc&) {
-    std::cerr << kProgram << ": error: out of memory reading " << options.path_a << " and " << options.path_b << "\n";
+    // The readers allocate nothing from a header before checking it against the file's size, so this is
+    // a machine short of memory for the frames (two of them) or the observables, not a hostile header.
+    std::cerr << kProgram << ": error: out of memory comparing " << options.path_a << " and " << options.path_b << "\n";
     return 1;
   }
 
@@ -265,4 +273,15 @@ int run(int argc, char** argv) {
 
 }  // namespace
 
-int main(int argc, char** argv) { return run(argc, argv); }
+int main(int argc, char** argv) {
+  // run() answers every refusal itself; this is the last line against anything else (a stream failure,
+  // a logic error), so that the tool still says one line and exits rather than aborting.
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::cerr << kProgram << ": error: " << e.what() << "\n";
+  } catch (...) {
+    std::cerr << kProgram << ": error: an unknown exception\n";
+  }
+  return 1;
+}
