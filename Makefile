@@ -5,8 +5,27 @@ CMAKE_ARGS ?=
 PYTHON     ?= /usr/bin/python3
 VIEW_DIR   ?= $(BUILD)/view
 
-.PHONY: all configure deps deps-plots test view sweep bench accuracy validation stability bench-physics bench-bbox bench-skin \
-        cachegrind cachegrind-all format clean help
+## Where a measuring target writes (view, sweep, bench, accuracy, validation, stability, bench-*, cachegrind*, movie):
+##   default      data (JSON, CSV, registry.tsv) in OUT=$(BUILD)/results, figures in OUT/plots/, tables in the
+##                run page OUT/README.md; README.md, docs/, results/ and plots/ are left untouched
+##   CURATE=1     the curated files instead: data in results/, figures in plots/, tables spliced into the page
+##                of README.md and docs/*.md that holds their markers
+OUT    ?= $(BUILD)/results
+CURATE ?=
+ifneq ($(strip $(CURATE)),)
+override OUT := results
+FIG   := plots
+PAGES := README.md $(wildcard docs/*.md)
+else
+FIG   := $(OUT)/plots
+PAGES := $(OUT)/README.md
+endif
+# every measuring target starts with this: the folders, and the rung registry the tables and figures read
+prepare = @mkdir -p $(OUT) $(FIG) && $(BUILD)/bin/sph-naive --list > $(OUT)/registry.tsv
+tables = tables in $(PAGES)
+
+.PHONY: all configure deps deps-plots test view movie plots sweep headline bench accuracy validation stability bench-physics \
+        bench-bbox bench-skin cachegrind cachegrind-all format clean help
 
 all: configure
 	cmake --build $(BUILD) -j $(JOBS)
@@ -20,142 +39,208 @@ deps:
 deps-plots:
 	@bash scripts/deps.sh --plots
 
-## make test: build everything and run the GoogleTest suite (and the benchmark pipeline test) under ctest
+## make test: build everything and run the GoogleTest suite (and the pipeline tests) under ctest
 test: all deps-plots
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
 
-## make view: run the default dam break with Naive and draw it as plots/dam_break.png
+## make view: run the default dam break with Naive and draw it as FIG/dam_break.png (FIG: OUT/plots, or plots/)
 view: all deps-plots
-	@mkdir -p $(VIEW_DIR)
+	@mkdir -p $(VIEW_DIR) $(FIG)
 	$(BUILD)/bin/sph-naive -o $(VIEW_DIR)/run.out
-	$(PYTHON) plots/view.py $(VIEW_DIR)/run.out -o plots/dam_break.png --dt 1e-4 --steps-per-frame 100 \
+	$(PYTHON) plots/view.py $(VIEW_DIR)/run.out -o $(FIG)/dam_break.png --dt 1e-4 --steps-per-frame 100 \
 	  --title "Naive, default dam break (169 particles, 400 frames)"
+	@echo "$@: figure $(FIG)/dam_break.png; the run in $(VIEW_DIR)/run.out"
 
-## make sweep: validate then time every rung x size x threads; results/sweep.{json,csv}, README tables, plots/
+## make movie: the same run as an animation, FIG/dam_break.gif (every MOVIE_EVERY-th frame at MOVIE_FPS)
+MOVIE_EVERY ?= 5
+MOVIE_FPS   ?= 16
+MOVIE_DPI   ?= 64
+movie: all deps-plots
+	@mkdir -p $(VIEW_DIR) $(FIG)
+	$(BUILD)/bin/sph-naive -o $(VIEW_DIR)/run.out
+	$(PYTHON) plots/movie.py $(VIEW_DIR)/run.out -o $(FIG)/dam_break.gif --dt 1e-4 --steps-per-frame 100 \
+	  --every $(MOVIE_EVERY) --fps $(MOVIE_FPS) --dpi $(MOVIE_DPI) --title "Naive, default dam break (169 particles)"
+	@echo "$@: animation $(FIG)/dam_break.gif; the run in $(VIEW_DIR)/run.out"
+
+## make plots [FROM=results TO=plots]: redraw every figure from a results folder (FROM) into TO, running nothing;
+##             a figure whose input FROM lacks is skipped with a line saying so
+FROM ?= results
+TO   ?= plots
+draw = @if [ -e $(1) ]; then echo "$(PYTHON) $(2)"; $(PYTHON) $(2) || exit 1; \
+        else echo "plots: no $(1), so not drawn"; fi
+plots: deps-plots
+	$(call draw,$(FROM)/sweep.csv,plots/ladder.py $(FROM)/sweep.csv --to $(TO))
+	$(call draw,$(FROM)/limit.csv,plots/limit.py $(FROM)/limit.csv -o $(TO)/limit.png)
+	$(call draw,$(FROM)/accuracy.csv,plots/work_precision.py $(FROM)/accuracy.csv -o $(TO)/work_precision.png)
+	$(call draw,$(FROM)/accuracy_t0.03.csv,plots/work_precision.py $(FROM)/accuracy_t0.03.csv \
+	  -o $(TO)/work_precision_t0.03.png)
+	$(call draw,$(FROM)/accuracy_limit_t0.03.csv,plots/work_precision.py $(FROM)/accuracy_limit_t0.03.csv \
+	  -o $(TO)/work_precision_limit_t0.03.png)
+	$(call draw,$(FROM)/validation_dam_mm.csv,plots/validation.py $(FROM) --to $(TO))
+	$(call draw,$(FROM)/validation_simdpar/validation_dam_mm.csv,plots/validation.py $(FROM)/validation_simdpar \
+	  --to $(TO)/validation_simdpar)
+	$(call draw,$(FROM)/cachegrind/summary.csv,plots/cachegrind.py $(FROM)/cachegrind/summary.csv \
+	  -o $(TO)/cachegrind.png)
+	@echo "$@: figures in $(TO)/ from $(FROM)/"
+
+## make sweep: validate then time every rung x size x threads: OUT/sweep.{json,csv}, OUT/registry.tsv, the ladder
+##             and parallel tables, FIG/fig2..fig7, scaling.png, phases.png (and make view's dam_break.png)
+##             SWEEP_SIZES, SWEEP_REPS, SWEEP_RUNGS (empty: all rungs), SWEEP_MIN_TIME (s per point) narrow it
 ##             SWEEP=full adds sizes down to h = 6.5e-4 (about 1e6 particles; an hour or more)
 ##             SWEEP=large: the O(n) rungs that matter at scale (NoState, ParBin and the neighbour-list family) from
 ##             16,900 to 1.08e6 particles (warmed 0.1 s by SimdPar), cores calibrated next to every point, one-thread
-##             points on the core that is faster just then; results/limit.*,
-##             plots/limit.png, the README's limit table (about 15 minutes on 2 cores)
+##             points on the core that is faster just then: OUT/limit.{json,csv}, limit_probe.json, limit_cores.json,
+##             the limit table, FIG/limit.png (about 15 minutes on 2 cores; LIMIT_SIZES, LIMIT_RUNGS, LIMIT_REPS)
 SWEEP             ?= default
 SWEEP_SIZES_default = 0.05,0.03,0.02,0.01,0.0075,0.005
 SWEEP_SIZES_full    = $(SWEEP_SIZES_default),0.0035,0.0025,0.0015,0.001,0.00065
 SWEEP_SIZES       ?= $(SWEEP_SIZES_$(SWEEP))
 SWEEP_REPS        ?= 5
-SWEEP_OUT         ?= results/sweep
+SWEEP_RUNGS       ?=
+SWEEP_MIN_TIME    ?= 0.2
+SWEEP_OUT         ?= $(OUT)/sweep
 SWEEP_MAX_STEP_S  ?= 0.5
-LIMIT_SIZES  ?= 0.005,0.0025,0.00125,0.000625
-LIMIT_RUNGS  ?= nostate,parbin,verlet,soa,gather,simd,simdpar
-LIMIT_REPS   ?= 3
-LIMIT_OUT    ?= results/limit
+LIMIT_SIZES    ?= 0.005,0.0025,0.00125,0.000625
+LIMIT_RUNGS    ?= nostate,parbin,verlet,soa,gather,simd,simdpar
+LIMIT_REPS     ?= 3
+LIMIT_MIN_TIME ?= 0.1
+LIMIT_OUT      ?= $(OUT)/limit
 ifeq ($(SWEEP),large)
 sweep: all deps-plots
-	@mkdir -p results
-	$(BUILD)/bin/sph-naive --list > $(BUILD)/registry.tsv
+	$(prepare)
 	$(BUILD)/bin/sph_probe --core=0 > $(LIMIT_OUT)_probe.json
 	$(BUILD)/bin/sph_probe --core=1 >> $(LIMIT_OUT)_probe.json || true
 	SPH_CALIBRATION_OUT=$(LIMIT_OUT)_cores.json $(BUILD)/bin/sph_bench --sizes=$(LIMIT_SIZES) --rungs=$(LIMIT_RUNGS) \
 	  --progress --calibrate --pin-core=fastest --warm-rung=simdpar --window=40 \
-	  --benchmark_repetitions=$(LIMIT_REPS) --benchmark_report_aggregates_only=true --benchmark_min_time=0.1 \
+	  --benchmark_repetitions=$(LIMIT_REPS) --benchmark_report_aggregates_only=true \
+	  --benchmark_min_time=$(LIMIT_MIN_TIME) \
 	  --benchmark_enable_random_interleaving=true --benchmark_context=repetitions=$(LIMIT_REPS) \
 	  --benchmark_out=$(LIMIT_OUT).json --benchmark_out_format=json
 	$(PYTHON) bench/limit.py $(LIMIT_OUT).json --probe $(LIMIT_OUT)_probe.json --cores $(LIMIT_OUT)_cores.json \
-	  --csv $(LIMIT_OUT).csv --plot plots/limit.png --readme README.md
+	  --csv $(LIMIT_OUT).csv --readme $(PAGES)
+	$(PYTHON) plots/limit.py $(LIMIT_OUT).csv --registry $(OUT)/registry.tsv -o $(FIG)/limit.png
+	$(if $(strip $(CURATE)),$(MAKE) --no-print-directory headline)
+	@echo "$@: the limit table in $(PAGES), figure $(FIG)/limit.png, data in $(LIMIT_OUT).* and $(LIMIT_OUT)_*.json"
 else
 sweep: all deps-plots view
 	@[ -n "$(SWEEP_SIZES)" ] || { echo "SWEEP must be default, full or large (got '$(SWEEP)')"; exit 2; }
-	@mkdir -p results
-	$(BUILD)/bin/sph-naive --list > $(BUILD)/registry.tsv
-	$(BUILD)/bin/sph_bench --sizes=$(SWEEP_SIZES) --progress --max-step-seconds=$(SWEEP_MAX_STEP_S) \
-	  --calibrate --pin-core=fastest \
-	  --benchmark_repetitions=$(SWEEP_REPS) --benchmark_report_aggregates_only=true --benchmark_min_time=0.2 \
+	$(prepare)
+	$(BUILD)/bin/sph_bench --sizes=$(SWEEP_SIZES) $(if $(strip $(SWEEP_RUNGS)),--rungs=$(SWEEP_RUNGS)) --progress \
+	  --max-step-seconds=$(SWEEP_MAX_STEP_S) --calibrate --pin-core=fastest \
+	  --benchmark_repetitions=$(SWEEP_REPS) --benchmark_report_aggregates_only=true \
+	  --benchmark_min_time=$(SWEEP_MIN_TIME) \
 	  --benchmark_enable_random_interleaving=true --benchmark_context=repetitions=$(SWEEP_REPS) \
 	  --benchmark_out=$(SWEEP_OUT).json --benchmark_out_format=json
-	$(PYTHON) bench/summarise.py $(SWEEP_OUT).json --csv $(SWEEP_OUT).csv --readme README.md --plots plots \
-	  --registry $(BUILD)/registry.tsv
+	$(PYTHON) bench/summarise.py $(SWEEP_OUT).json --csv $(SWEEP_OUT).csv --readme $(PAGES) \
+	  --registry $(OUT)/registry.tsv
+	$(PYTHON) plots/ladder.py $(SWEEP_OUT).csv --registry $(OUT)/registry.tsv --to $(FIG)
+	$(if $(strip $(CURATE)),$(MAKE) --no-print-directory headline)
+	@echo "$@: $(tables), figures in $(FIG)/, data in $(SWEEP_OUT).{json,csv} and $(OUT)/registry.tsv"
 endif
 
-## make bench: the same Google Benchmark harness at BENCH_SIZES, JSON and CSV only (results/bench_ladder.*)
+## make headline [CHECK=1]: the front page's ladder table (README.md) from the curated results, one figure per
+##               rung from the first of HEADLINE_RUNS that has it (make sweep CURATE=1 runs it; CHECK=1 only
+##               checks that README.md agrees, as the test suite does)
+HEADLINE_RUNS ?= results/sweep.csv results/sweep_0578e61.csv results/limit.csv
+headline:
+	$(PYTHON) bench/headline.py --registry results/registry.tsv --runs $(HEADLINE_RUNS) --readme README.md \
+	  $(if $(strip $(CHECK)),--check)
+
+## make bench: the same Google Benchmark harness at BENCH_SIZES, JSON and CSV only (OUT/bench_ladder.*)
 BENCH_SIZES ?= 0.05,0.02,0.01,0.005
 BENCH_REPS  ?= 5
-BENCH_OUT   ?= results/bench_ladder
+BENCH_OUT   ?= $(OUT)/bench_ladder
 bench: all deps-plots
-	@mkdir -p results
-	$(BUILD)/bin/sph-naive --list > $(BUILD)/registry.tsv
+	$(prepare)
 	$(BUILD)/bin/sph_bench --sizes=$(BENCH_SIZES) --benchmark_repetitions=$(BENCH_REPS) \
 	  --benchmark_report_aggregates_only=true --benchmark_min_time=0.2 --benchmark_enable_random_interleaving=true \
 	  --benchmark_context=repetitions=$(BENCH_REPS) \
 	  --benchmark_out=$(BENCH_OUT).json --benchmark_out_format=json
-	$(PYTHON) bench/summarise.py $(BENCH_OUT).json --csv $(BENCH_OUT).csv --registry $(BUILD)/registry.tsv
+	$(PYTHON) bench/summarise.py $(BENCH_OUT).json --csv $(BENCH_OUT).csv --registry $(OUT)/registry.tsv
+	@echo "$@: data in $(BENCH_OUT).{json,csv} (no tables or figures)"
 
 ## make accuracy: speed against error (work-precision diagram) for every rung, float and double, three time
-##                steps, errors at t = 0.1 s and at 0.03 s; results/accuracy*.csv, plots/work_precision*.png,
-##                the README accuracy table (about 25 minutes on 2 cores)
+##                steps, errors at t = 0.1 s and at 0.03 s: OUT/accuracy*.csv, FIG/work_precision*.png,
+##                the accuracy table (about 25 minutes on 2 cores; ACC_SIZES, ACC_RUNGS, ACC_MAX_RUN_S)
 ACC_SIZES ?= 0.05,0.02,0.01
 ACC_RUNGS ?= all
 ACC_MAX_RUN_S ?= 20
 accuracy: all deps-plots
-	@mkdir -p results
-	$(BUILD)/bin/sph-naive --list > $(BUILD)/registry.tsv
+	$(prepare)
 	$(PYTHON) bench/accuracy.py $(BUILD) --sizes $(ACC_SIZES) --rungs $(ACC_RUNGS) --max-run-seconds $(ACC_MAX_RUN_S) \
-	  --csv results/accuracy.csv --plot plots/work_precision.png --readme README.md
+	  --registry $(OUT)/registry.tsv --csv $(OUT)/accuracy.csv --readme $(PAGES)
+	$(PYTHON) plots/work_precision.py $(OUT)/accuracy.csv --registry $(OUT)/registry.tsv -o $(FIG)/work_precision.png
 	$(PYTHON) bench/accuracy.py $(BUILD) --sizes $(ACC_SIZES) --rungs $(ACC_RUNGS) --max-run-seconds $(ACC_MAX_RUN_S) \
-	  --t-eval 0.03 --csv results/accuracy_t0.03.csv --plot plots/work_precision_t0.03.png
+	  --registry $(OUT)/registry.tsv --t-eval 0.03 --csv $(OUT)/accuracy_t0.03.csv
+	$(PYTHON) plots/work_precision.py $(OUT)/accuracy_t0.03.csv --registry $(OUT)/registry.tsv \
+	  -o $(FIG)/work_precision_t0.03.png
+	@echo "$@: $(tables), figures $(FIG)/work_precision{,_t0.03}.png, data in $(OUT)/accuracy{,_t0.03}.csv"
 
 ## make validation: dam-mm against Martin & Moyce and Koshizuka & Oka, still against hydrostatics;
-##                  results/validation_*.csv, plots/validation_*.png, README validation table
+##                  OUT/validation_*.csv, FIG/validation_*.png, the validation table
 validation: all deps-plots
-	@mkdir -p results
-	$(PYTHON) bench/validation.py $(BUILD) --readme README.md
+	$(prepare)
+	$(PYTHON) bench/validation.py $(BUILD) --results $(OUT) --readme $(PAGES)
+	$(PYTHON) plots/validation.py $(OUT) --to $(FIG)
+	@echo "$@: $(tables), figures $(FIG)/validation_*.png, data in $(OUT)/validation_*.csv"
 
-## make stability: the largest stable c0*dt/h per scene and rung; results/stability.csv, README table
+## make stability: the largest stable c0*dt/h per scene and rung; OUT/stability.csv, the stability table
 stability: all deps-plots
-	@mkdir -p results
-	$(BUILD)/bin/sph-naive --list > $(BUILD)/registry.tsv
-	$(PYTHON) bench/stability.py $(BUILD) --csv results/stability.csv --readme README.md
+	$(prepare)
+	$(PYTHON) bench/stability.py $(BUILD) --registry $(OUT)/registry.tsv --csv $(OUT)/stability.csv --readme $(PAGES)
+	@echo "$@: $(tables), data in $(OUT)/stability.csv"
 
 ## make bench-skin: the neighbour-list skin against time per step (Verlet and SIMD at 67,600 particles);
-##                  results/skin.csv, the README skin table
+##                  OUT/skin_*.json, OUT/skin.csv, the skin table
 SKINS ?= 0.1 0.2 0.3 0.5 0.8
 bench-skin: all
-	@mkdir -p results
+	$(prepare)
 	for s in $(SKINS); do $(BUILD)/bin/sph_bench --rungs=verlet,simd --sizes=0.0025 --skin=$$s --window=40 \
 	  --pin-core=fastest --benchmark_repetitions=5 --benchmark_report_aggregates_only=true --benchmark_min_time=0.2 \
-	  --benchmark_enable_random_interleaving=true --benchmark_out=results/skin_$$s.json \
+	  --benchmark_enable_random_interleaving=true --benchmark_out=$(OUT)/skin_$$s.json \
 	  --benchmark_out_format=json || exit 1; done
-	$(PYTHON) bench/skin.py $(foreach s,$(SKINS),results/skin_$(s).json) --csv results/skin.csv --readme README.md
+	$(PYTHON) bench/skin.py $(foreach s,$(SKINS),$(OUT)/skin_$(s).json) --csv $(OUT)/skin.csv --readme $(PAGES)
+	@echo "$@: $(tables), data in $(OUT)/skin*.{json,csv}"
 
-## make bench-physics: what viscosity and walls cost when compiled in (results/physics_cost.json)
+## make bench-physics: what viscosity and walls cost when compiled in: OUT/physics_cost.{json,csv}, the physics table
 bench-physics: all
-	@mkdir -p results
+	$(prepare)
 	$(BUILD)/bin/sph_bench_physics --benchmark_repetitions=9 --benchmark_report_aggregates_only=true \
 	  --benchmark_enable_random_interleaving=true --benchmark_min_time=0.2 \
-	  --benchmark_context=repetitions=9 --benchmark_out=results/physics_cost.json --benchmark_out_format=json
-	$(PYTHON) bench/ab_tables.py physics results/physics_cost.json --csv results/physics_cost.csv --readme README.md
+	  --benchmark_context=repetitions=9 --benchmark_out=$(OUT)/physics_cost.json --benchmark_out_format=json
+	$(PYTHON) bench/ab_tables.py physics $(OUT)/physics_cost.json --csv $(OUT)/physics_cost.csv --readme $(PAGES)
+	@echo "$@: $(tables), data in $(OUT)/physics_cost.{json,csv}"
 
-## make bench-bbox: BBox against NoState on a small fluid body (dam-mm) and on the dam (results/bbox_*.json)
+## make bench-bbox: BBox against NoState on a small fluid body (dam-mm) and on the dam: OUT/bbox_*.json,
+##                  OUT/bbox.csv, the bbox table
 bench-bbox: all
-	@mkdir -p results
+	$(prepare)
 	for s in dam-mm dam; do $(BUILD)/bin/sph_bench --scene=$$s --rungs=nostate,bbox --sizes=0.01,0.005,0.0025 \
 	  --benchmark_repetitions=7 --benchmark_report_aggregates_only=true --benchmark_min_time=0.2 \
 	  --benchmark_enable_random_interleaving=true --benchmark_context=repetitions=7 --benchmark_context=scene=$$s \
-	  --benchmark_out=results/bbox_$$s.json --benchmark_out_format=json || exit 1; done
-	$(PYTHON) bench/ab_tables.py bbox results/bbox_dam-mm.json results/bbox_dam.json --csv results/bbox.csv \
-	  --readme README.md
+	  --benchmark_out=$(OUT)/bbox_$$s.json --benchmark_out_format=json || exit 1; done
+	$(PYTHON) bench/ab_tables.py bbox $(OUT)/bbox_dam-mm.json $(OUT)/bbox_dam.json --csv $(OUT)/bbox.csv \
+	  --readme $(PAGES)
+	@echo "$@: $(tables), data in $(OUT)/bbox*.{json,csv}"
 
-## make cachegrind VARIANT=<rung> [H=0.01] [STEPS=10]: one rung under Cachegrind (report's Table I caches)
-## make cachegrind-all: every rung, then plots/cachegrind.png
+## make cachegrind VARIANT=<rung> [H=0.01] [STEPS=10]: one rung under Cachegrind (report's Table I caches):
+##                 OUT/cachegrind/<rung>-h<H>.{long.cg,annotate.txt}, a row appended to OUT/cachegrind/summary.csv
+## make cachegrind-all: every rung afresh, then the cachegrind table and FIG/cachegrind.png
 VARIANT ?= nostate
 H       ?= 0.01
 STEPS   ?= 10
 cachegrind: all
-	$(PYTHON) bench/cachegrind.py $(BUILD) $(VARIANT) $(H) $(STEPS)
+	$(PYTHON) bench/cachegrind.py $(BUILD) $(VARIANT) $(H) $(STEPS) --out $(OUT)/cachegrind
+	@echo "$@: data in $(OUT)/cachegrind/"
 
 cachegrind-all: all deps-plots
-	rm -f results/cachegrind/summary.csv
-	for r in $$($(BUILD)/bin/sph-naive --list | grep -v '^#' | cut -f1); do \
-	  $(PYTHON) bench/cachegrind.py $(BUILD) $$r $(H) $(STEPS) || exit 1; done
-	$(PYTHON) bench/cachegrind_plot.py results/cachegrind/summary.csv -o plots/cachegrind.png --readme README.md
+	$(prepare)
+	rm -f $(OUT)/cachegrind/summary.csv
+	for r in $$(cut -f1 $(OUT)/registry.tsv | grep -v '^#'); do \
+	  $(PYTHON) bench/cachegrind.py $(BUILD) $$r $(H) $(STEPS) --out $(OUT)/cachegrind || exit 1; done
+	$(PYTHON) bench/cachegrind.py --table $(OUT)/cachegrind/summary.csv --readme $(PAGES)
+	$(PYTHON) plots/cachegrind.py $(OUT)/cachegrind/summary.csv --registry $(OUT)/registry.tsv -o $(FIG)/cachegrind.png
+	@echo "$@: $(tables), figure $(FIG)/cachegrind.png, data in $(OUT)/cachegrind/"
 
 format:
 	clang-format -i common/*.hpp common/*.cpp variants/*.cpp variants/*.hpp tests/*.cpp tests/*.hpp bench/*.cpp tools/*.cpp
@@ -163,5 +248,6 @@ format:
 clean:
 	rm -rf $(BUILD)
 
+## make help: this list
 help:
 	@grep -E '^## ' Makefile | sed 's/^## /  /'

@@ -1,9 +1,9 @@
 #!/usr/bin/env python3
 """Side-by-side tables from Google Benchmark JSON: one thing against another, measured interleaved.
 
-    bench/ab_tables.py physics results/physics_cost.json [--csv results/physics_cost.csv] [--readme README.md]
+    bench/ab_tables.py physics results/physics_cost.json [--csv results/physics_cost.csv] [--readme PAGE ...]
     bench/ab_tables.py bbox results/bbox_dam-mm.json results/bbox_dam.json [--csv results/bbox.csv]
-                       [--readme README.md]
+                       [--readme PAGE ...]
 
 physics: the force pass with and without the viscosity term, the integration with and without walls
 (bench/bench_physics.cpp). bbox: BBox against NoState per scene and size (sph_bench --scene=...).
@@ -14,10 +14,8 @@ import csv
 import json
 import sys
 
-from readme_table import splice
+from readme_table import add_pages_argument, splice
 
-PHYSICS_BEGIN, PHYSICS_END = "<!-- physics-table:begin -->", "<!-- physics-table:end -->"
-BBOX_BEGIN, BBOX_END = "<!-- bbox-table:begin -->", "<!-- bbox-table:end -->"
 
 
 def medians(path):
@@ -60,7 +58,7 @@ def physics(args):
     lines.append("")
     lines.append(f"Medians of {ctx.get('repetitions', 'the')} interleaved repetitions, one thread, `make bench-physics`; "
                  f"{provenance(ctx)}.")
-    finish(args, rows, lines, PHYSICS_BEGIN, PHYSICS_END)
+    finish(args, rows, lines, "physics", "What viscosity and walls cost (make bench-physics)")
 
 
 def bbox(args):
@@ -93,10 +91,10 @@ def bbox(args):
     lines.append("")
     lines.append(f"Medians of {ctx.get('repetitions', 'the')} interleaved repetitions of a 10-step window after 0.1 s "
                  f"of fall, one thread, `make bench-bbox`; {provenance(ctx)}.")
-    finish(args, rows, lines, BBOX_BEGIN, BBOX_END)
+    finish(args, rows, lines, "bbox", "BBox against NoState (make bench-bbox)")
 
 
-def finish(args, rows, lines, begin, end):
+def finish(args, rows, lines, name, heading):
     if not rows:
         sys.exit("ab_tables: error: nothing to tabulate")
     if args.csv:
@@ -107,8 +105,7 @@ def finish(args, rows, lines, begin, end):
         print(f"wrote {args.csv}")
     text = "\n".join(lines)
     if args.readme:
-        splice(args.readme, begin, end, text)
-        print(f"rewrote the table in {args.readme}")
+        splice(args.readme, name, text, heading, f"bench/ab_tables.py {name}")
     else:
         print(text)
 
@@ -118,7 +115,7 @@ def main():
     ap.add_argument("what", choices=["physics", "bbox"])
     ap.add_argument("json", nargs="+")
     ap.add_argument("--csv")
-    ap.add_argument("--readme")
+    add_pages_argument(ap)
     args = ap.parse_args()
     {"physics": physics, "bbox": bbox}[args.what](args)
 

@@ -3,8 +3,8 @@
 
     bench/accuracy.py BUILD [--sizes 0.05,0.02] [--courant 0.1,0.2,0.4] [--rungs all] [--t-eval 0.1]
                             [--members 8] [--repeats 3] [--max-run-seconds 60] [--threads 2]
-                            [--csv results/accuracy.csv] [--plot plots/work_precision.png]
-                            [--readme README.md]
+                            [--csv build/results/accuracy.csv] [--readme PAGE ...] [--registry TSV]
+    bench/accuracy.py BUILD --from-csv results/accuracy.csv --readme PAGE ...   # the table again, no runs
 
 For each size h (scene dam):
   1. the reference: sph-reference-f64, which is sph-naive-f64 bit for bit at O(n) cost (asserted by
@@ -17,9 +17,10 @@ For each size h (scene dam):
      the error is the RMS position difference in lattice spacings. Wall time per simulated second is
      the median over --repeats runs of the run's wall time less its output phase, over t_eval.
 Points a rung cannot afford (its first run took over --max-run-seconds) are recorded as skipped, not
-extrapolated. Writes one CSV row per point with provenance, the work-precision diagram (log error
-against log time per simulated second, one panel per h, one series per rung, the Pareto front, the
-noise band), and the README's guidance table between its markers.
+extrapolated. Writes one CSV row per point with provenance and the guidance table (marker
+accuracy-table) into the --readme pages. plots/work_precision.py draws the work-precision diagram from
+the CSV (log error against log time per simulated second, one panel per h, one series per rung, the
+Pareto front, the noise band).
 """
 import argparse
 import csv
@@ -33,13 +34,12 @@ import subprocess
 import sys
 import tempfile
 
-from readme_table import splice
+import registry
+from readme_table import add_pages_argument, splice
 
 C0_OF_K = math.sqrt  # c0 = sqrt(k) (SPEC section 9)
 K_DEFAULT = 1e3
 REFERENCE_COURANT = 0.05
-TABLE_BEGIN = "<!-- accuracy-table:begin (bench/accuracy.py rewrites this table) -->"
-TABLE_END = "<!-- accuracy-table:end -->"
 
 
 def log(msg):
@@ -84,17 +84,6 @@ def compare(build, a, b, h):
     return json.loads(stdout)
 
 
-def rungs_of(build):
-    rows = []
-    with open(os.path.join(build, "registry.tsv")) as f:
-        for line in f:
-            if line.startswith("#") or not line.strip():
-                continue
-            ident, name, kind, parent, section, precisions = line.rstrip("\n").split("\t")[:6]
-            rows.append({"ident": ident, "name": name, "kind": kind, "precisions": precisions.split(",")})
-    return rows
-
-
 def provenance(build):
     def out(cmd):
         try:
@@ -111,71 +100,6 @@ def provenance(build):
         "cores": str(os.cpu_count()),
         "date": datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ"),
     }
-
-
-def pareto(points):
-    """The points no other point beats in both error and time (smaller is better in both)."""
-    front = []
-    for p in sorted(points, key=lambda q: (q["error"], q["s_per_sim_s"])):
-        if not front or p["s_per_sim_s"] < front[-1]["s_per_sim_s"]:
-            front.append(p)
-    return front
-
-
-def plot(rows, floors, path, t_eval, threads):
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    sizes = sorted({r["h"] for r in rows}, reverse=True)
-    fig, axes = plt.subplots(1, len(sizes), figsize=(6.5 * len(sizes), 5.8), squeeze=False)
-    idents = []
-    for r in rows:
-        if r["rung"] not in idents:
-            idents.append(r["rung"])
-    cmap = plt.get_cmap("tab20")
-    colour = {ident: cmap(i % 20) for i, ident in enumerate(idents)}
-    markers = {0.1: "o", 0.2: "s", 0.4: "^"}
-    for ax, h in zip(axes[0], sizes):
-        ok = [r for r in rows if r["h"] == h and r["status"] == "ok"]
-        lo, hi = floors[h]
-        ax.axvspan(lo, hi, color="0.85", zorder=0, label="noise floor (1e-6 spacing ensemble)")
-        for ident in idents:
-            for precision, fill in (("float", True), ("double", False)):
-                series = sorted((r for r in ok if r["rung"] == ident and r["precision"] == precision),
-                                key=lambda r: r["courant_target"])
-                if not series:
-                    continue
-                ax.plot([r["error"] for r in series], [r["s_per_sim_s"] for r in series], "-", lw=0.8,
-                        color=colour[ident], alpha=0.7)
-                for r in series:
-                    ax.plot(r["error"], r["s_per_sim_s"], markers.get(r["courant_target"], "o"), ms=6,
-                            color=colour[ident], mfc=colour[ident] if fill else "white")
-        front = pareto(ok)
-        if front:
-            xs, ys = [], []
-            for p in front:
-                xs += [p["error"], p["error"]]
-                ys += [ys[-1] if ys else p["s_per_sim_s"], p["s_per_sim_s"]]
-            ax.plot(xs, ys, "k--", lw=1.2, label="Pareto front")
-        ax.set_xscale("log")
-        ax.set_yscale("log")
-        n = ok[0]["n"] if ok else "?"
-        ax.set_title(f"dam, h = {h} (n = {n}), error at t = {t_eval} s")
-        ax.set_xlabel("error: RMS position difference from sph-naive-f64 (lattice spacings)")
-        ax.set_ylabel(f"wall seconds per simulated second ({threads} threads for parallel rungs)")
-        ax.grid(True, which="both", alpha=0.3)
-    handles = [plt.Line2D([], [], color=colour[i], marker="o", ls="-", label=i) for i in idents]
-    handles += [plt.Line2D([], [], color="k", marker=m, ls="", mfc="k", label=f"c0 dt/h = {c}")
-                for c, m in markers.items()]
-    handles += [plt.Line2D([], [], color="k", marker="o", ls="", mfc="k", label="float (filled)"),
-                plt.Line2D([], [], color="k", marker="o", ls="", mfc="white", label="double (open)"),
-                plt.Line2D([], [], color="k", ls="--", label="Pareto front"),
-                plt.Rectangle((0, 0), 1, 1, color="0.85", label="noise floor")]
-    fig.legend(handles=handles, loc="center right", fontsize=8, frameon=False)
-    fig.suptitle("Work-precision (bench/accuracy.py): rungs x float/double x time step")
-    fig.tight_layout(rect=(0, 0, 0.86, 0.95))
-    fig.savefig(path, dpi=110)
-    log(f"wrote {path}")
 
 
 BUDGETS = (0.03, 0.1, 0.3, 1.0)  # error budgets in lattice spacings for the README's guidance
@@ -211,7 +135,13 @@ def guidance(rows, floors, t_eval, prov, threads):
     return "\n".join(lines)
 
 
-def redraw(args):
+def write_table(pages, ok, floors, t_eval, prov, threads):
+    splice(pages, "accuracy", guidance(ok, floors, t_eval, prov, threads), f"Accuracy: error at t = {t_eval:g} s "
+           "against time (make accuracy)", "bench/accuracy.py")
+
+
+def retable(args):
+    """The guidance table again from an earlier --csv, running nothing."""
     with open(args.from_csv) as f:
         rows = list(csv.DictReader(f))
     if not rows:
@@ -228,10 +158,10 @@ def redraw(args):
     floors = {r["h"]: (r["noise_floor_lo"], r["noise_floor_hi"]) for r in ok}
     prov = {k: rows[0][k] for k in ("git_commit", "compiler", "cpu", "cores", "date")}
     t_eval, threads = ok[0]["t_eval"], int(max(r["threads"] for r in ok))
-    plot(ok, floors, args.plot, t_eval, threads)
     if args.readme:
-        splice(args.readme, TABLE_BEGIN, TABLE_END, guidance(ok, floors, t_eval, prov, threads))
-        log(f"rewrote the accuracy table in {args.readme}")
+        write_table(args.readme, ok, floors, t_eval, prov, threads)
+    else:
+        print(guidance(ok, floors, t_eval, prov, threads))
 
 
 def main():
@@ -245,13 +175,13 @@ def main():
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--max-run-seconds", type=float, default=60)
     ap.add_argument("--threads", type=int, default=os.cpu_count())
-    ap.add_argument("--csv", default="results/accuracy.csv")
-    ap.add_argument("--plot", default="plots/work_precision.png")
-    ap.add_argument("--readme")
-    ap.add_argument("--from-csv", help="redraw the figure and the table from an earlier --csv, running nothing")
+    ap.add_argument("--csv", default="build/results/accuracy.csv")
+    add_pages_argument(ap)
+    ap.add_argument("--registry", help="the rung registry (sph-naive --list); default: ask BUILD/bin/sph-naive")
+    ap.add_argument("--from-csv", help="write the table again from an earlier --csv, running nothing")
     args = ap.parse_args()
     if args.from_csv:
-        redraw(args)
+        retable(args)
         return
     try:
         sizes = [float(s) for s in args.sizes.split(",")]
@@ -264,7 +194,7 @@ def main():
     for tool in ("sph-reference-f64", "sph-compare"):
         if not os.access(os.path.join(bin_dir, tool), os.X_OK):
             sys.exit(f"accuracy: error: {bin_dir}/{tool} not found: build first (make)")
-    rungs = rungs_of(args.build)
+    rungs = registry.read(args.registry, build=args.build)
     if args.rungs != "all":
         wanted = args.rungs.split(",")
         unknown = [w for w in wanted if w not in {r["ident"] for r in rungs}]
@@ -344,10 +274,8 @@ def main():
     ok = [r for r in rows if r["status"] == "ok"]
     if not ok:
         sys.exit("accuracy: error: no point ran")
-    plot(ok, floors, args.plot, args.t_eval, args.threads)
     if args.readme:
-        splice(args.readme, TABLE_BEGIN, TABLE_END, guidance(ok, floors, args.t_eval, prov, args.threads))
-        log(f"rewrote the accuracy table in {args.readme}")
+        write_table(args.readme, ok, floors, args.t_eval, prov, args.threads)
 
 
 if __name__ == "__main__":

@@ -1,15 +1,18 @@
 #!/usr/bin/env python3
 """One rung under Cachegrind with the report's cache geometry (Table I), per-step numbers.
 
-    bench/cachegrind.py BUILD_DIR RUNG H STEPS
+    bench/cachegrind.py BUILD_DIR RUNG H STEPS [--out build/results/cachegrind]
+    bench/cachegrind.py --table build/results/cachegrind/summary.csv --readme PAGE ...
 
 Runs build/bin/sph-RUNG twice on one thread with output off (the plain executable, a fixed step count,
 never the benchmark binary): frames 2 and 3 of STEPS steps each, i.e. 1 + STEPS and 1 + 2 STEPS steps.
 The difference between the two runs is exactly STEPS steps of the timed loop, with set-up (placement,
 mass normalisation, allocation, the start step) subtracted. Keeps the raw Cachegrind file and the
-cg_annotate report of the longer run under results/cachegrind/, and appends a summary row to
-results/cachegrind/summary.csv.
+cg_annotate report of the longer run under --out, and appends a summary row to --out/summary.csv.
+--table writes the cachegrind table (marker cachegrind-table: the latest row per rung and size) into the
+--readme pages; plots/cachegrind.py draws the figure from the same summary.
 """
+import argparse
 import csv
 import datetime
 import json
@@ -17,8 +20,9 @@ import os
 import subprocess
 import sys
 
+from readme_table import add_pages_argument, splice
+
 GEOMETRY = ["--I1=32768,4,64", "--D1=32768,8,64", "--LL=4194304,16,64"]  # report Table I, 64-byte lines
-OUT = "results/cachegrind"
 
 
 def totals(path):
@@ -44,10 +48,53 @@ def run(exe, h, dt, frames, steps, out_file):
     return json.loads(p.stdout.strip().splitlines()[-1])
 
 
+def latest_rows(summary):
+    """The latest row per rung and size of a summary.csv (later rows replace earlier ones)."""
+    latest = {}
+    with open(summary) as f:
+        for row in csv.DictReader(f):
+            latest[(row["rung"], row["n"])] = row
+    if not latest:
+        sys.exit(f"{summary}: no rows")
+    return list(latest.values())
+
+
+def table(summary, pages):
+    rows = latest_rows(summary)
+    lines = ["| rung | n | instructions / particle-step | D1 miss rate | LL miss rate | D1 misses / particle-step |"
+             " LL misses / particle-step |", "|---|---|---|---|---|---|---|"]
+    for r in rows:
+        lines.append(f"| `{r['rung']}` | {r['n']} | {float(r['instructions_per_particle_step']):.0f} | "
+                     f"{100 * float(r['d1_miss_rate']):.2f}% | {100 * float(r['ll_miss_rate']):.3f}% | "
+                     f"{float(r['d1_misses_per_particle_step']):.2f} | {float(r['ll_misses_per_particle_step']):.3f} |")
+    r0 = rows[0]
+    lines.append("")
+    lines.append(f"`make cachegrind-all` at h = {r0['h']}, {r0['steps']} steps (set-up subtracted), commit "
+                 f"`{r0['git_commit']}`, {r0['date']}; caches {r0['cache_geometry']}.")
+    splice(pages, "cachegrind", "\n".join(lines), "Cachegrind, the report's caches (make cachegrind-all)",
+           "bench/cachegrind.py")
+
+
 def main():
-    if len(sys.argv) != 5:
-        sys.exit(__doc__)
-    build, rung, h, steps = sys.argv[1], sys.argv[2], sys.argv[3], int(sys.argv[4])
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("run", nargs="*", metavar="BUILD_DIR RUNG H STEPS")
+    ap.add_argument("--out", default="build/results/cachegrind", help="folder for the .cg files and summary.csv")
+    ap.add_argument("--table", metavar="SUMMARY_CSV", help="write the table from a summary.csv, running nothing")
+    add_pages_argument(ap)
+    args = ap.parse_args()
+    if args.table:
+        if not args.readme:
+            sys.exit("cachegrind: --table needs --readme PAGE ...")
+        table(args.table, args.readme)
+        return
+    if len(args.run) != 4:
+        ap.error("need BUILD_DIR RUNG H STEPS (or --table SUMMARY_CSV --readme PAGE ...)")
+    build, rung, h = args.run[:3]
+    try:
+        steps = int(args.run[3])
+    except ValueError:
+        sys.exit(f"STEPS must be a whole number, got {args.run[3]!r}")
+    out_dir = args.out
     exe = os.path.join(build, "bin", f"sph-{rung}")
     if not os.access(exe, os.X_OK):
         listing = subprocess.run([os.path.join(build, "bin", "sph-naive"), "--list"], capture_output=True, text=True)
@@ -56,8 +103,8 @@ def main():
     if steps < 1:
         sys.exit("STEPS must be >= 1")
     dt = f"{1e-4 * min(1.0, float(h) / 1e-2):.9g}"  # the sweep's rule (common/workload.hpp)
-    os.makedirs(OUT, exist_ok=True)
-    stem = f"{OUT}/{rung}-h{h}"
+    os.makedirs(out_dir, exist_ok=True)
+    stem = f"{out_dir}/{rung}-h{h}"
     print(f"cachegrind: {rung} at h = {h}, {steps} steps (two runs under valgrind)", file=sys.stderr)
     short = run(exe, h, dt, 2, steps, f"{stem}.short.cg")
     run(exe, h, dt, 3, steps, f"{stem}.long.cg")
@@ -84,7 +131,7 @@ def main():
         "date": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
         "git_commit": subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True).stdout.strip(),
     }
-    summary = f"{OUT}/summary.csv"
+    summary = f"{out_dir}/summary.csv"
     new = not os.path.exists(summary)
     with open(summary, "a", newline="") as f:
         w = csv.DictWriter(f, fieldnames=list(row))

@@ -2,28 +2,26 @@
 """The limit study: the neighbour-list family against NoState and ParBin, from `make sweep SWEEP=large`.
 
     bench/limit.py results/limit.json --probe results/limit_probe.json --cores results/limit_cores.json \
-        --csv results/limit.csv --plot plots/limit.png --readme README.md
+        --csv results/limit.csv --readme build/results/README.md
 
 Reads sph_bench's JSON (medians), the bandwidth probe (build/bin/sph_probe, one JSON object per line, one
 line per core) and the core calibration (sph_bench --calibrate's sidecar: each core's one-thread rate before
 and after the timings). Writes one CSV row per rung x n x threads with rate, phases, list statistics,
-errors, speedup over NoState, % of the machine's capacity and the provenance of the run; rewrites the
-README's limit table; draws plots/limit.png: every rung's rate against n with the targets (50 and 100 M
-particle-steps/s per core) and the memory-bandwidth roof of the SIMD rungs' data layout.
+errors, speedup over NoState, % of the machine's capacity, the probe's triad bandwidth and the provenance
+of the run, and the limit table (marker limit-table) into the --readme pages. plots/limit.py draws the
+figure from the CSV: every rung's rate against n with the targets (50 and 100 M particle-steps/s per core)
+and the memory-bandwidth roof of the SIMD rungs' data layout.
 """
 import argparse
 import csv
 import json
 import re
 import sys
-from collections import defaultdict
 
-from readme_table import splice
+from readme_table import add_pages_argument, splice
 
-BEGIN = "<!-- limit-table:begin (bench/limit.py rewrites this table) -->"
-END = "<!-- limit-table:end -->"
 PHASES = ["bin", "lists", "density", "force", "integrate", "check"]
-NAME = re.compile(r"^(?P<rung>[a-z0-9_]+)/h:(?P<h>[0-9.e-]+)/threads:(?P<threads>\d+)/real_time_median$")
+NAME = re.compile(r"^(?P<rung>[a-z0-9_]+)/h:(?P<h>[0-9.e-]+)/threads:(?P<threads>\d+)/real_time(?:_median)?$")  # one repetition: no median
 TARGET = 50e6
 
 
@@ -145,8 +143,7 @@ def main():
     ap.add_argument("--probe", required=True)
     ap.add_argument("--cores", required=True)
     ap.add_argument("--csv", required=True)
-    ap.add_argument("--plot")
-    ap.add_argument("--readme")
+    add_pages_argument(ap)
     args = ap.parse_args()
 
     ctx, points, skipped = load(args.json)
@@ -161,6 +158,9 @@ def main():
     one_core = ctx.get("one_thread_core", "any")
     capacity = sum(rates) / max(rates) if one_core in ("fastest", "any") else sum(rates) / rates[int(one_core)]
     bandwidth = max(p["triad_GBps"] for p in probes) * 1e9
+    # the figure's roof: the SIMD layout's bytes per particle-step at its longest padded lists
+    slots = [b["listed_per_particle"] for (r, t, n), b in points.items() if r == "simd" and "listed_per_particle" in b]
+    roof_bytes = bytes_per_particle_step(1.15 * max(slots)) if slots else None
 
     rungs = []
     for r, _, _ in points:
@@ -176,7 +176,8 @@ def main():
     cols = ["rung", "n", "threads", "ns_per_particle_step", "M_particle_steps_per_s", "x_nostate",
             "pct_of_capacity", "neighbours_per_particle", "grid_candidates_per_particle"] + [f"{p}_ms_per_step" for p in PHASES] + [
             "listed_per_particle", "rebuilds_per_step", "bytes_per_particle", "list_bytes_per_particle", "density_error",
-            "acceleration_error", "naive_f64_acceleration_error", "core_rate", "capacity_rate", "core_rates_before", "core_rates_after", "one_thread_core", "simd_target"] + list(prov)
+            "acceleration_error", "naive_f64_acceleration_error", "core_rate", "capacity_rate", "core_rates_before", "core_rates_after", "one_thread_core", "simd_target", "triad_GBps", "roof_bytes_per_particle_step",
+            "roof_M_particle_steps_per_s"] + list(prov)
     rows = []
     for (r, t, n), b in sorted(points.items(), key=lambda kv: (rungs.index(kv[0][0]), kv[0][2], kv[0][1])):
         rate = b["particle_steps_per_s"]
@@ -185,7 +186,9 @@ def main():
                    core_rates_before=" ".join(f"{x:.4g}" for x in before),
                    core_rates_after=" ".join(f"{x:.4g}" for x in after),
                    one_thread_core=int(b["core"]) if "core" in b else one_core,
-                   simd_target=ctx.get("simd_target", ""))
+                   simd_target=ctx.get("simd_target", ""), triad_GBps=f"{bandwidth / 1e9:.4g}",
+                   roof_bytes_per_particle_step=f"{roof_bytes:.0f}" if roof_bytes else "",
+                   roof_M_particle_steps_per_s=f"{bandwidth / roof_bytes / 1e6:.4g}" if roof_bytes else "")
         if n in nostate:
             row["x_nostate"] = f"{rate / nostate[n]['particle_steps_per_s']:.2f}"
         if t > 1 and (r, n) in one_thread:
@@ -259,44 +262,8 @@ def main():
         lines.append("")
         lines.append("Skipped: " + "; ".join(f"{k}: {v}" for k, v in skipped.items()))
     if args.readme:
-        splice(args.readme, BEGIN, END, "\n".join(lines))
-        print(f"rewrote the limit table in {args.readme}")
+        splice(args.readme, "limit", "\n".join(lines), "The limit study (make sweep SWEEP=large)", "bench/limit.py")
 
-    if args.plot:
-        import matplotlib
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-
-        fig, ax = plt.subplots(figsize=(8, 5))
-        cmap = plt.get_cmap("tab10")
-        for i, r in enumerate(rungs):
-            for t in sorted({t for rr, t, _ in points if rr == r}):
-                pts = sorted((n, b["particle_steps_per_s"] / 1e6) for (rr, tt, n), b in points.items()
-                             if rr == r and tt == t)
-                ax.plot(*zip(*pts), marker="o" if t == 1 else "s", color=cmap(i % 10),
-                        linestyle="-" if t == 1 else "--", label=r + (f" ({t} threads)" if t > 1 else ""))
-        slots = [b["listed_per_particle"] for (r, t, n), b in points.items() if r == "simd" and "listed_per_particle" in b]
-        if slots:
-            roof = bandwidth / bytes_per_particle_step(1.15 * max(slots)) / 1e6
-            ax.axhline(roof, color="black", linewidth=1.5)
-            ax.text(sizes[0], roof * 1.05, f"memory roof of the SIMD layout: {bandwidth / 1e9:.0f} GB/s / "
-                    f"{bytes_per_particle_step(1.15 * max(slots)):.0f} B per particle-step", fontsize=8)
-        for level, text in ((50, "target: 50 M/s per core"), (100, "100 M/s")):
-            ax.axhline(level, color="grey", linestyle=":", linewidth=1)
-            ax.text(sizes[-1], level * 1.04, text, fontsize=8, ha="right", color="grey")
-        ax.set_xscale("log")
-        ax.set_yscale("log")
-        ax.set_xlabel("particles n")
-        ax.set_ylabel("M particle-steps / s")
-        ax.set_title("Dam break in motion: every rung against the targets and the memory roof\n"
-                     f"(one thread on the faster core; dashed: all cores; commit {ctx.get('git_commit', '?')})",
-                     fontsize=10)
-        ax.grid(True, which="both", alpha=0.3)
-        ax.legend(fontsize=8, loc="lower left")
-        fig.tight_layout()
-        fig.savefig(args.plot, dpi=110)
-        print(f"wrote {args.plot}")
 
 
 if __name__ == "__main__":

@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
 """The neighbour-list skin study (`make bench-skin`): one sph_bench JSON per skin value, each timing the list
-rungs at one size, turned into results/skin.csv and the README's skin table.
+rungs at one size, turned into a CSV and the skin table (marker skin-table) in the --readme pages.
 
-    bench/skin.py results/skin_0.1.json results/skin_0.3.json ... --csv results/skin.csv --readme README.md
+    bench/skin.py results/skin_0.1.json results/skin_0.3.json ... --csv results/skin.csv --readme PAGE ...
 
 A larger skin lists more pairs (longer lists, more gathers per step) and rebuilds less often; the table gives
 the time per particle-step, the phases that move, list length and rebuild frequency for every skin.
@@ -12,18 +12,16 @@ import csv
 import json
 import re
 
-from readme_table import splice
+from readme_table import add_pages_argument, splice
 
-BEGIN = "<!-- skin-table:begin (bench/skin.py rewrites this table) -->"
-END = "<!-- skin-table:end -->"
-NAME = re.compile(r"^(?P<rung>[a-z0-9_]+)/h:(?P<h>[0-9.e-]+)/threads:1/real_time_median$")
+NAME = re.compile(r"^(?P<rung>[a-z0-9_]+)/h:(?P<h>[0-9.e-]+)/threads:1/real_time(?:_median)?$")  # one repetition: no median
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("json", nargs="+")
     ap.add_argument("--csv", required=True)
-    ap.add_argument("--readme")
+    add_pages_argument(ap)
     args = ap.parse_args()
     rows, ctx = [], {}
     for path in args.json:
@@ -65,8 +63,7 @@ def main():
                  + f". n = {rows[0]['n']:,}, one thread on core {rows[0]['one_thread_core']}, medians; commit "
                  f"`{rows[0]['git_commit']}`, {rows[0]['date']}.")
     if args.readme:
-        splice(args.readme, BEGIN, END, "\n".join(lines))
-        print(f"rewrote the skin table in {args.readme}")
+        splice(args.readme, "skin", "\n".join(lines), "Neighbour-list skin (make bench-skin)", "bench/skin.py")
 
 
 if __name__ == "__main__":

@@ -3,7 +3,7 @@
 
     bench/stability.py BUILD [--sizes 0.05,0.02] [--fine-rungs nostate,parbin] [--seconds 1.0]
                              [--grid 0.1:1.6:0.05] [--rungs all] [--scenes all]
-                             [--csv results/stability.csv] [--readme README.md]
+                             [--csv build/results/stability.csv] [--readme PAGE ...] [--registry TSV]
 
 For each scene and rung, runs c0 dt / h = 0.10, 0.15, ... (c0 = sqrt(k)) for --seconds of simulated time
 (blob: 0.2 s, since it leaves the wall-less box by itself near t = 0.4) and records the outcome: stable
@@ -24,20 +24,14 @@ import subprocess
 import sys
 from concurrent.futures import ThreadPoolExecutor
 
-from readme_table import splice
+import registry
+from readme_table import add_pages_argument, splice
 
-TABLE_BEGIN = "<!-- stability-table:begin (bench/stability.py rewrites this table) -->"
-TABLE_END = "<!-- stability-table:end -->"
 SCENE_SECONDS = {"blob": 0.2}
 
 
 def log(msg):
     print(f"stability: {msg}", file=sys.stderr, flush=True)
-
-
-def rungs_of(build):
-    with open(os.path.join(build, "registry.tsv")) as f:
-        return [line.split("\t")[0] for line in f if line.strip() and not line.startswith("#")]
 
 
 def scenes_of(build):
@@ -74,8 +68,9 @@ def main():
     ap.add_argument("--rungs", default="all")
     ap.add_argument("--scenes", default="all")
     ap.add_argument("--jobs", type=int, default=os.cpu_count())
-    ap.add_argument("--csv", default="results/stability.csv")
-    ap.add_argument("--readme")
+    ap.add_argument("--csv", default="build/results/stability.csv")
+    add_pages_argument(ap)
+    ap.add_argument("--registry", help="the rung registry (sph-naive --list); default: ask BUILD/bin/sph-naive")
     args = ap.parse_args()
     try:
         first, last, step = (float(v) for v in args.grid.split(":"))
@@ -85,7 +80,8 @@ def main():
     if not (0 < first <= last and step > 0 and all(0 < h <= 1 for h in sizes) and args.seconds > 0):
         sys.exit("stability: error: need 0 < first <= last, step > 0, 0 < h <= 1, seconds > 0")
     grid = [round(first + k * step, 6) for k in range(int(round((last - first) / step)) + 1)]
-    rungs = rungs_of(args.build) if args.rungs == "all" else args.rungs.split(",")
+    rungs = ([r["ident"] for r in registry.read(args.registry, build=args.build)] if args.rungs == "all"
+             else args.rungs.split(","))
     fine = [r for r in args.fine_rungs.split(",") if r in rungs]
     scenes = scenes_of(args.build) if args.scenes == "all" else args.scenes.split(",")
     stamp = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d")
@@ -142,11 +138,11 @@ def main():
         lines += ["", f"Largest c0 dt/h (c0 = sqrt(k) = 31.6) below which every value tried on a {step}-step grid ran "
                   f"{args.seconds} s of simulated time (blob {SCENE_SECONDS['blob']} s) without a failed state check. "
                   "The letter is what ended the first failing run: b = a blow-up (a particle moving more than h in "
-                  "one step, or NaN), w = a particle outside the box (beyond max(1e-4, h/100) + |v| dt/2 for the walls' "
+                  "one step, or NaN), w = a particle outside the box (beyond max(1e-4, h/100) + (|vx| + |vy|) dt/2 for the walls' "
                   "corner defect; for the wall-less blob, beyond 1e-4); * = a larger value passed again (a ragged boundary). Measured by `make stability` "
-                  f"(bench/stability.py), commit `{commit}`, {stamp}; every trial is in results/stability.csv."]
-        splice(args.readme, TABLE_BEGIN, TABLE_END, "\n".join(lines))
-        log(f"rewrote the stability table in {args.readme}")
+                  f"(bench/stability.py), commit `{commit}`, {stamp}; every trial is in {args.csv}."]
+        splice(args.readme, "stability", "\n".join(lines), "Stability: the largest stable c0 dt/h (make stability)",
+               "bench/stability.py")
 
 
 if __name__ == "__main__":

@@ -2,7 +2,7 @@
 """Validation against experiment and hydrostatics: `make validation`.
 
     bench/validation.py BUILD [--rung parbin] [--mm-sizes 0.02,0.01,0.005] [--still-sizes 0.02,0.01]
-                              [--still-seconds 2] [--readme README.md]
+                              [--still-seconds 2] [--results build/results] [--readme PAGE ...]
 
 dam-mm (a 0.25 x 0.5 column): the front x_max / a against T = t sqrt(2 g / a), with the Martin & Moyce
 (1952) and Koshizuka & Oka (1996) tables of SPEC section 9; error at each tabulated T from 0.8 to 2.6.
@@ -12,8 +12,11 @@ spacing). This scheme's summation density without wall particles is noisy at res
 what it reaches (fitted slope against rho0 g, the offset, the mean absolute error over rho0 g H) and
 does not tune anything.
 
-Writes results/validation_dam_mm.csv, results/validation_still.csv, plots/validation_dam_mm.png,
-plots/validation_still.png and the README table between its markers.
+Writes into --results: validation_dam_mm.csv (the error at each tabulated T), validation_still.csv (the
+pressure profile by layer), and what the figures need: validation_dam_mm_front.csv (the ensemble's front
+against T), validation_still_series.csv (kinetic energy against t) and validation_still_particles.csv
+(every particle's y and p at the end); and the validation table (marker validation-table) into the
+--readme pages. plots/validation.py draws the figures from these files.
 """
 import argparse
 import csv
@@ -25,19 +28,14 @@ import subprocess
 import sys
 import tempfile
 
-from readme_table import splice
+from experiments import KOSHIZUKA_OKA, MARTIN_MOYCE
+from readme_table import add_pages_argument, splice
 
-MARTIN_MOYCE = [(0.832, 1.217), (1.219, 1.474), (1.997, 2.292), (2.547, 2.995), (3.345, 4.134),
-                (4.034, 4.944), (4.418, 5.881), (5.091, 6.980), (5.685, 7.945), (6.306, 8.966)]
-KOSHIZUKA_OKA = [(0, 1.000), (0.381, 1.111), (0.769, 1.252), (1.153, 1.505), (1.537, 1.892),
-                 (1.935, 2.241), (2.323, 2.615), (2.719, 3.003), (3.096, 3.624)]
 A = 0.25  # column width
 G = 9.8
 RHO0 = 1000.0
 K = 1e3
 STILL_DEPTH = 0.4
-TABLE_BEGIN = "<!-- validation-table:begin (bench/validation.py rewrites this table) -->"
-TABLE_END = "<!-- validation-table:end -->"
 
 
 def log(msg):
@@ -143,52 +141,26 @@ def still(build, rung, sizes, seconds, tmp):
     return runs
 
 
-def plot(mm_runs, still_runs, out_dir):
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    fig, ax = plt.subplots(figsize=(7, 5))
-    for h, (T, Z, lo, hi) in sorted(mm_runs.items(), reverse=True):
-        line, = ax.plot(T, Z, "-", label=f"SPH, h = {h} (ensemble mean, band: min-max)")
-        ax.fill_between(T, lo, hi, color=line.get_color(), alpha=0.2, lw=0)
-    ax.plot(*zip(*MARTIN_MOYCE), "ks", mfc="white", label="Martin & Moyce 1952")
-    ax.plot(*zip(*KOSHIZUKA_OKA), "k^", label="Koshizuka & Oka 1996")
-    ax.axvspan(0.8, 2.6, color="0.92", zorder=0, label="asserted range (+-10%)")
-    ax.axhline(4.0, color="0.5", ls=":", lw=1)
-    ax.text(0.1, 4.05, "right wall (x = 1)", fontsize=8, color="0.4")
-    ax.set_xlim(0, 4.2)
-    ax.set_ylim(0.9, 4.4)
-    ax.set_xlabel("T = t sqrt(2 g / a)")
-    ax.set_ylabel("front Z = x_max / a")
-    ax.set_title("dam-mm: surge front against experiment (a = 0.25)")
-    ax.legend(fontsize=8)
-    ax.grid(alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(os.path.join(out_dir, "validation_dam_mm.png"), dpi=110)
+def write_csv(path, rows, extra=()):
+    with open(path, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(rows[0].keys()) + [k for k, _ in extra])
+        w.writeheader()
+        for r in rows:
+            w.writerow({**r, **dict(extra)})
 
-    fig, (left, right) = plt.subplots(1, 2, figsize=(12, 5))
-    for h, r in sorted(still_runs.items(), reverse=True):
-        t, e = zip(*r["ke"][1:])  # frame 0 is at rest: KE = 0 has no logarithm
-        left.semilogy(t, e, label=f"h = {h} (n = {r['n']})")
-        line, = right.plot([p / 1000 for p in r["ps"]], r["ys"], ".", ms=1.5, alpha=0.35)
-        mids = [(b["y_lo"] + b["y_hi"]) / 2 for b in r["profile"]]
-        right.plot([b["p_mean"] / 1000 for b in r["profile"]], mids, "o-", color=line.get_color(),
-                   label=f"h = {h}: layer means; slope {r['slope_ratio']:.2f} rho0 g")
-    depth = max(r["depth"] for r in still_runs.values())
-    right.plot([RHO0 * G * depth / 1000, 0], [0, depth], "k--", lw=2, label="rho0 g (H - y)")
-    left.set_xlabel("t (s)")
-    left.set_ylabel("kinetic energy (J per m of tank)")
-    left.set_title("still: the settling decays")
-    left.legend(fontsize=8)
-    left.grid(alpha=0.3, which="both")
-    right.set_xlabel("pressure k (rho - rho0) (kPa), at the end")
-    right.set_ylabel("y (m)")
-    right.set_title("still: pressure profile against hydrostatics")
-    right.legend(fontsize=8)
-    right.grid(alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(os.path.join(out_dir, "validation_still.png"), dpi=110)
-    log(f"wrote {out_dir}/validation_dam_mm.png and validation_still.png")
+
+def write_series(results, mm_runs, still_runs, rung, stamp):
+    """What plots/validation.py draws: the ensemble front per h, and per still run its kinetic energy over
+    time and every particle's height and pressure at the end."""
+    extra = (("rung", rung), ("provenance", stamp))
+    write_csv(os.path.join(results, "validation_dam_mm_front.csv"),
+              [{"h": h, "T": round(t, 5), "Z_mean": round(z, 5), "Z_min": round(lo_, 5), "Z_max": round(hi_, 5)}
+               for h, (T, Z, lo, hi) in mm_runs.items() for t, z, lo_, hi_ in zip(T, Z, lo, hi)], extra)
+    write_csv(os.path.join(results, "validation_still_series.csv"),
+              [{"h": h, "n": r["n"], "depth": round(r["depth"], 6), "t": t, "kinetic_energy": e}
+               for h, r in still_runs.items() for t, e in r["ke"]], extra)
+    write_csv(os.path.join(results, "validation_still_particles.csv"),
+              [{"h": h, "y": round(y, 5), "p": round(p, 1)} for h, r in still_runs.items() for y, p in zip(r["ys"], r["ps"])], extra)
 
 
 def readme_table(mm_rows, still_runs, rung, stamp):
@@ -218,9 +190,8 @@ def main():
     ap.add_argument("--still-sizes", default="0.02,0.01")
     ap.add_argument("--still-seconds", type=float, default=2.0)
     ap.add_argument("--members", type=int, default=4, help="dam-mm ensemble size (1 = the unperturbed run only)")
-    ap.add_argument("--results", default="results")
-    ap.add_argument("--plots", default="plots")
-    ap.add_argument("--readme")
+    ap.add_argument("--results", default="build/results")
+    add_pages_argument(ap)
     args = ap.parse_args()
     try:
         mm_sizes = [float(s) for s in args.mm_sizes.split(",")]
@@ -236,24 +207,16 @@ def main():
         mm_runs, mm_rows = dam_mm(args.build, args.rung, mm_sizes, max(1, args.members), tmp)
         still_runs = still(args.build, args.rung, still_sizes, args.still_seconds, tmp)
     os.makedirs(args.results, exist_ok=True)
-    with open(os.path.join(args.results, "validation_dam_mm.csv"), "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=list(mm_rows[0].keys()) + ["rung", "provenance"])
-        w.writeheader()
-        for r in mm_rows:
-            w.writerow({**r, "rung": args.rung, "provenance": stamp})
-    with open(os.path.join(args.results, "validation_still.csv"), "w", newline="") as f:
-        rows = [b for r in still_runs.values() for b in r["profile"]]
-        w = csv.DictWriter(f, fieldnames=list(rows[0].keys()) + ["slope_over_rho0_g", "mean_abs_error", "rung",
-                                                                 "provenance"])
-        w.writeheader()
-        for h, r in still_runs.items():
-            for b in r["profile"]:
-                w.writerow({**b, "slope_over_rho0_g": round(r["slope_ratio"], 3),
-                            "mean_abs_error": round(r["mean_abs_error"], 3), "rung": args.rung, "provenance": stamp})
-    plot(mm_runs, still_runs, args.plots)
+    extra = (("rung", args.rung), ("provenance", stamp))
+    write_csv(os.path.join(args.results, "validation_dam_mm.csv"), mm_rows, extra)
+    write_csv(os.path.join(args.results, "validation_still.csv"),
+              [{**b, "slope_over_rho0_g": round(r["slope_ratio"], 3), "mean_abs_error": round(r["mean_abs_error"], 3)}
+               for r in still_runs.values() for b in r["profile"]], extra)
+    write_series(args.results, mm_runs, still_runs, args.rung, stamp)
+    log(f"wrote the validation CSVs in {args.results}")
     if args.readme:
-        splice(args.readme, TABLE_BEGIN, TABLE_END, readme_table(mm_rows, still_runs, args.rung, stamp))
-        log(f"rewrote the validation table in {args.readme}")
+        splice(args.readme, "validation", readme_table(mm_rows, still_runs, args.rung, stamp),
+               "Validation against experiment and hydrostatics (make validation)", "bench/validation.py")
 
 
 if __name__ == "__main__":

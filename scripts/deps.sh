@@ -14,8 +14,10 @@ command -v valgrind >/dev/null || missing+=(valgrind)
 [ -f /usr/include/gtest/gtest.h ] || missing+=(libgtest-dev)
 [ -f /usr/include/benchmark/benchmark.h ] || missing+=(libbenchmark-dev)
 [ -f /usr/include/hwy/highway.h ] || missing+=(libhwy-dev)
-if [ "$want_plots" = 1 ] && ! /usr/bin/python3 -c 'import matplotlib, numpy' 2>/dev/null; then
-  missing+=(python3-matplotlib python3-numpy)
+if [ "$want_plots" = 1 ]; then  # the figures (plots/*.py) and the animation (plots/movie.py: Pillow for GIFs)
+  for pair in matplotlib:python3-matplotlib numpy:python3-numpy PIL:python3-pil; do
+    /usr/bin/python3 -c "import ${pair%%:*}" 2>/dev/null || missing+=("${pair#*:}")
+  done
 fi
 
 [ ${#missing[@]} -eq 0 ] && exit 0

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The accuracy, validation, stability and side-by-side scripts end to end at tiny sizes, so they cannot
-# rot: each must write its CSV, its figure and its README table, and refuse bad arguments.
+# rot: each must write its CSVs and its table (into a page holding its markers), its plots script the figure from
+# the CSV only, and each must refuse bad arguments.
 # Usage: study_pipeline.sh BUILD_DIR SOURCE_DIR
 set -euo pipefail
 build=$1
@@ -10,38 +11,37 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 fail() { echo "FAIL: $*"; exit 1; }
 
-"$build/bin/sph-naive" --list > "$build/registry.tsv"
+"$build/bin/sph-naive" --list > "$work/results.tsv"
 mkdir -p "$work/plots" "$work/results"
+mv "$work/results.tsv" "$work/results/registry.tsv"
+reg=(--registry "$work/results/registry.tsv")
 # Only the generated sections: the scripts must find their markers and leave the rest alone.
 for m in accuracy validation stability physics bbox; do
   printf 'before %s\n<!-- %s-table:begin -->\n<!-- %s-table:end -->\nafter %s\n' "$m" "$m" "$m" "$m"
 done > "$work/README.md"
-# the scripts' begin markers carry a note; write them as the scripts expect
-sed -i 's/<!-- accuracy-table:begin -->/<!-- accuracy-table:begin (bench\/accuracy.py rewrites this table) -->/;
-        s/<!-- validation-table:begin -->/<!-- validation-table:begin (bench\/validation.py rewrites this table) -->/;
-        s/<!-- stability-table:begin -->/<!-- stability-table:begin (bench\/stability.py rewrites this table) -->/' \
-  "$work/README.md"
 
 # accuracy: two rungs, one size, a short horizon
 $py "$src/bench/accuracy.py" "$build" --sizes 0.1 --rungs naive,nostate --members 2 --repeats 1 --t-eval 0.02 \
-  --csv "$work/results/accuracy.csv" --plot "$work/plots/wp.png" --readme "$work/README.md" 2> "$work/acc.log" \
+  "${reg[@]}" --csv "$work/results/accuracy.csv" --readme "$work/README.md" 2> "$work/acc.log" \
   || { cat "$work/acc.log"; fail "accuracy.py"; }
+$py "$src/plots/work_precision.py" "$work/results/accuracy.csv" -o "$work/plots/wp.png" > /dev/null \
+  || fail "plots/work_precision.py"
 rows=$(grep -c '^n' "$work/results/accuracy.csv" || true)
 [ "$rows" -eq 12 ] || fail "accuracy.csv has $rows rows for naive and nostate x 2 precisions x 3 steps, not 12"
 grep -q ',ok,' "$work/results/accuracy.csv" || fail "no ok row"
 test -s "$work/plots/wp.png" || fail "no work-precision figure"
 grep -q "noise floor" "$work/README.md" || fail "accuracy table not written"
 grep -q "after accuracy" "$work/README.md" || fail "accuracy.py damaged the README around its table"
-$py "$src/bench/accuracy.py" "$build" --from-csv "$work/results/accuracy.csv" --plot "$work/plots/wp2.png" \
+$py "$src/bench/accuracy.py" "$build" --from-csv "$work/results/accuracy.csv" --readme "$work/run/README.md" \
   2> /dev/null || fail "accuracy.py --from-csv"
-test -s "$work/plots/wp2.png" || fail "no redrawn figure"
-! $py "$src/bench/accuracy.py" "$build" --rungs no-such-rung --csv "$work/x.csv" 2> "$work/err.log" \
+grep -q "noise floor" "$work/run/README.md" || fail "no table in the run page from --from-csv"
+! $py "$src/bench/accuracy.py" "$build" --rungs no-such-rung "${reg[@]}" --csv "$work/x.csv" 2> "$work/err.log" \
   || fail "accuracy.py accepted an unknown rung"
 grep -q "unknown rung" "$work/err.log" || fail "no message for an unknown rung"
 
 # stability: two rungs, the dam, a coarse grid that crosses the limit
 $py "$src/bench/stability.py" "$build" --rungs naive,nostate --fine-rungs nostate --scenes dam --sizes 0.1,0.07 --seconds 0.2 \
-  --grid 0.3:2.7:0.8 --csv "$work/results/stability.csv" --readme "$work/README.md" 2> "$work/stab.log" \
+  --grid 0.3:2.7:0.8 "${reg[@]}" --csv "$work/results/stability.csv" --readme "$work/README.md" 2> "$work/stab.log" \
   || { cat "$work/stab.log"; fail "stability.py"; }
 grep -q ',stable,' "$work/results/stability.csv" || fail "no stable trial"
 grep -q ',unstable,' "$work/results/stability.csv" || fail "no unstable trial at c0 dt/h = 2.7"
@@ -50,8 +50,12 @@ grep -q '| nostate |' "$work/README.md" || fail "stability table not written"
 
 # validation: coarse, short
 $py "$src/bench/validation.py" "$build" --rung nostate --mm-sizes 0.05 --still-sizes 0.05 --still-seconds 0.3 \
---members 2 --results "$work/results" --plots "$work/plots" --readme "$work/README.md" 2> "$work/val.log" \
+--members 2 --results "$work/results" --readme "$work/README.md" 2> "$work/val.log" \
   || { cat "$work/val.log"; fail "validation.py"; }
+for f in validation_dam_mm_front validation_still_series validation_still_particles; do
+  test -s "$work/results/$f.csv" || fail "no $f.csv"
+done
+$py "$src/plots/validation.py" "$work/results" --to "$work/plots" > /dev/null || fail "plots/validation.py"
 grep -q 'Martin & Moyce' "$work/results/validation_dam_mm.csv" || fail "no dam-mm rows"
 test -s "$work/results/validation_still.csv" || fail "no still rows"
 test -s "$work/plots/validation_dam_mm.png" && test -s "$work/plots/validation_still.png" || fail "no figures"
@@ -62,7 +66,10 @@ grep -q 'pressure slope' "$work/README.md" || fail "validation table not written
   --benchmark_report_aggregates_only=true --benchmark_out="$work/physics.json" --benchmark_out_format=json \
   > /dev/null || fail "sph_bench_physics"
 $py "$src/bench/ab_tables.py" physics "$work/physics.json" --csv "$work/results/physics.csv" \
-  --readme "$work/README.md" > /dev/null || fail "ab_tables.py physics"
+  --readme "$work/README.md" > /dev/null 2>&1 || fail "ab_tables.py physics"
 grep -q 'viscous / inviscid' "$work/README.md" || fail "physics table not written"
 ! "$build/bin/sph_bench_physics" --sizes=abc > /dev/null 2>&1 || fail "sph_bench_physics accepted --sizes=abc"
+for m in accuracy validation stability physics bbox; do
+  grep -q "^before $m" "$work/README.md" && grep -q "^after $m" "$work/README.md" || fail "the page around $m damaged"
+done
 echo "study pipeline ok"

@@ -1,0 +1,37 @@
+"""The rung registry (`sph-naive --list`, one tab-separated line per rung, in ladder order), read in one place
+by the bench scripts and the figures: ident, report name, kind (serial or parallel), parent, section (the
+report's section, or another word for the rungs after the report), precisions, gate, summary."""
+import os
+import re
+import subprocess
+import sys
+
+FIELDS = ["ident", "name", "kind", "parent", "section", "precisions", "gate", "summary"]
+REPORT_SECTION = re.compile(r"^[IVX]+(-[A-Z](/[A-Z])*)?$")  # III, V-A, VII-A/B: the report's own sections
+
+
+def parse(text):
+    rows = []
+    for line in text.splitlines():
+        if line.strip() and not line.startswith("#"):
+            row = dict(zip(FIELDS, line.split("\t")))
+            row["precisions"] = row.get("precisions", "float").split(",")
+            row["in_report"] = bool(REPORT_SECTION.match(row.get("section", "")))
+            rows.append(row)
+    return rows
+
+
+def read(path=None, build=None):
+    """The registry from a TSV file (path), else from BUILD/bin/sph-naive --list; exits with a message if neither."""
+    if path:
+        try:
+            with open(path) as f:
+                return parse(f.read())
+        except OSError as e:
+            sys.exit(f"{path}: cannot read the rung registry ({e.strerror}); write it with sph-naive --list")
+    exe = os.path.join(build or "build", "bin", "sph-naive")
+    try:
+        listing = subprocess.run([exe, "--list"], capture_output=True, text=True, check=True).stdout
+    except (OSError, subprocess.CalledProcessError) as e:
+        sys.exit(f"{exe} --list failed ({e}); build first (make) or pass --registry")
+    return parse(listing)
