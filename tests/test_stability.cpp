@@ -13,7 +13,6 @@
 #include <map>
 #include <optional>
 #include <random>
-#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -255,12 +254,26 @@ struct ReportedFailure {
   double value = 0;
 };
 
+/// "state check failed at step S (t = T): particle P, FIELD = VALUE (reason)" -> its parts, or nothing.
+/// (Parsed by hand: GCC 12 warns inside <regex> under the sanitizers, and CI builds with -Werror.)
 std::optional<ReportedFailure> parse_failure(const std::string& output) {
-  std::smatch m;
-  static const std::regex pattern(
-      R"(state check failed at step (\d+) \(t = [^)]*\): particle (\d+), (\w+) = ([-+0-9.eEnaif]+) \()");
-  if (!std::regex_search(output, m, pattern)) return std::nullopt;
-  return ReportedFailure{std::stoll(m[1]), std::stoul(m[2]), m[3], std::stod(m[4])};
+  const std::string lead = "state check failed at step ";
+  const std::size_t at = output.find(lead);
+  if (at == std::string::npos) return std::nullopt;
+  std::istringstream in(output.substr(at + lead.size()));
+  ReportedFailure f;
+  std::string skip, field, equals, value;
+  if (!(in >> f.step)) return std::nullopt;
+  std::getline(in, skip, ':');  // " (t = T)"
+  if (!(in >> skip >> f.particle) || skip != "particle") return std::nullopt;
+  in.ignore(1);  // the comma after the particle
+  if (!(in >> f.field >> equals >> value) || equals != "=") return std::nullopt;
+  try {
+    f.value = std::stod(value);
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+  return f;
 }
 
 TEST_P(Stability, TimeStepBeyondTheLimitIsReportedAtTheStepItHappens) {

@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# The curated pages hold together on a fresh clone: the front page's ladder table is what the committed
+# results give (and the check rejects a page that differs), the front page stays short, and every link and
+# image in README.md and docs/ exists. (That each table's markers live in exactly one page is
+# Pages.EachTableInExactlyOnePage.)
+# Usage: front_page.sh SOURCE_DIR
+set -euo pipefail
+src=$1
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cd "$src"
+# the runs the front page reads are the Makefile's (HEADLINE_RUNS), so the test checks what make writes
+runs=$(sed -n 's/^HEADLINE_RUNS *?= *//p' Makefile)
+[ -n "$runs" ] || { echo "no HEADLINE_RUNS in the Makefile"; exit 1; }
+headline=(/usr/bin/python3 bench/headline.py --registry results/registry.tsv --runs $runs)
+
+"${headline[@]}" --readme README.md --check
+# the check must fail on a page whose table is not the results': change one figure
+sed 's/| `simd` | \([^|]*\)|\([^|]*\)|\([^|]*\)|\([^|]*\)| [0-9.]* |/| `simd` |\1|\2|\3|\4| 99.9 |/' README.md \
+  > "$work/README.md"
+! cmp -s README.md "$work/README.md" || { echo "could not alter the simd row"; exit 1; }
+if "${headline[@]}" --readme "$work/README.md" --check 2> /dev/null; then
+  echo "headline --check accepted a page with a wrong figure"; exit 1
+fi
+
+lines=$(wc -l < README.md)
+[ "$lines" -le 250 ] || { echo "README.md has $lines lines; the front page is kept to 250"; exit 1; }
+
+# every relative link and image target exists (anchors and web addresses are not checked)
+for page in README.md docs/*.md; do
+  dir=$(dirname "$page")
+  targets=$(grep -o '](\([^)#]*\)' "$page" | sed 's/^](//' | grep -v '^https\?:' || true)
+  for target in $targets; do
+    [ -e "$dir/$target" ] || { echo "$page links to $target, which does not exist"; exit 1; }
+  done
+done
+echo "front page ok"
