@@ -24,7 +24,7 @@ endif
 prepare = @mkdir -p $(OUT) $(FIG) && $(BUILD)/bin/sph-naive --list > $(OUT)/registry.tsv
 tables = tables in $(PAGES)
 
-.PHONY: all configure deps deps-plots test view movie plots sweep headline bench accuracy validation stability bench-physics \
+.PHONY: all configure deps deps-plots test view movie plots sweep headline spacing bench accuracy validation stability bench-physics \
         bench-bbox bench-skin cachegrind cachegrind-all format clean help
 
 all: configure
@@ -183,6 +183,14 @@ validation: all deps-plots
 	$(PYTHON) bench/validation.py $(BUILD) --results $(OUT) --readme $(PAGES)
 	$(PYTHON) plots/validation.py $(OUT) --to $(FIG)
 	@echo "$@: $(tables), figures $(FIG)/validation_*.png, data in $(OUT)/validation_*.csv"
+
+## make spacing: the kernel-to-spacing ratio (--spacing-ratio 1.3, 2, 3): still-water slope, dam-mm front and the
+##               cost per step (SimdPar for the physics; NoState and SimdPar timed); OUT/spacing.csv, the spacing table
+SPACING_RATIOS ?= 1.3,2,3
+spacing: all deps-plots
+	$(prepare)
+	$(PYTHON) bench/spacing.py $(BUILD) --ratios $(SPACING_RATIOS) --csv $(OUT)/spacing.csv --readme $(PAGES)
+	@echo "$@: $(tables), data in $(OUT)/spacing.csv"
 
 ## make stability: the largest stable c0*dt/h per scene and rung; OUT/stability.csv, the stability table
 stability: all deps-plots

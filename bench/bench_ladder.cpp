@@ -11,13 +11,14 @@
 //   build/bin/sph_bench [--sizes=0.05,0.02,0.01,0.005] [--rungs=naive,nostate] [--window=10]
 //                       [--max-threads=N] [--max-step-seconds=S] [--scene=dam] [--progress]
 //                       [--calibrate] [--pin-core=K|fastest] [--warm-rung=static] [--warm-seconds=0.1] [--skin=S]
+//                       [--spacing-ratio=R]
 //                       [Google Benchmark flags]
 // --scene: any scene of --help (default dam, the report's workload); e.g. dam-mm, a small fluid body,
 // for BBox against NoState.
 // --calibrate: each core's one-thread rate (NoState, pinned) before and after, in the JSON context and in
 // $SPH_CALIBRATION_OUT; --pin-core: where one-thread points run (fastest: the faster core of the calibration);
 // --warm-rung / --warm-seconds: the warm-up (the large sweep warms with SimdPar for 0.02 s); --skin: the list
-// rungs' skin (Params::skin).
+// rungs' skin (Params::skin); --spacing-ratio: h over the initial lattice spacing (more neighbours per kernel).
 // --fault=RUNG: a test hook; RUNG is built with h 1% too large, so its gate must stop the run (exit 3).
 // --max-step-seconds: a point whose validation step took longer is skipped (with its measured step
 // time as the reason), never extrapolated: how the sweep keeps Naive to the sizes it can afford.
@@ -156,6 +157,12 @@ float& list_skin() {
   return skin;
 }
 
+/// --spacing-ratio: h over the initial lattice spacing of the workload (the starter's 1.3 by default).
+double& workload_spacing_ratio() {
+  static double ratio = Params{}.spacing_ratio;
+  return ratio;
+}
+
 double& warm_seconds() {
   static double seconds = kWarmupSeconds;
   return seconds;
@@ -210,6 +217,7 @@ const Workload& workload(float h) {
     slot->params = workload_params(h);
     slot->params.scene = workload_scene();
     slot->params.skin = list_skin();
+    slot->params.spacing_ratio = workload_spacing_ratio();
 #pragma omp parallel
     pin_to(-1);  // the warm-up runs on every core, whatever the last point was pinned to
     // Static on every core: all parallel rungs give the same bits at any thread count, so the warm state
@@ -471,6 +479,10 @@ Options parse_options(int& argc, char** argv) {
         o.scene = *scene;
       } else if (arg.rfind("--skin=", 0) == 0) {
         list_skin() = static_cast<float>(parse_real("--skin", value("--skin=")));
+      } else if (arg.rfind("--spacing-ratio=", 0) == 0) {
+        workload_spacing_ratio() = parse_real("--spacing-ratio", value("--spacing-ratio="));
+        if (!(workload_spacing_ratio() >= 1 && workload_spacing_ratio() <= 4))
+          throw BadInput("--spacing-ratio must be in [1, 4]");
       } else if (arg.rfind("--warm-seconds=", 0) == 0) {
         o.warm_seconds = parse_real("--warm-seconds", value("--warm-seconds="));
       } else if (arg == "--calibrate") {
@@ -568,6 +580,7 @@ int main(int argc, char** argv) {
   add_provenance_context(processors);
   benchmark::AddCustomContext("simd_target", simd_target_name());
   benchmark::AddCustomContext("skin", std::to_string(list_skin()));
+  benchmark::AddCustomContext("spacing_ratio", std::to_string(workload_spacing_ratio()));
   benchmark::AddCustomContext("workload",
                               std::string(scene_name(options.scene)) + ", dt = 1e-4 * min(1, h / 1e-2), warmed " +
                                   std::to_string(options.warm_seconds).substr(0, 5) + " s by " + options.warm_rung +

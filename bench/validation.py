@@ -2,7 +2,8 @@
 """Validation against experiment and hydrostatics: `make validation`.
 
     bench/validation.py BUILD [--rung parbin] [--mm-sizes 0.02,0.01,0.005] [--still-sizes 0.02,0.01]
-                              [--still-seconds 2] [--results build/results] [--readme PAGE ...]
+                              [--still-seconds 2] [--spacing-ratio 1.3] [--results build/results]
+                              [--readme PAGE ...]
 
 dam-mm (a 0.25 x 0.5 column): the front x_max / a against T = t sqrt(2 g / a), with the Martin & Moyce
 (1952) and Koshizuka & Oka (1996) tables of SPEC section 9; error at each tabulated T from 0.8 to 2.6.
@@ -62,7 +63,13 @@ def interpolate(ts, zs, t):
     return float("nan")
 
 
-def dam_mm(build, rung, sizes, members, tmp):
+def ratio_args(spacing_ratio):
+    """--spacing-ratio for the simulator, only when it is not the starter's (the default runs stay the starter's
+    command lines)."""
+    return [] if spacing_ratio == 1.3 else ["--spacing-ratio", repr(spacing_ratio)]
+
+
+def dam_mm(build, rung, sizes, members, tmp, spacing_ratio=1.3):
     """The front of an ensemble per h: the unperturbed run and members - 1 runs perturbed by 1e-6 of the
     spacing. The front is one leading particle, which chaos moves: the mean is what is compared."""
     time_scale = math.sqrt(2 * G / A)
@@ -77,7 +84,7 @@ def dam_mm(build, rung, sizes, members, tmp):
             log(f"dam-mm h = {h}: {rung}, dt = {dt:g}, {frames} frames, member {seed + 1} of {members}")
             perturb = ["--perturb", "1e-6", "--seed", str(seed)] if seed else []
             simulate(build, rung, ["--scene", "dam-mm", "-s", repr(h), "-t", repr(dt), "-f", str(steps_per_frame),
-                                   "-F", str(frames), "--observables", obs] + perturb)
+                                   "-F", str(frames), "--observables", obs] + perturb + ratio_args(spacing_ratio))
             data = read_csv(obs)
             T = [float(r["t"]) * time_scale for r in data]
             fronts.append([float(r["x_max"]) / A for r in data])
@@ -94,7 +101,7 @@ def dam_mm(build, rung, sizes, members, tmp):
     return runs, rows
 
 
-def still(build, rung, sizes, seconds, tmp):
+def still(build, rung, sizes, seconds, tmp, spacing_ratio=1.3):
     runs = {}
     for h in sizes:
         dt = 5e-5 * min(1.0, h / 0.01)
@@ -103,10 +110,12 @@ def still(build, rung, sizes, seconds, tmp):
         obs, final = os.path.join(tmp, f"still-{h}.csv"), os.path.join(tmp, f"still-final-{h}.csv")
         log(f"still h = {h}: {rung}, dt = {dt:g}, {frames} frames")
         simulate(build, rung, ["--scene", "still", "-s", repr(h), "-t", repr(dt), "-f", str(steps_per_frame),
-                               "-F", str(frames), "--observables", obs, "--final-state", final])
+                               "-F", str(frames), "--observables", obs, "--final-state", final]
+                 + ratio_args(spacing_ratio))
         series = read_csv(obs)
         particles = read_csv(final)
-        hh = struct.unpack("f", struct.pack("f", h / 1.3))[0]  # the lattice spacing, rounded to float as in C
+        h_float = struct.unpack("f", struct.pack("f", h))[0]  # the simulator's float h
+        hh = struct.unpack("f", struct.pack("f", h_float / spacing_ratio))[0]  # its lattice spacing, a float
         depth = len(particles) * hh * hh  # the depth the particles fill at their initial spacing, unit width
         ys = [float(p["y"]) for p in particles]
         ps = [float(p["p"]) for p in particles]
@@ -190,6 +199,7 @@ def main():
     ap.add_argument("--still-sizes", default="0.02,0.01")
     ap.add_argument("--still-seconds", type=float, default=2.0)
     ap.add_argument("--members", type=int, default=4, help="dam-mm ensemble size (1 = the unperturbed run only)")
+    ap.add_argument("--spacing-ratio", type=float, default=1.3, help="h over the initial lattice spacing")
     ap.add_argument("--results", default="build/results")
     add_pages_argument(ap)
     args = ap.parse_args()
@@ -204,8 +214,8 @@ def main():
     commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True).stdout.strip()
     stamp = f"commit `{commit or 'unknown'}`, {stamp}"
     with tempfile.TemporaryDirectory(prefix="sph-validation-") as tmp:
-        mm_runs, mm_rows = dam_mm(args.build, args.rung, mm_sizes, max(1, args.members), tmp)
-        still_runs = still(args.build, args.rung, still_sizes, args.still_seconds, tmp)
+        mm_runs, mm_rows = dam_mm(args.build, args.rung, mm_sizes, max(1, args.members), tmp, args.spacing_ratio)
+        still_runs = still(args.build, args.rung, still_sizes, args.still_seconds, tmp, args.spacing_ratio)
     os.makedirs(args.results, exist_ok=True)
     extra = (("rung", args.rung), ("provenance", stamp))
     write_csv(os.path.join(args.results, "validation_dam_mm.csv"), mm_rows, extra)

@@ -14,6 +14,7 @@
 
 #include "json.hpp"
 #include "observables.hpp"
+#include "scene.hpp"
 
 namespace sph {
 
@@ -108,7 +109,7 @@ const ObservableSeries* find_series(const Comparison& c, const std::string& name
 
 }  // namespace
 
-double spacing_for(double h) { return static_cast<float>(static_cast<float>(h) / 1.3); }
+double spacing_for(double h, double spacing_ratio) { return lattice_spacing(static_cast<float>(h), spacing_ratio); }
 
 double relative_difference(double a, double b) {
   if (!std::isfinite(a) || !std::isfinite(b)) return kNaN;
@@ -268,7 +269,7 @@ namespace {
 Comparison start_comparison(std::uint32_t n_a, std::uint32_t n_b, std::size_t frames_a, std::size_t frames_b,
                             const CompareSettings& settings, const ObservablesTable* observables_a,
                             const ObservablesTable* observables_b) {
-  if (!(settings.h > 0) || !(spacing_for(settings.h) > 0) || !(settings.dt_frame > 0) ||
+  if (!(settings.h > 0) || !(spacing_for(settings.h, settings.spacing_ratio) > 0) || !(settings.dt_frame > 0) ||
       !(settings.horizon_threshold >= 0))
     throw CompareError("compare_runs: settings out of range (h > 0, dt_frame > 0, horizon_threshold >= 0)");
   if (n_a != n_b)
@@ -278,7 +279,7 @@ Comparison start_comparison(std::uint32_t n_a, std::uint32_t n_b, std::size_t fr
   Comparison c;
   c.settings = settings;
   c.n = n_a;
-  c.spacing = spacing_for(settings.h);
+  c.spacing = spacing_for(settings.h, settings.spacing_ratio);
   c.frames_a = frames_a;
   c.frames_b = frames_b;
   const std::size_t common = std::min(c.frames_a, c.frames_b);

@@ -67,9 +67,9 @@ std::string to_json(const RunSummary& s, const Params& p) {
   const double particle_steps = static_cast<double>(s.n) * static_cast<double>(s.steps);
   out << "{\"variant\":" << json_string(s.variant) << ",\"precision\":" << json_string(s.precision)
       << ",\"scene\":" << json_string(scene_name(p.scene)) << ",\"n\":" << s.n << ",\"h\":" << json_number(p.h)
-      << ",\"dt\":" << json_number(p.dt) << ",\"steps\":" << s.steps << ",\"frames\":" << s.frames_written
-      << ",\"steps_per_frame\":" << p.steps_per_frame << ",\"threads\":" << s.threads
-      << ",\"wall_s\":" << json_number(s.wall_s)
+      << ",\"dt\":" << json_number(p.dt) << ",\"spacing_ratio\":" << json_number(p.spacing_ratio)
+      << ",\"steps\":" << s.steps << ",\"frames\":" << s.frames_written << ",\"steps_per_frame\":" << p.steps_per_frame
+      << ",\"threads\":" << s.threads << ",\"wall_s\":" << json_number(s.wall_s)
       << ",\"ns_per_particle_step\":" << json_number(particle_steps > 0 ? 1e9 * s.wall_s / particle_steps : 0)
       << ",\"particle_steps_per_s\":" << json_number(s.wall_s > 0 ? particle_steps / s.wall_s : 0)
       << ",\"mass\":" << json_number(s.mass) << ",\"output\":" << (p.write_output ? json_string(p.output) : "null")
@@ -96,7 +96,7 @@ RunSummary run_simulation(const Params& params, const RungInfo& info, RungFactor
 
   // Everything that can refuse the run happens before any work: the rung's own size limit (it knows n
   // once the particles are placed), then the output file; only then the O(n) mass normalisation.
-  ParticleState<Real> state = place_particles<Real>(params.scene, params.h);
+  ParticleState<Real> state = place_particles<Real>(params.scene, params.h, params.spacing_ratio);
   std::unique_ptr<Simulation<Real>> sim = make(RungConfig{params, state.n});
   // Every output path is checked before any of them is created: a run refused for one leaves no other behind.
   if (!params.observables.empty()) check_creatable(params.observables, "--observables");
@@ -107,7 +107,7 @@ RunSummary run_simulation(const Params& params, const RungInfo& info, RungFactor
   std::unique_ptr<SphViewWriter> writer;
   if (params.write_output) writer = std::make_unique<SphViewWriter>(params.output);
   normalise_mass(state, params);
-  perturb_positions(state, params.h, params.perturb, params.seed);
+  perturb_positions(state, params.h, params.perturb, params.seed, params.spacing_ratio);
   summary.n = state.n;
   summary.mass = static_cast<double>(state.mass);
   sim->load(state);

@@ -84,10 +84,11 @@ void validate(const Params& p) {
   // The lattice of SPEC section 2 accumulates x += h/1.3 in float: below a spacing of a few float ulps
   // of 1.0 the loop would never reach 1. The memory check below refuses such sizes long before that,
   // but keep the arithmetic limit explicit.
-  const float spacing = static_cast<float>(p.h / 1.3);
-  if (!(spacing > 1e-6f)) refuse("-s (particle size h)", format_value(p.h), "h > 1.3e-6 (lattice spacing in float)");
+  const float spacing = lattice_spacing(p.h, p.spacing_ratio);
+  if (!(spacing > 1e-6f))
+    refuse("-s (particle size h)", format_value(p.h), "h > 1e-6 x the spacing ratio (lattice spacing in float)");
 
-  const double particles = estimate_particle_count(p.scene, p.h);
+  const double particles = estimate_particle_count(p.scene, p.h, p.spacing_ratio);
   const double bytes = particles * kBytesPerParticleEstimate;
   const double budget = memory_budget_bytes();
   if (particles > 2147483647.0 || bytes > budget) {
@@ -168,6 +169,11 @@ CommandLine parse_command_line(int argc, const char* const* argv) {
          p.perturb = parse_real(flag, v);
          if (!(p.perturb >= 0 && p.perturb <= 0.5)) refuse(flag, v, "0 <= EPS <= 0.5 (lattice spacings)");
        }},
+      {nullptr, "--spacing-ratio", true,
+       [&](const std::string& flag, const std::string& v) {
+         p.spacing_ratio = parse_real(flag, v);
+         if (!(p.spacing_ratio >= 1 && p.spacing_ratio <= 4)) refuse(flag, v, "1 <= R <= 4 (h over the spacing)");
+       }},
       {nullptr, "--seed", true,
        [&](const std::string& flag, const std::string& v) {
          const long long seed = parse_integer(flag, v);
@@ -247,6 +253,8 @@ std::string usage(const std::string& program) {
       << "      --perturb EPS          move each initial coordinate by a uniform random amount in +-EPS lattice\n"
       << "                             spacings (after mass normalisation; for ensembles, e.g. 1e-6)\n"
       << "      --seed N               the perturbation's random seed (default 1)\n"
+      << "      --spacing-ratio R      h over the initial lattice spacing (default 1.3, the starter's: about 4\n"
+      << "                             neighbours within h; 2: about 12, 3: about 28; 1 <= R <= 4)\n"
       << "      --final-state FILE     also write the last frame's particles: id,x,y,vx,vy,rho,p (CSV;\n"
       << "                             after a failed check, the state it refused)\n"
       << "      --skin S               neighbour-list rungs: lists hold pairs within (1 + S) h and are rebuilt\n"

@@ -42,16 +42,17 @@ struct Params {
   float mu = 0.1f;                 // -v: dynamic viscosity
   float g = 9.8f;                  // -g: gravity strength
 
-  Scene scene = Scene::dam;  // --scene
-  float skin = 0.3f;         // --skin: neighbour-list skin as a fraction of h (list rungs; measured default)
-  int threads = 0;           // --threads; 0 = leave OMP_NUM_THREADS / the OpenMP default alone
-  std::string observables;   // --observables: per-frame CSV of observables ("" = none)
-  std::string final_state;   // --final-state: the last frame's particles as CSV ("" = none)
-  double perturb = 0;        // --perturb: initial positions moved by up to this many lattice spacings
-  unsigned seed = 1;         // --seed: of that perturbation (an ensemble is runs with different seeds)
-  bool json = false;         // --json: one JSON object as the last line of stdout
-  bool write_output = true;  // --no-output turns frame writing off (timing, Cachegrind)
-  bool progress = false;     // --progress: frame counter on stderr (also on when stderr is a tty)
+  Scene scene = Scene::dam;    // --scene
+  float skin = 0.3f;           // --skin: neighbour-list skin as a fraction of h (list rungs; measured default)
+  int threads = 0;             // --threads; 0 = leave OMP_NUM_THREADS / the OpenMP default alone
+  std::string observables;     // --observables: per-frame CSV of observables ("" = none)
+  std::string final_state;     // --final-state: the last frame's particles as CSV ("" = none)
+  double perturb = 0;          // --perturb: initial positions moved by up to this many lattice spacings
+  unsigned seed = 1;           // --seed: of that perturbation (an ensemble is runs with different seeds)
+  double spacing_ratio = 1.3;  // --spacing-ratio: h over the initial lattice spacing (the starter's 1.3)
+  bool json = false;           // --json: one JSON object as the last line of stdout
+  bool write_output = true;    // --no-output turns frame writing off (timing, Cachegrind)
+  bool progress = false;       // --progress: frame counter on stderr (also on when stderr is a tty)
 
   /// The terms this run computes: the scene's declaration, less any term whose coefficient is zero.
   [[nodiscard]] Physics physics() const {

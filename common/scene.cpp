@@ -102,15 +102,15 @@ std::vector<Scene> all_scenes() {
   return out;
 }
 
-double estimate_particle_count(Scene scene, float h) {
-  const double per_axis = std::ceil(1.3 / static_cast<double>(h)) + 1;
+double estimate_particle_count(Scene scene, float h, double spacing_ratio) {
+  const double per_axis = std::ceil(spacing_ratio / static_cast<double>(h)) + 1;
   // Lattice points inside the region, with a margin of one row and column for the rounding at its edges.
   return std::pow(std::sqrt(entry(scene).area) * per_axis + 2, 2);
 }
 
 template <class Real>
-ParticleState<Real> place_particles(Scene scene, float h) {
-  const float hh = static_cast<float>(h / 1.3);
+ParticleState<Real> place_particles(Scene scene, float h, double spacing_ratio) {
+  const float hh = lattice_spacing(h, spacing_ratio);
   ParticleState<Real> state;
   std::vector<Real> xs;
   for (float x = 0; x < 1; x += hh) {
@@ -142,28 +142,28 @@ void normalise_mass(ParticleState<Real>& state, const Params& params) {
 }
 
 template <class Real>
-void perturb_positions(ParticleState<Real>& state, float h, double eps, unsigned seed) {
+void perturb_positions(ParticleState<Real>& state, float h, double eps, unsigned seed, double spacing_ratio) {
   if (eps <= 0) return;
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
-  const double amplitude = eps * static_cast<double>(static_cast<float>(h / 1.3));
+  const double amplitude = eps * static_cast<double>(lattice_spacing(h, spacing_ratio));
   for (Real& x : state.x) x = static_cast<Real>(std::clamp(static_cast<double>(x) + amplitude * unit(rng), 0.0, 1.0));
 }
 
 template <class Real>
 ParticleState<Real> initial_state(const Params& params) {
-  ParticleState<Real> state = place_particles<Real>(params.scene, params.h);
+  ParticleState<Real> state = place_particles<Real>(params.scene, params.h, params.spacing_ratio);
   normalise_mass(state, params);
-  perturb_positions(state, params.h, params.perturb, params.seed);
+  perturb_positions(state, params.h, params.perturb, params.seed, params.spacing_ratio);
   return state;
 }
 
-template ParticleState<float> place_particles<float>(Scene, float);
-template ParticleState<double> place_particles<double>(Scene, float);
+template ParticleState<float> place_particles<float>(Scene, float, double);
+template ParticleState<double> place_particles<double>(Scene, float, double);
 template void normalise_mass<float>(ParticleState<float>&, const Params&);
 template void normalise_mass<double>(ParticleState<double>&, const Params&);
-template void perturb_positions<float>(ParticleState<float>&, float, double, unsigned);
-template void perturb_positions<double>(ParticleState<double>&, float, double, unsigned);
+template void perturb_positions<float>(ParticleState<float>&, float, double, unsigned, double);
+template void perturb_positions<double>(ParticleState<double>&, float, double, unsigned, double);
 template ParticleState<float> initial_state<float>(const Params&);
 template ParticleState<double> initial_state<double>(const Params&);
 

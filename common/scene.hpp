@@ -20,14 +20,25 @@ std::optional<Scene> find_scene(const std::string& name);
 /// Every scene, in the order --help lists them.
 std::vector<Scene> all_scenes();
 
+/// The starter's kernel-to-spacing ratio h / hh: about four neighbours within h on its lattice.
+inline constexpr double kStarterSpacingRatio = 1.3;
+
+/// The lattice spacing for kernel radius h and ratio h / hh, computed as the starter does, (float)(h / 1.3):
+/// the default ratio gives the starter's bits; a larger one packs more particles into every kernel
+/// (--spacing-ratio: 2 gives about 12 neighbours within h, 3 about 28).
+inline float lattice_spacing(float h, double spacing_ratio = kStarterSpacingRatio) {
+  return static_cast<float>(h / spacing_ratio);
+}
+
 /// Upper estimate of the particle count of a scene at size h, without placing anything
 /// (used to refuse a run that would not fit memory before any work).
-double estimate_particle_count(Scene scene, float h);
+double estimate_particle_count(Scene scene, float h, double spacing_ratio = kStarterSpacingRatio);
 
-/// Places the scene's particles on the starter's lattice: spacing hh = (float)(h / 1.3), x outer, y inner,
-/// float accumulation, kept where the scene's indicator holds; velocities zero; mass 1 (not yet normalised).
+/// Places the scene's particles on the starter's lattice: spacing hh = lattice_spacing(h, ratio), x outer, y
+/// inner, float accumulation, kept where the scene's indicator holds; velocities zero; mass 1 (not yet
+/// normalised).
 template <class Real>
-ParticleState<Real> place_particles(Scene scene, float h);
+ParticleState<Real> place_particles(Scene scene, float h, double spacing_ratio = kStarterSpacingRatio);
 
 /// The starter's normalize_mass: m = 1, densities, then m *= rho0 * sum(rho) / sum(rho^2) with float
 /// accumulators in index order. The densities are computed by reference_density (reference.hpp),
@@ -35,10 +46,11 @@ ParticleState<Real> place_particles(Scene scene, float h);
 template <class Real>
 void normalise_mass(ParticleState<Real>& state, const Params& params);
 
-/// Moves every coordinate by a uniform random amount in [-eps, eps] lattice spacings (h / 1.3), clamped
-/// to the unit square; the same (eps, seed) gives the same state in every rung and precision.
+/// Moves every coordinate by a uniform random amount in [-eps, eps] lattice spacings, clamped to the unit
+/// square; the same (eps, seed) gives the same state in every rung and precision.
 template <class Real>
-void perturb_positions(ParticleState<Real>& state, float h, double eps, unsigned seed);
+void perturb_positions(ParticleState<Real>& state, float h, double eps, unsigned seed,
+                       double spacing_ratio = kStarterSpacingRatio);
 
 /// Both of the above: the initial state every rung starts from.
 template <class Real>

@@ -16,7 +16,7 @@ mkdir -p "$work/plots" "$work/results"
 mv "$work/results.tsv" "$work/results/registry.tsv"
 reg=(--registry "$work/results/registry.tsv")
 # Only the generated sections: the scripts must find their markers and leave the rest alone.
-for m in accuracy validation stability physics bbox; do
+for m in accuracy validation stability physics bbox spacing; do
   printf 'before %s\n<!-- %s-table:begin -->\n<!-- %s-table:end -->\nafter %s\n' "$m" "$m" "$m" "$m"
 done > "$work/README.md"
 
@@ -61,6 +61,16 @@ test -s "$work/results/validation_still.csv" || fail "no still rows"
 test -s "$work/plots/validation_dam_mm.png" && test -s "$work/plots/validation_still.png" || fail "no figures"
 grep -q 'pressure slope' "$work/README.md" || fail "validation table not written"
 
+# the kernel-to-spacing ratio: two ratios, coarse and short; more neighbours at the larger one, and a ratio
+# outside the simulator's range refused before anything runs
+$py "$src/bench/spacing.py" "$build" --ratios 1.3,2 --mm-sizes 0.1 --still-sizes 0.05 --members 1 \
+  --still-seconds 0.05 --bench-h 0.1 --csv "$work/results/spacing.csv" --readme "$work/README.md" \
+  2> "$work/spacing.log" || { cat "$work/spacing.log"; fail "spacing.py"; }
+grep -q '<!-- spacing-table:begin' "$work/README.md" || fail "spacing table not written"
+awk -F, 'NR > 1 && $7 == "simdpar" { nb[$1 + 0] = $10 } END { exit !(nb[2] > nb[1.3]) }' "$work/results/spacing.csv" \
+  || fail "no more neighbours at R = 2 than at 1.3"
+! $py "$src/bench/spacing.py" "$build" --ratios 5 --csv "$work/x.csv" 2> /dev/null || fail "spacing.py accepted R = 5"
+
 # side by side: the physics benchmark, tiny, into its table
 "$build/bin/sph_bench_physics" --sizes=0.05 --benchmark_min_time=0.01 --benchmark_repetitions=2 \
   --benchmark_report_aggregates_only=true --benchmark_out="$work/physics.json" --benchmark_out_format=json \
@@ -69,7 +79,7 @@ $py "$src/bench/ab_tables.py" physics "$work/physics.json" --csv "$work/results/
   --readme "$work/README.md" > /dev/null 2>&1 || fail "ab_tables.py physics"
 grep -q 'viscous / inviscid' "$work/README.md" || fail "physics table not written"
 ! "$build/bin/sph_bench_physics" --sizes=abc > /dev/null 2>&1 || fail "sph_bench_physics accepted --sizes=abc"
-for m in accuracy validation stability physics bbox; do
+for m in accuracy validation stability physics bbox spacing; do
   grep -q "^before $m" "$work/README.md" && grep -q "^after $m" "$work/README.md" || fail "the page around $m damaged"
 done
 echo "study pipeline ok"

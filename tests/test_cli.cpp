@@ -125,7 +125,23 @@ INSTANTIATE_TEST_SUITE_P(
         BadInputCase{"--seed -2", "[0, 2^32)"}, BadInputCase{"--scene blob -g 3", "is weightless"},
         BadInputCase{"--observables /nonexistent-dir/o.csv", "--observables '/nonexistent-dir/o.csv' cannot be"},
         BadInputCase{"--final-state /nonexistent-dir/f.csv", "--final-state '/nonexistent-dir/f.csv' cannot"},
-        BadInputCase{"--final-state /", "'/' cannot be written: it is a directory"}));
+        BadInputCase{"--final-state /", "'/' cannot be written: it is a directory"},
+        BadInputCase{"--spacing-ratio 0.5", "1 <= R <= 4"}, BadInputCase{"--spacing-ratio 5", "1 <= R"},
+        BadInputCase{"--spacing-ratio nan", "finite"}));
+
+// --spacing-ratio 1.3 spelled out is the starter's run, byte for byte; another ratio is another run.
+TEST(CommandLine, TheStartersSpacingRatioSpelledOutIsTheDefaultRun) {
+  TempDir dir;
+  auto run = [&](const std::string& args, const std::string& name) {
+    const CommandResult r = run_command(bin("sph-nostate") + " -F 3 -f 10 -o " + dir.file(name) + " " + args);
+    EXPECT_EQ(r.exit_status, 0) << r.output;
+    return read_sphview(dir.file(name));
+  };
+  const SphViewFile plain = run("", "plain.out"), spelled = run("--spacing-ratio 1.3", "spelled.out");
+  const SphViewFile packed = run("--spacing-ratio 2", "packed.out");
+  EXPECT_EQ(plain.frames, spelled.frames);
+  EXPECT_GT(packed.n, 2 * plain.n);
+}
 
 // --perturb moves frame 0 by at most eps spacings, the same seed gives the same file, another seed another.
 TEST(CommandLine, PerturbationIsBoundedAndReproducible) {

@@ -101,6 +101,9 @@ std::map<std::string, ParticleState<Real>> same_state_cases() {
   p.h = 0.01f;
   cases["lattice h=0.01"] = initial_state<Real>(p);
   cases["fallen dam"] = fallen_dam<Real>(Params{});
+  Params packed;  // about 28 neighbours within h (--spacing-ratio 3): long lists, full SIMD groups
+  packed.spacing_ratio = 3;
+  cases["lattice h=0.05 spacing ratio 3"] = initial_state<Real>(packed);
   return cases;
 }
 

@@ -58,6 +58,48 @@ TEST(ScenePhysics, EverySceneHasParticlesAndAnHonestCountEstimate) {
   EXPECT_FALSE(find_scene("lake").has_value());
 }
 
+// ---- the kernel-to-spacing ratio -----------------------------------------------------------------------
+
+// --spacing-ratio R places the lattice at h / R: the starter's 1.3 gives its own bits (the reference test
+// holds the sha256), a larger ratio packs more particles into every kernel. The count grows as R^2 and the
+// neighbours within h as about pi R^2 (4, 12, 28 at 1.3, 2, 3 on the lattice, inside the fluid), the mass is
+// normalised so the start is at rest density, and the estimate used to refuse too large runs still bounds it.
+TEST(SpacingRatio, MoreParticlesPerKernelAtRestDensity) {
+  const double starter_count = static_cast<double>(place_particles<float>(Scene::dam, 0.02f).n);
+  EXPECT_EQ(place_particles<float>(Scene::dam, 0.02f, 1.3).x, place_particles<float>(Scene::dam, 0.02f).x);
+  struct Expectation {
+    double ratio, neighbours_lo, neighbours_hi;
+  };
+  for (const Expectation e : {Expectation{1.3, 3, 5}, Expectation{2, 10, 14}, Expectation{3, 24, 30}}) {
+    Params p = scene_params(Scene::dam);
+    p.h = 0.02f;
+    p.spacing_ratio = e.ratio;
+    const ParticleState<float> s = initial_state<float>(p);
+    const double n = static_cast<double>(s.n);
+    EXPECT_NEAR(n / starter_count, (e.ratio / 1.3) * (e.ratio / 1.3), 0.1 * (e.ratio / 1.3) * (e.ratio / 1.3))
+        << "R = " << e.ratio;
+    EXPECT_GE(estimate_particle_count(Scene::dam, p.h, e.ratio), n) << "R = " << e.ratio;
+    // Neighbours of the particles away from the fluid's edges (x, y in [0.2, 0.3]).
+    const auto pairs = brute_force_pairs(s, p.h);
+    std::vector<int> count(s.n, 0);
+    for (const auto& [i, j] : pairs) ++count[i], ++count[j];
+    double inner = 0, inner_sum = 0;
+    for (std::size_t i = 0; i < s.n; ++i) {
+      const float x = s.x[2 * i], y = s.x[2 * i + 1];
+      if (x > 0.2f && x < 0.3f && y > 0.2f && y < 0.3f) inner += 1, inner_sum += count[i];
+    }
+    ASSERT_GT(inner, 0);
+    EXPECT_GE(inner_sum / inner, e.neighbours_lo) << "R = " << e.ratio;
+    EXPECT_LE(inner_sum / inner, e.neighbours_hi) << "R = " << e.ratio;
+    ParticleState<float> rho = s;
+    reference_density(rho, p);
+    double mean = 0;
+    for (float r : rho.rho) mean += r;
+    mean /= n;
+    EXPECT_NEAR(mean, p.rho0, 0.05 * p.rho0) << "R = " << e.ratio << ": the mass normalisation";
+  }
+}
+
 // ---- the inviscid kernel ----------------------------------------------------------------------------
 
 // Random pairs within h with random velocities and densities: the kernel without the viscosity term

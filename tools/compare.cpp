@@ -26,11 +26,12 @@ std::string usage() {
 
 Compares two SPHView01 files of the same scene (the same n), frame by frame, and reports how far apart
 the runs are. Position differences are in units of the lattice spacing hh = (float)(h / 1.3), the
-initial distance between neighbouring particles. If the files have different frame counts, the common
+initial distance between neighbouring particles (h / R with --spacing-ratio R). If the files have different frame counts, the common
 prefix is compared (with a warning).
 
 Options:
   -s H, --h H              interaction radius the runs used (default 0.05, the simulator's -s; 0 < H <= 1)
+  --spacing-ratio R        h over the lattice spacing the runs used (default 1.3, the simulator's)
   --dt-frame T             simulated seconds between frames, for the times printed
                            (default 0.01 = the simulator's 100 steps x 1e-4; T > 0)
   --horizon-threshold X    RMS difference, in spacings, past which the runs have diverged
@@ -132,6 +133,11 @@ Options parse_options(int argc, char** argv) {
       // The simulator stores h as a float and refuses h outside (0, 1]; the spacing must stay positive.
       if (!(h > 0 && h <= 1) || !(sph::spacing_for(h) > 0)) refuse(flag, v, "0 < h <= 1");
       options.settings.h = h;
+    } else if (flag == "--spacing-ratio") {
+      const std::string v = value();
+      const double r = sph::parse_real(flag, v);
+      if (!(r >= 1 && r <= 4)) refuse(flag, v, "1 <= R <= 4, as the simulator accepts");
+      options.settings.spacing_ratio = r;
     } else if (flag == "--dt-frame") {
       const std::string v = value();
       const double dt = sph::parse_real(flag, v);

@@ -1,0 +1,165 @@
+#!/usr/bin/env python3
+"""The kernel-to-spacing ratio study: `make spacing`.
+
+    bench/spacing.py BUILD [--ratios 1.3,2,3] [--rung simdpar] [--mm-sizes 0.02,0.01] [--still-sizes 0.02,0.01]
+                     [--members 4] [--still-seconds 2] [--bench-h 0.01] [--bench-rungs nostate,simdpar]
+                     [--csv build/results/spacing.csv] [--readme PAGE ...]
+
+The starter places its particles h / 1.3 apart: about four neighbours within h, few for SPH, whose
+discrete operators converge only as the neighbour count grows. For each ratio R (--spacing-ratio R on
+every run) this measures what a user gets and pays:
+
+- the still-water pressure profile against hydrostatics (fitted slope over rho0 g, 1 is hydrostatic, and
+  the mean |p - rho0 g (H - y)| / (rho0 g H)), at each --still-sizes h;
+- the dam-mm front against Martin & Moyce and Koshizuka & Oka (the largest |Z/Z_exp - 1| of the ensemble
+  mean over T = 0.8-2.6, the worse of the two tables), at each --mm-sizes h;
+- the cost: ms per step and ns per particle-step of the dam break in motion at --bench-h, from sph_bench
+  (Google Benchmark, 3 interleaved repetitions, validated first) for each --bench-rungs rung, and the
+  neighbours within h per particle it counts.
+
+The physics runs reuse bench/validation.py's dam_mm and still; nothing is tuned.
+"""
+import argparse
+import csv
+import datetime
+import json
+import os
+import subprocess
+import sys
+import tempfile
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from readme_table import add_pages_argument, splice  # noqa: E402
+import validation  # noqa: E402
+
+
+def log(msg):
+    print(f"spacing: {msg}", file=sys.stderr, flush=True)
+
+
+def floats(text, what):
+    try:
+        return [float(s) for s in text.split(",") if s]
+    except ValueError:
+        sys.exit(f"spacing: error: {what} takes comma-separated numbers, got '{text}'")
+
+
+def bench(build, rungs, h, ratio, tmp):
+    """{rung: (ms per step, ns per particle-step, neighbours per particle, n)} from sph_bench at one size."""
+    out = os.path.join(tmp, f"bench-{ratio}.json")
+    cmd = [os.path.join(build, "bin", "sph_bench"), f"--sizes={h}", f"--rungs={rungs}", f"--spacing-ratio={ratio}",
+           "--benchmark_repetitions=3", "--benchmark_report_aggregates_only=true", "--benchmark_min_time=0.1",
+           "--benchmark_enable_random_interleaving=true", f"--benchmark_out={out}", "--benchmark_out_format=json"]
+    log(f"timing {rungs} at h = {h}, R = {ratio}")
+    r = subprocess.run(cmd, capture_output=True, text=True)
+    if r.returncode != 0:
+        sys.exit(f"spacing: error: sph_bench failed (exit {r.returncode}): {r.stderr.strip()[-400:]}")
+    with open(out) as f:
+        data = json.load(f)
+    found = {}
+    for b in data["benchmarks"]:
+        # one-thread serial points and the parallel rungs at their most threads; the median row
+        if b.get("aggregate_name") != "median":
+            continue
+        rung, threads, n = b["name"].split("/")[0], int(b["threads"]), b["n"]  # threads: the harness's counter
+        if rung not in found or threads > found[rung][4]:
+            ms = b["real_time"] / b["steps_per_iteration"]  # real_time is per window, in ms
+            found[rung] = (ms, 1e6 * ms / n, b["neighbours_per_particle"], int(n), threads)
+    return found, data["context"]
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("build")
+    ap.add_argument("--ratios", default="1.3,2,3")
+    ap.add_argument("--rung", default="simdpar", help="the rung that runs the physics (default: the fastest)")
+    ap.add_argument("--mm-sizes", default="0.02,0.01")
+    ap.add_argument("--still-sizes", default="0.02,0.01")
+    ap.add_argument("--members", type=int, default=4)
+    ap.add_argument("--still-seconds", type=float, default=2.0)
+    ap.add_argument("--bench-h", type=float, default=0.01)
+    ap.add_argument("--bench-rungs", default="nostate,simdpar")
+    ap.add_argument("--csv", default="build/results/spacing.csv")
+    add_pages_argument(ap)
+    args = ap.parse_args()
+    ratios = floats(args.ratios, "--ratios")
+    if not ratios or any(not 1 <= r <= 4 for r in ratios):
+        sys.exit("spacing: error: --ratios must be in [1, 4] (the simulator's --spacing-ratio range)")
+    mm_sizes, still_sizes = floats(args.mm_sizes, "--mm-sizes"), floats(args.still_sizes, "--still-sizes")
+    for exe in [f"sph-{args.rung}", "sph_bench"]:
+        if not os.access(os.path.join(args.build, "bin", exe), os.X_OK):
+            sys.exit(f"spacing: error: {args.build}/bin/{exe} not found (build first)")
+    commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True).stdout.strip()
+    stamp = f"commit `{commit or 'unknown'}`, {datetime.datetime.now(datetime.timezone.utc).strftime('%Y-%m-%d')}"
+
+    rows = []
+    context = {}
+    with tempfile.TemporaryDirectory(prefix="sph-spacing-") as tmp:
+        for ratio in ratios:
+            _, mm_rows = validation.dam_mm(args.build, args.rung, mm_sizes, max(1, args.members), tmp, ratio)
+            still_runs = validation.still(args.build, args.rung, still_sizes, args.still_seconds, tmp, ratio)
+            timed, context = bench(args.build, args.bench_rungs, args.bench_h, ratio, tmp)
+            for h in sorted(set(mm_sizes) | set(still_sizes), reverse=True):
+                row = {"spacing_ratio": ratio, "h": h}
+                errs = [abs(r["relative_error"]) for r in mm_rows if r["h"] == h]
+                row["front_max_error"] = round(max(errs), 4) if errs else ""
+                s = still_runs.get(h)
+                row["still_n"] = s["n"] if s else ""
+                row["still_slope_over_rho0_g"] = round(s["slope_ratio"], 3) if s else ""
+                row["still_mean_abs_error"] = round(s["mean_abs_error"], 3) if s else ""
+                rows.append(row)
+            for rung, (ms, ns, nb, n, threads) in sorted(timed.items()):
+                rows.append({"spacing_ratio": ratio, "h": args.bench_h, "bench_rung": rung, "bench_threads": threads,
+                             "bench_n": n, "neighbours_per_particle": round(nb, 2), "ms_per_step": round(ms, 4),
+                             "ns_per_particle_step": round(ns, 1)})
+    fields = ["spacing_ratio", "h", "front_max_error", "still_n", "still_slope_over_rho0_g", "still_mean_abs_error",
+              "bench_rung", "bench_threads", "bench_n", "neighbours_per_particle", "ms_per_step",
+              "ns_per_particle_step", "rung", "provenance", "cpu", "cores"]
+    os.makedirs(os.path.dirname(args.csv) or ".", exist_ok=True)
+    with open(args.csv, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=fields)
+        w.writeheader()
+        for row in rows:
+            w.writerow({**row, "rung": args.rung, "provenance": stamp, "cpu": context.get("cpu_model", ""),
+                        "cores": context.get("cores", "")})
+    log(f"wrote {args.csv}")
+    if args.readme:
+        splice(args.readme, "spacing", table(rows, ratios, mm_sizes, still_sizes, args, stamp, context),
+               "The kernel-to-spacing ratio (make spacing)", "bench/spacing.py")
+
+
+def table(rows, ratios, mm_sizes, still_sizes, args, stamp, context):
+    sizes = sorted(set(mm_sizes) | set(still_sizes), reverse=True)
+    bench_rungs = sorted({r["bench_rung"] for r in rows if "bench_rung" in r})
+    head = ["R = h / spacing"]
+    head += [f"dam-mm front, max error, h = {h:g}" for h in mm_sizes]
+    head += [f"still: slope / (rho0 g), h = {h:g}" for h in still_sizes]
+    head += [f"still: mean error / (rho0 g H), h = {h:g}" for h in still_sizes]
+    head += ["neighbours within h"] + [f"`{r}` ms/step (ns per particle-step), h = {args.bench_h:g}" for r in bench_rungs]
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for ratio in ratios:
+        phys = {r["h"]: r for r in rows if r["spacing_ratio"] == ratio and "bench_rung" not in r}
+        timed = {r["bench_rung"]: r for r in rows if r["spacing_ratio"] == ratio and "bench_rung" in r}
+        cells = [f"{ratio:g}"]
+        cells += [f"{100 * phys[h]['front_max_error']:.1f}%" if phys.get(h, {}).get("front_max_error") != "" else ""
+                  for h in mm_sizes]
+        cells += [f"{phys[h]['still_slope_over_rho0_g']:.2f}" for h in still_sizes]
+        cells += [f"{phys[h]['still_mean_abs_error']:.2f}" for h in still_sizes]
+        nb = next(iter(timed.values()))["neighbours_per_particle"] if timed else ""
+        cells += [f"{nb:.1f}" if nb != "" else ""]
+        cells += [f"{timed[r]['ms_per_step']:.3g} ({timed[r]['ns_per_particle_step']:.0f})" if r in timed else ""
+                  for r in bench_rungs]
+        lines.append("| " + " | ".join(cells) + " |")
+    threads = {r["bench_rung"]: r["bench_threads"] for r in rows if "bench_rung" in r}
+    lines.append("")
+    lines.append(
+        f"Physics by `{args.rung}` (dam-mm: ensembles of {args.members}, error of the mean over T = 0.8-2.6, the worse of "
+        f"Martin & Moyce and Koshizuka & Oka; still: {args.still_seconds:g} s, fitted between 2h and H - 2h); cost by "
+        f"sph_bench on the dam break in motion, median of 3, "
+        + ", ".join(f"`{r}` on {t} thread{'s' if t > 1 else ''}" for r, t in sorted(threads.items()))
+        + f"; {context.get('cpu_model', '').strip()} ({context.get('cores', '?')} cores), {stamp}. Every row is in the CSV.")
+    return "\n".join(lines)
+
+
+if __name__ == "__main__":
+    main()
