@@ -184,9 +184,9 @@ validation: all deps-plots
 	$(PYTHON) plots/validation.py $(OUT) --to $(FIG)
 	@echo "$@: $(tables), figures $(FIG)/validation_*.png, data in $(OUT)/validation_*.csv"
 
-## make spacing: the kernel-to-spacing ratio (--spacing-ratio 1.3, 2, 3): still-water slope, dam-mm front and the
+## make spacing: the kernel-to-spacing ratio (--spacing-ratio 1.3, 1.5, 2, 3): still-water slope, dam-mm front and the
 ##               cost per step (SimdPar for the physics; NoState and SimdPar timed); OUT/spacing.csv, the spacing table
-SPACING_RATIOS ?= 1.3,2,3
+SPACING_RATIOS ?= 1.3,1.5,2,3
 spacing: all deps-plots
 	$(prepare)
 	$(PYTHON) bench/spacing.py $(BUILD) --ratios $(SPACING_RATIOS) --csv $(OUT)/spacing.csv --readme $(PAGES)

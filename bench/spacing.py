@@ -24,6 +24,7 @@ import csv
 import datetime
 import json
 import os
+import re
 import subprocess
 import sys
 import tempfile
@@ -42,6 +43,16 @@ def floats(text, what):
         return [float(s) for s in text.split(",") if s]
     except ValueError:
         sys.exit(f"spacing: error: {what} takes comma-separated numbers, got '{text}'")
+
+
+def attempt(study, *args):
+    """(result, "") or (None, why): a run whose state check fails is a finding of the study, not an error of it."""
+    try:
+        result = study(*args)
+    except SystemExit as e:  # validation.simulate exits with the simulator's message
+        why = str(e.code).split("failed: ", 1)[-1]
+        return None, why.splitlines()[0][:300]
+    return (result[1] if isinstance(result, tuple) else result), ""
 
 
 def bench(build, rungs, h, ratio, tmp):
@@ -96,23 +107,31 @@ def main():
     context = {}
     with tempfile.TemporaryDirectory(prefix="sph-spacing-") as tmp:
         for ratio in ratios:
-            _, mm_rows = validation.dam_mm(args.build, args.rung, mm_sizes, max(1, args.members), tmp, ratio)
-            still_runs = validation.still(args.build, args.rung, still_sizes, args.still_seconds, tmp, ratio)
-            timed, context = bench(args.build, args.bench_rungs, args.bench_h, ratio, tmp)
             for h in sorted(set(mm_sizes) | set(still_sizes), reverse=True):
                 row = {"spacing_ratio": ratio, "h": h}
-                errs = [abs(r["relative_error"]) for r in mm_rows if r["h"] == h]
-                row["front_max_error"] = round(max(errs), 4) if errs else ""
-                s = still_runs.get(h)
-                row["still_n"] = s["n"] if s else ""
-                row["still_slope_over_rho0_g"] = round(s["slope_ratio"], 3) if s else ""
-                row["still_mean_abs_error"] = round(s["mean_abs_error"], 3) if s else ""
+                if h in mm_sizes:
+                    mm_rows, failure = attempt(validation.dam_mm, args.build, args.rung, [h], max(1, args.members),
+                                               tmp, ratio)
+                    errs = [abs(r["relative_error"]) for r in mm_rows or []]
+                    row["front_max_error"] = round(max(errs), 4) if errs else ""
+                    row["front_failure"] = failure
+                if h in still_sizes:
+                    still_runs, failure = attempt(validation.still, args.build, args.rung, [h], args.still_seconds,
+                                                  tmp, ratio)
+                    st = (still_runs or {}).get(h)
+                    if st:
+                        row.update({"still_n": st["n"], "still_slope_over_rho0_g": round(st["slope_ratio"], 3),
+                                    "still_mean_abs_error": round(st["mean_abs_error"], 3),
+                                    "still_ke_peak_J": round(st["peak"][1], 3), "still_ke_end_J": round(st["ke_end"], 4)})
+                    row["still_failure"] = failure
                 rows.append(row)
+            timed, context = bench(args.build, args.bench_rungs, args.bench_h, ratio, tmp)
             for rung, (ms, ns, nb, n, threads) in sorted(timed.items()):
                 rows.append({"spacing_ratio": ratio, "h": args.bench_h, "bench_rung": rung, "bench_threads": threads,
                              "bench_n": n, "neighbours_per_particle": round(nb, 2), "ms_per_step": round(ms, 4),
                              "ns_per_particle_step": round(ns, 1)})
-    fields = ["spacing_ratio", "h", "front_max_error", "still_n", "still_slope_over_rho0_g", "still_mean_abs_error",
+    fields = ["spacing_ratio", "h", "front_max_error", "front_failure", "still_n", "still_slope_over_rho0_g",
+              "still_mean_abs_error", "still_ke_peak_J", "still_ke_end_J", "still_failure",
               "bench_rung", "bench_threads", "bench_n", "neighbours_per_particle", "ms_per_step",
               "ns_per_particle_step", "rung", "provenance", "cpu", "cores"]
     os.makedirs(os.path.dirname(args.csv) or ".", exist_ok=True)
@@ -135,16 +154,24 @@ def table(rows, ratios, mm_sizes, still_sizes, args, stamp, context):
     head += [f"dam-mm front, max error, h = {h:g}" for h in mm_sizes]
     head += [f"still: slope / (rho0 g), h = {h:g}" for h in still_sizes]
     head += [f"still: mean error / (rho0 g H), h = {h:g}" for h in still_sizes]
+    head += [f"still: kinetic energy peak / end (J), h = {h:g}" for h in still_sizes]
     head += ["neighbours within h"] + [f"`{r}` ms/step (ns per particle-step), h = {args.bench_h:g}" for r in bench_rungs]
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for ratio in ratios:
         phys = {r["h"]: r for r in rows if r["spacing_ratio"] == ratio and "bench_rung" not in r}
         timed = {r["bench_rung"]: r for r in rows if r["spacing_ratio"] == ratio and "bench_rung" in r}
         cells = [f"{ratio:g}"]
-        cells += [f"{100 * phys[h]['front_max_error']:.1f}%" if phys.get(h, {}).get("front_max_error") != "" else ""
-                  for h in mm_sizes]
-        cells += [f"{phys[h]['still_slope_over_rho0_g']:.2f}" for h in still_sizes]
-        cells += [f"{phys[h]['still_mean_abs_error']:.2f}" for h in still_sizes]
+        def failed(row, what):  # "state check failed at step S (t = T): particle P, F = V (reason)..." in brief
+            m = re.search(r"\(t = ([^)]*)\).*?\(([^)]*)\)", row.get(what, ""))
+            return (f"check failed at t = {float(m.group(1)):.3g} s ({m.group(2)})" if m else
+                    "failed" if row.get(what) else "")
+        cells += [f"{100 * phys[h]['front_max_error']:.1f}%" if phys[h].get("front_max_error", "") != ""
+                  else failed(phys[h], "front_failure") for h in mm_sizes]
+        for key, fmt in (("still_slope_over_rho0_g", "{:.2f}"), ("still_mean_abs_error", "{:.2f}")):
+            cells += [fmt.format(phys[h][key]) if key in phys[h] else failed(phys[h], "still_failure")
+                      for h in still_sizes]
+        cells += [f"{phys[h]['still_ke_peak_J']:.3g} / {phys[h]['still_ke_end_J']:.3g}" if "still_ke_end_J" in phys[h]
+                  else failed(phys[h], "still_failure") for h in still_sizes]
         nb = next(iter(timed.values()))["neighbours_per_particle"] if timed else ""
         cells += [f"{nb:.1f}" if nb != "" else ""]
         cells += [f"{timed[r]['ms_per_step']:.3g} ({timed[r]['ns_per_particle_step']:.0f})" if r in timed else ""
