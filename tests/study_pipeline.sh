@@ -67,7 +67,9 @@ $py "$src/bench/spacing.py" "$build" --ratios 1.3,2 --mm-sizes 0.1 --still-sizes
   --still-seconds 0.05 --bench-h 0.1 --csv "$work/results/spacing.csv" --readme "$work/README.md" \
   2> "$work/spacing.log" || { cat "$work/spacing.log"; fail "spacing.py"; }
 grep -q '<!-- spacing-table:begin' "$work/README.md" || fail "spacing table not written"
-awk -F, 'NR > 1 && $7 == "simdpar" { nb[$1 + 0] = $10 } END { exit !(nb[2] > nb[1.3]) }' "$work/results/spacing.csv" \
+awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) col[$i] = i; next }
+         $col["bench_rung"] == "simdpar" { nb[$1 + 0] = $col["neighbours_per_particle"] }
+         END { exit !(nb[2] > nb[1.3]) }' "$work/results/spacing.csv" \
   || fail "no more neighbours at R = 2 than at 1.3"
 ! $py "$src/bench/spacing.py" "$build" --ratios 5 --csv "$work/x.csv" 2> /dev/null || fail "spacing.py accepted R = 5"
 
