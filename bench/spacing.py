@@ -13,9 +13,10 @@ every run) this measures what a user gets and pays:
   the mean |p - rho0 g (H - y)| / (rho0 g H)), at each --still-sizes h;
 - the dam-mm front against Martin & Moyce and Koshizuka & Oka (the largest |Z/Z_exp - 1| of the ensemble
   mean over T = 0.8-2.6, the worse of the two tables), at each --mm-sizes h;
-- the cost: ms per step and ns per particle-step of the dam break in motion at --bench-h, from sph_bench
-  (Google Benchmark, 3 interleaved repetitions, validated first) for each --bench-rungs rung, and the
-  neighbours within h per particle it counts.
+- the cost: ms per step and ns per particle-step of the dam break at --bench-h, from sph_bench (Google
+  Benchmark, 3 interleaved repetitions, validated first) for each --bench-rungs rung, timed from the initial
+  lattice (at R >= 2 the dam blows up before the ladder's 0.1 s warm-up ends), and the neighbours within h
+  per particle it counts.
 
 The physics runs reuse bench/validation.py's dam_mm and still; nothing is tuned.
 """
@@ -58,7 +59,10 @@ def attempt(study, *args):
 def bench(build, rungs, h, ratio, tmp):
     """{rung: (ms per step, ns per particle-step, neighbours per particle, n)} from sph_bench at one size."""
     out = os.path.join(tmp, f"bench-{ratio}.json")
+    # Timed on the initial lattice (no warm-up fall): at R >= 2 the dam itself blows up within the 0.1 s the
+    # ladder's workload falls, and the cost of a step depends on n and the neighbours, which the lattice has.
     cmd = [os.path.join(build, "bin", "sph_bench"), f"--sizes={h}", f"--rungs={rungs}", f"--spacing-ratio={ratio}",
+           "--warm-seconds=0",
            "--benchmark_repetitions=3", "--benchmark_report_aggregates_only=true", "--benchmark_min_time=0.1",
            "--benchmark_enable_random_interleaving=true", f"--benchmark_out={out}", "--benchmark_out_format=json"]
     log(f"timing {rungs} at h = {h}, R = {ratio}")
@@ -182,7 +186,7 @@ def table(rows, ratios, mm_sizes, still_sizes, args, stamp, context):
     lines.append(
         f"Physics by `{args.rung}` (dam-mm: ensembles of {args.members}, error of the mean over T = 0.8-2.6, the worse of "
         f"Martin & Moyce and Koshizuka & Oka; still: {args.still_seconds:g} s, fitted between 2h and H - 2h); cost by "
-        f"sph_bench on the dam break in motion, median of 3, "
+        f"sph_bench on the dam break from its initial lattice, median of 3, "
         + ", ".join(f"`{r}` on {t} thread{'s' if t > 1 else ''}" for r, t in sorted(threads.items()))
         + f"; {context.get('cpu_model', '').strip()} ({context.get('cores', '?')} cores), {stamp}. Every row is in the CSV.")
     return "\n".join(lines)
