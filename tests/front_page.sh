@@ -34,4 +34,9 @@ for page in README.md docs/*.md; do
     [ -e "$dir/$target" ] || { echo "$page links to $target, which does not exist"; exit 1; }
   done
 done
+# the scripts the pages tell a reader to run directly can be run directly
+for script in plots/*.py bench/*.py; do
+  head -1 "$script" | grep -q '^#!' || continue
+  [ -x "$script" ] || { echo "$script has a #! line but is not executable"; exit 1; }
+done
 echo "front page ok"
