@@ -243,18 +243,12 @@ const Workload& workload(float h) {
 
 std::string point_key(const RungEntry& entry, float h) { return entry.info->ident + "/" + std::to_string(h); }
 
-/// --fault=RUNG: the rung that is deliberately built wrong, so that a test can show the gate stopping the run.
-std::string& fault_rung() {
-  static std::string rung;
-  return rung;
-}
-
 /// The rung as the sweep builds it, on the workload's state: with the workload's parameters, except the
 /// --fault rung, whose h is 1% too large (its densities and forces are then wrong by far more than any gate
 /// allows, while it still runs like any rung).
-std::unique_ptr<Simulation<float>> make_point_rung(const RungEntry& entry, const Workload& w) {
+std::unique_ptr<Simulation<float>> make_point_rung(const RungEntry& entry, const Workload& w, const Options& options) {
   Params params = w.params;
-  if (entry.info->ident == fault_rung()) params.h *= 1.01f;
+  if (entry.info->ident == options.fault_rung) params.h *= 1.01f;
   return entry.make_float(RungConfig{params, w.start.n});
 }
 
@@ -294,7 +288,7 @@ void plan_affordability(const Options& options, const std::vector<const RungEntr
       why.precision(3);
       std::unique_ptr<Simulation<float>> sim;
       try {
-        sim = make_point_rung(*entry, w);
+        sim = make_point_rung(*entry, w, options);
       } catch (const BadInput&) {
         continue;  // the rung refuses the size itself; run_window records its own message
       }
@@ -339,7 +333,7 @@ void validate_every_point(const Options& options, const std::vector<const RungEn
       omp_set_num_threads(entry->info->kind == RungKind::serial ? 1 : max_threads);
       std::unique_ptr<Simulation<float>> sim;
       try {
-        sim = make_point_rung(*entry, w);
+        sim = make_point_rung(*entry, w, options);
       } catch (const BadInput&) {
         continue;  // the rung refuses the size itself; run_window records its message
       }
@@ -382,7 +376,7 @@ void run_window(benchmark::State& bench, const RungEntry& entry, float h, int th
   }
   std::unique_ptr<Simulation<float>> sim;
   try {
-    sim = make_point_rung(entry, w);
+    sim = make_point_rung(entry, w, options);
   } catch (const BadInput& e) {
     bench.SkipWithError((std::string("skipped: ") + e.what()).c_str());
     return;
@@ -480,9 +474,7 @@ Options parse_options(int& argc, char** argv) {
       } else if (arg.rfind("--skin=", 0) == 0) {
         list_skin() = static_cast<float>(parse_real("--skin", value("--skin=")));
       } else if (arg.rfind("--spacing-ratio=", 0) == 0) {
-        workload_spacing_ratio() = parse_real("--spacing-ratio", value("--spacing-ratio="));
-        if (!(workload_spacing_ratio() >= 1 && workload_spacing_ratio() <= 4))
-          throw BadInput("--spacing-ratio must be in [1, 4]");
+        workload_spacing_ratio() = parse_spacing_ratio("--spacing-ratio", value("--spacing-ratio="));
       } else if (arg.rfind("--warm-seconds=", 0) == 0) {
         o.warm_seconds = parse_real("--warm-seconds", value("--warm-seconds="));
       } else if (arg == "--calibrate") {
@@ -556,7 +548,6 @@ int main(int argc, char** argv) {
   benchmark::AddCustomContext("one_thread_core", options.pin_core == -2 ? "fastest"
                                                  : pinned_core() < 0    ? "any"
                                                                         : std::to_string(pinned_core()));
-  fault_rung() = options.fault_rung;
   plan_affordability(options, selected);
   validate_every_point(options, selected, max_threads);
   for (const RungEntry* selected_entry : selected) {

@@ -212,7 +212,6 @@ def main():
     head = " | ".join(f"n = {n:,}" for n in sizes)
     lines = [f"| rung | {head} | candidates per particle | ns per pair | rebuilds per step | bytes per particle |",
              "|---" * (len(sizes) + 5) + "|"]
-    top = max(t for _, t, _ in points)
     for r in rungs:
         for t in sorted({t for rr, t, _ in points if rr == r}):
             cells, last = [], None

@@ -22,8 +22,6 @@ The physics runs reuse bench/validation.py's dam_mm and still; nothing is tuned.
 """
 import argparse
 import csv
-import datetime
-import json
 import os
 import re
 import subprocess
@@ -31,7 +29,8 @@ import sys
 import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from readme_table import add_pages_argument, splice  # noqa: E402
+from readme_table import add_pages_argument, commit_and_date, splice  # noqa: E402
+import summarise  # noqa: E402
 import validation  # noqa: E402
 
 
@@ -57,7 +56,7 @@ def attempt(study, *args):
 
 
 def bench(build, rungs, h, ratio, tmp):
-    """{rung: (ms per step, ns per particle-step, neighbours per particle, n)} from sph_bench at one size."""
+    """{rung: (ms per step, ns per particle-step, neighbours per particle, n, threads)} from sph_bench at one size."""
     out = os.path.join(tmp, f"bench-{ratio}.json")
     # Timed on the initial lattice (no warm-up fall): at R >= 2 the dam itself blows up within the 0.1 s the
     # ladder's workload falls, and the cost of a step depends on n and the neighbours, which the lattice has.
@@ -69,18 +68,13 @@ def bench(build, rungs, h, ratio, tmp):
     r = subprocess.run(cmd, capture_output=True, text=True)
     if r.returncode != 0:
         sys.exit(f"spacing: error: sph_bench failed (exit {r.returncode}): {r.stderr.strip()[-400:]}")
-    with open(out) as f:
-        data = json.load(f)
-    found = {}
-    for b in data["benchmarks"]:
-        # one-thread serial points and the parallel rungs at their most threads; the median row
-        if b.get("aggregate_name") != "median":
-            continue
-        rung, threads, n = b["name"].split("/")[0], int(b["threads"]), b["n"]  # threads: the harness's counter
+    ctx, points = summarise.load(out)
+    found = {}  # serial rungs at one thread, parallel rungs at their most threads
+    for (rung, threads), at_sizes in summarise.medians(points).items():
+        n, ms, b = at_sizes[0]  # one size
         if rung not in found or threads > found[rung][4]:
-            ms = b["real_time"] / b["steps_per_iteration"]  # real_time is per window, in ms
-            found[rung] = (ms, 1e6 * ms / n, b["neighbours_per_particle"], int(n), threads)
-    return found, data["context"]
+            found[rung] = (ms, 1e6 * ms / n, b["neighbours_per_particle"], n, threads)
+    return found, ctx
 
 
 def main():
@@ -104,8 +98,8 @@ def main():
     for exe in [f"sph-{args.rung}", "sph_bench"]:
         if not os.access(os.path.join(args.build, "bin", exe), os.X_OK):
             sys.exit(f"spacing: error: {args.build}/bin/{exe} not found (build first)")
-    commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True).stdout.strip()
-    stamp = f"commit `{commit or 'unknown'}`, {datetime.datetime.now(datetime.timezone.utc).strftime('%Y-%m-%d')}"
+    commit, date = commit_and_date()
+    stamp = f"commit `{commit or 'unknown'}`, {date}"
 
     rows = []
     context = {}
@@ -152,7 +146,6 @@ def main():
 
 
 def table(rows, ratios, mm_sizes, still_sizes, args, stamp, context):
-    sizes = sorted(set(mm_sizes) | set(still_sizes), reverse=True)
     bench_rungs = sorted({r["bench_rung"] for r in rows if "bench_rung" in r})
     head = ["R = h / spacing"]
     head += [f"dam-mm front, max error, h = {h:g}" for h in mm_sizes]

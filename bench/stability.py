@@ -16,7 +16,6 @@ outside the box beyond the allowance for the starter's corner defect, which grow
 """
 import argparse
 import csv
-import datetime
 import math
 import os
 import re
@@ -25,7 +24,7 @@ import sys
 from concurrent.futures import ThreadPoolExecutor
 
 import registry
-from readme_table import add_pages_argument, splice
+from readme_table import add_pages_argument, commit_and_date, splice
 
 SCENE_SECONDS = {"blob": 0.2}
 
@@ -84,8 +83,7 @@ def main():
              else args.rungs.split(","))
     fine = [r for r in args.fine_rungs.split(",") if r in rungs]
     scenes = scenes_of(args.build) if args.scenes == "all" else args.scenes.split(",")
-    stamp = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d")
-    commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True).stdout.strip()
+    commit, stamp = commit_and_date()
     rows, largest = [], {}
 
     def one(key):

@@ -21,7 +21,6 @@ against T), validation_still_series.csv (kinetic energy against t) and validatio
 """
 import argparse
 import csv
-import datetime
 import math
 import os
 import struct
@@ -30,7 +29,7 @@ import sys
 import tempfile
 
 from experiments import KOSHIZUKA_OKA, MARTIN_MOYCE
-from readme_table import add_pages_argument, splice
+from readme_table import add_pages_argument, commit_and_date, splice
 
 A = 0.25  # column width
 G = 9.8
@@ -210,9 +209,8 @@ def main():
         sys.exit(f"validation: error: sizes are comma-separated numbers ({e})")
     if not os.access(os.path.join(args.build, "bin", f"sph-{args.rung}"), os.X_OK):
         sys.exit(f"validation: error: {args.build}/bin/sph-{args.rung} not found (build first, or see --list)")
-    stamp = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d")
-    commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True).stdout.strip()
-    stamp = f"commit `{commit or 'unknown'}`, {stamp}"
+    commit, date = commit_and_date()
+    stamp = f"commit `{commit or 'unknown'}`, {date}"
     with tempfile.TemporaryDirectory(prefix="sph-validation-") as tmp:
         mm_runs, mm_rows = dam_mm(args.build, args.rung, mm_sizes, max(1, args.members), tmp, args.spacing_ratio)
         still_runs = still(args.build, args.rung, still_sizes, args.still_seconds, tmp, args.spacing_ratio)

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "common/params.hpp"
 #include "common/sphview.hpp"
 
 namespace sph {
@@ -28,7 +29,7 @@ class CompareError : public std::runtime_error {
 
 /// The lattice spacing for interaction radius h, computed as the simulator does: h is a float there, and
 /// the spacing is h over the spacing ratio (the starter's 1.3 unless the runs used --spacing-ratio).
-double spacing_for(double h, double spacing_ratio = 1.3);
+double spacing_for(double h, double spacing_ratio = kStarterSpacingRatio);
 
 /// (b - a) / max(|a|, |b|): symmetric, in [-2, 2], 0 when both are 0 (a run at rest has zero kinetic
 /// energy, and "both zero" is agreement, not a division by zero). NaN when either is not finite.
@@ -96,10 +97,10 @@ struct ObservableSeries {
 };
 
 struct CompareSettings {
-  double h = 0.05;                 // the interaction radius both runs used (the simulator's -s default)
-  double dt_frame = 0.01;          // simulated seconds between frames: 100 steps x 1e-4 by default
-  double horizon_threshold = 0.1;  // spacings of RMS difference that mark the divergence horizon
-  double spacing_ratio = 1.3;      // h over the lattice spacing (the simulator's --spacing-ratio)
+  double h = 0.05;                              // the interaction radius both runs used (the simulator's -s default)
+  double dt_frame = 0.01;                       // simulated seconds between frames: 100 steps x 1e-4 by default
+  double horizon_threshold = 0.1;               // spacings of RMS difference that mark the divergence horizon
+  double spacing_ratio = kStarterSpacingRatio;  // h over the lattice spacing (the simulator's --spacing-ratio)
 };
 
 struct Comparison {

@@ -21,11 +21,11 @@ std::string Params::scene_description() const {
   return out.str();
 }
 
-namespace {
-
-[[noreturn]] void refuse(const std::string& flag, const std::string& value, const std::string& accepted) {
+void refuse(const std::string& flag, const std::string& value, const std::string& accepted) {
   throw BadInput(flag + " got '" + value + "'; accepted: " + accepted);
 }
+
+namespace {
 
 std::string format_value(double value) {
   std::ostringstream out;
@@ -45,6 +45,13 @@ Scene parse_scene(const std::string& text) {
 }
 
 }  // namespace
+
+double parse_spacing_ratio(const std::string& flag, const std::string& text) {
+  const double ratio = parse_real(flag, text);
+  if (!(ratio >= kMinSpacingRatio && ratio <= kMaxSpacingRatio))
+    refuse(flag, text, "1 <= R <= 4 (h over the initial lattice spacing)");
+  return ratio;
+}
 
 double parse_real(const std::string& flag, const std::string& text) {
   const char* begin = text.c_str();
@@ -170,10 +177,7 @@ CommandLine parse_command_line(int argc, const char* const* argv) {
          if (!(p.perturb >= 0 && p.perturb <= 0.5)) refuse(flag, v, "0 <= EPS <= 0.5 (lattice spacings)");
        }},
       {nullptr, "--spacing-ratio", true,
-       [&](const std::string& flag, const std::string& v) {
-         p.spacing_ratio = parse_real(flag, v);
-         if (!(p.spacing_ratio >= 1 && p.spacing_ratio <= 4)) refuse(flag, v, "1 <= R <= 4 (h over the spacing)");
-       }},
+       [&](const std::string& flag, const std::string& v) { p.spacing_ratio = parse_spacing_ratio(flag, v); }},
       {nullptr, "--seed", true,
        [&](const std::string& flag, const std::string& v) {
          const long long seed = parse_integer(flag, v);

@@ -31,6 +31,12 @@ const char* scene_name(Scene scene);
 /// What the scene models (before the command line's zero coefficients are taken into account).
 Physics scene_physics(Scene scene);
 
+/// The starter's kernel-to-spacing ratio h / hh (its lattice spacing is h / 1.3): about four neighbours
+/// within h. --spacing-ratio accepts [kMinSpacingRatio, kMaxSpacingRatio].
+inline constexpr double kStarterSpacingRatio = 1.3;
+inline constexpr double kMinSpacingRatio = 1;
+inline constexpr double kMaxSpacingRatio = 4;
+
 struct Params {
   std::string output = "run.out";  // -o
   int frames = 400;                // -F: frames written, frame 0 (the initial state) included
@@ -42,17 +48,17 @@ struct Params {
   float mu = 0.1f;                 // -v: dynamic viscosity
   float g = 9.8f;                  // -g: gravity strength
 
-  Scene scene = Scene::dam;    // --scene
-  float skin = 0.3f;           // --skin: neighbour-list skin as a fraction of h (list rungs; measured default)
-  int threads = 0;             // --threads; 0 = leave OMP_NUM_THREADS / the OpenMP default alone
-  std::string observables;     // --observables: per-frame CSV of observables ("" = none)
-  std::string final_state;     // --final-state: the last frame's particles as CSV ("" = none)
-  double perturb = 0;          // --perturb: initial positions moved by up to this many lattice spacings
-  unsigned seed = 1;           // --seed: of that perturbation (an ensemble is runs with different seeds)
-  double spacing_ratio = 1.3;  // --spacing-ratio: h over the initial lattice spacing (the starter's 1.3)
-  bool json = false;           // --json: one JSON object as the last line of stdout
-  bool write_output = true;    // --no-output turns frame writing off (timing, Cachegrind)
-  bool progress = false;       // --progress: frame counter on stderr (also on when stderr is a tty)
+  Scene scene = Scene::dam;  // --scene
+  float skin = 0.3f;         // --skin: neighbour-list skin as a fraction of h (list rungs; measured default)
+  int threads = 0;           // --threads; 0 = leave OMP_NUM_THREADS / the OpenMP default alone
+  std::string observables;   // --observables: per-frame CSV of observables ("" = none)
+  std::string final_state;   // --final-state: the last frame's particles as CSV ("" = none)
+  double perturb = 0;        // --perturb: initial positions moved by up to this many lattice spacings
+  unsigned seed = 1;         // --seed: of that perturbation (an ensemble is runs with different seeds)
+  double spacing_ratio = kStarterSpacingRatio;  // --spacing-ratio: h over the initial lattice spacing
+  bool json = false;                            // --json: one JSON object as the last line of stdout
+  bool write_output = true;                     // --no-output turns frame writing off (timing, Cachegrind)
+  bool progress = false;                        // --progress: frame counter on stderr (also on when stderr is a tty)
 
   /// The terms this run computes: the scene's declaration, less any term whose coefficient is zero.
   [[nodiscard]] Physics physics() const {
@@ -104,5 +110,11 @@ std::string usage(const std::string& program);
 /// Strict number parsing: the whole string must be a finite number. Throws BadInput naming `flag`.
 double parse_real(const std::string& flag, const std::string& text);
 long long parse_integer(const std::string& flag, const std::string& text);
+
+/// Throws the one form of refusal every command line here uses: "FLAG got 'VALUE'; accepted: ACCEPTED".
+[[noreturn]] void refuse(const std::string& flag, const std::string& value, const std::string& accepted);
+
+/// A --spacing-ratio value, parsed and range-checked the same way by every tool that takes one.
+double parse_spacing_ratio(const std::string& flag, const std::string& text);
 
 }  // namespace sph

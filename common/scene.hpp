@@ -20,9 +20,6 @@ std::optional<Scene> find_scene(const std::string& name);
 /// Every scene, in the order --help lists them.
 std::vector<Scene> all_scenes();
 
-/// The starter's kernel-to-spacing ratio h / hh: about four neighbours within h on its lattice.
-inline constexpr double kStarterSpacingRatio = 1.3;
-
 /// The lattice spacing for kernel radius h and ratio h / hh, computed as the starter does, (float)(h / 1.3):
 /// the default ratio gives the starter's bits; a larger one packs more particles into every kernel
 /// (--spacing-ratio: 2 gives about 12 neighbours within h, 3 about 28).

@@ -80,10 +80,6 @@ struct Options {
   bool help = false;
 };
 
-[[noreturn]] void refuse(const std::string& flag, const std::string& value, const std::string& accepted) {
-  throw sph::BadInput(flag + " got '" + value + "'; accepted: " + accepted);
-}
-
 Options parse_options(int argc, char** argv) {
   Options options;
   std::vector<std::string> positional;
@@ -120,7 +116,7 @@ Options parse_options(int argc, char** argv) {
     };
     auto path = [&]() {
       const std::string v = value();
-      if (v.empty()) refuse(flag, v, "a file path");
+      if (v.empty()) sph::refuse(flag, v, "a file path");
       return v;
     };
 
@@ -131,22 +127,19 @@ Options parse_options(int argc, char** argv) {
       const std::string v = value();
       const double h = sph::parse_real(flag, v);
       // The simulator stores h as a float and refuses h outside (0, 1]; the spacing must stay positive.
-      if (!(h > 0 && h <= 1) || !(sph::spacing_for(h) > 0)) refuse(flag, v, "0 < h <= 1");
+      if (!(h > 0 && h <= 1) || !(sph::spacing_for(h) > 0)) sph::refuse(flag, v, "0 < h <= 1");
       options.settings.h = h;
     } else if (flag == "--spacing-ratio") {
-      const std::string v = value();
-      const double r = sph::parse_real(flag, v);
-      if (!(r >= 1 && r <= 4)) refuse(flag, v, "1 <= R <= 4, as the simulator accepts");
-      options.settings.spacing_ratio = r;
+      options.settings.spacing_ratio = sph::parse_spacing_ratio(flag, value());
     } else if (flag == "--dt-frame") {
       const std::string v = value();
       const double dt = sph::parse_real(flag, v);
-      if (!(dt > 0)) refuse(flag, v, "seconds per frame > 0");
+      if (!(dt > 0)) sph::refuse(flag, v, "seconds per frame > 0");
       options.settings.dt_frame = dt;
     } else if (flag == "--horizon-threshold") {
       const std::string v = value();
       const double x = sph::parse_real(flag, v);
-      if (!(x >= 0)) refuse(flag, v, "a number of spacings >= 0");
+      if (!(x >= 0)) sph::refuse(flag, v, "a number of spacings >= 0");
       options.settings.horizon_threshold = x;
     } else if (flag == "--observables-a") {
       options.observables_a = path();
@@ -201,7 +194,7 @@ int run(int argc, char** argv) {
   std::ofstream csv;
   try {
     // Both files stream, one frame of each in memory at a time: the memory is the per-frame metrics,
-    // however long the runs are (reading them whole took 1.1 GB for 1e5 particles x 400 frames). The
+    // however long the runs are (read whole, two runs of 1e5 particles x 400 frames are 640 MB of coordinates). The
     // readers check both headers and sizes before the observables are read and any frame is compared.
     sph::SphViewReader a(options.path_a);
     sph::SphViewReader b(options.path_b);
@@ -242,7 +235,7 @@ int run(int argc, char** argv) {
 
     if (options.csv) {
       csv.open(*options.csv);
-      if (!csv) refuse("--csv", *options.csv, "a file that can be written");
+      if (!csv) sph::refuse("--csv", *options.csv, "a file that can be written");
     }
   } catch (const sph::SphViewError& e) {
     std::cerr << kProgram << ": error: " << e.what() << "\n";

@@ -71,13 +71,9 @@ struct Options {
   bool help = false;
 };
 
-[[noreturn]] void refuse(const std::string& flag, const std::string& value, const std::string& accepted) {
-  throw sph::BadInput(flag + " got '" + value + "'; accepted: " + accepted);
-}
-
 long long parse_count(const std::string& flag, const std::string& text, const std::string& what) {
   const long long value = sph::parse_integer(flag, text);
-  if (value < 1 || value > 2147483647) refuse(flag, text, what + ", an integer >= 1 below 2^31");
+  if (value < 1 || value > 2147483647) sph::refuse(flag, text, what + ", an integer >= 1 below 2^31");
   return value;
 }
 
@@ -104,7 +100,7 @@ Options parse_options(int argc, char** argv) {
     };
     auto path = [&]() {
       const std::string v = value();
-      if (v.empty()) refuse(flag, v, "a path");
+      if (v.empty()) sph::refuse(flag, v, "a path");
       return v;
     };
 
@@ -116,7 +112,7 @@ Options parse_options(int argc, char** argv) {
     } else if (flag == "--dt") {
       const std::string v = value();
       options.dt = sph::parse_real(flag, v);
-      if (!(options.dt > 0)) refuse(flag, v, "a time step > 0 (seconds)");
+      if (!(options.dt > 0)) sph::refuse(flag, v, "a time step > 0 (seconds)");
     } else if (flag == "--steps-per-frame") {
       options.steps_per_frame = parse_count(flag, value(), "steps between frames");
     } else if (flag == "--every") {
