@@ -36,6 +36,12 @@ find_package(OpenMP REQUIRED)
 # Google Highway (Debian libhwy-dev, installed by scripts/deps.sh): the SIMD rungs' kernels, compiled for
 # every x86-64 target and dispatched at run time (common/simd_kernels.cpp).
 find_package(HWY REQUIRED)
+# Open MPI (Debian openmpi-bin and libopenmpi-dev, installed by scripts/deps.sh): sph-mpi, the MPI rung's
+# executable (variants/mpi_main.cpp). Without it the MPI rung still builds and runs, on one rank.
+find_package(MPI COMPONENTS CXX)
+if(NOT MPI_CXX_FOUND)
+  message(WARNING "MPI not found: sph-mpi will run on one rank only (install openmpi-bin libopenmpi-dev)")
+endif()
 
 # ---- the shared core ---------------------------------------------------------------------------------
 add_library(sph_core STATIC
@@ -73,9 +79,16 @@ function(sph_rung ident report kind parent section precisions gate summary)
   add_library(rung_${ident} OBJECT variants/${ident}.cpp)
   target_link_libraries(rung_${ident} PUBLIC sph_core)
 
-  add_executable(sph-${ident} common/main.cpp)
-  target_link_libraries(sph-${ident} PRIVATE rung_${ident} sph_core)
-  target_compile_definitions(sph-${ident} PRIVATE SPH_RUNG_IDENT=${ident} SPH_RUNG_REAL=float SPH_RUNG_SUFFIX=_f32)
+  # A rung with its own main (variants/<ident>_main.cpp: the MPI rung, started by mpirun) is built with it when
+  # MPI was found; otherwise, and for every other rung, common/main.cpp runs it in one process.
+  if(EXISTS ${CMAKE_SOURCE_DIR}/variants/${ident}_main.cpp AND MPI_CXX_FOUND)
+    add_executable(sph-${ident} variants/${ident}_main.cpp)
+    target_link_libraries(sph-${ident} PRIVATE rung_${ident} sph_core MPI::MPI_CXX)
+  else()
+    add_executable(sph-${ident} common/main.cpp)
+    target_link_libraries(sph-${ident} PRIVATE rung_${ident} sph_core)
+    target_compile_definitions(sph-${ident} PRIVATE SPH_RUNG_IDENT=${ident} SPH_RUNG_REAL=float SPH_RUNG_SUFFIX=_f32)
+  endif()
   set(has_double false)
   set(f64_factory nullptr)
   string(FIND "${precisions}" "double" double_at)

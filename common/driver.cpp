@@ -45,6 +45,12 @@ class Progress {
   WallClock::time_point last_;
 };
 
+/// Where the ranks other than 0 send their messages.
+std::ostream& null_stream() {
+  static std::ostream discard(nullptr);
+  return discard;
+}
+
 }  // namespace
 
 std::string CheckFailure::describe() const {
@@ -78,6 +84,7 @@ std::string to_json(const RunSummary& s, const Params& p) {
     out << (i ? "," : "") << json_string(kPhaseNames[i]) << ":" << json_number(s.phases.seconds[i]);
   }
   out << "},\"check\":" << json_string(s.failure ? "failed" : "ok");
+  if (!s.extra_json.empty()) out << "," << s.extra_json;
   if (s.failure) {
     out << ",\"failure\":{\"step\":" << s.failure->step << ",\"time\":" << json_number(s.failure->time)
         << ",\"particle\":" << s.failure->particle << ",\"field\":" << json_string(s.failure->field)
@@ -88,7 +95,7 @@ std::string to_json(const RunSummary& s, const Params& p) {
 }
 
 template <class Real>
-RunSummary run_simulation(const Params& params, const RungInfo& info, RungFactory<Real> make) {
+RunSummary run_simulation(const Params& params, const RungInfo& info, RungFactory<Real> make, const RunRole& role) {
   RunSummary summary;
   summary.variant = info.ident;
   summary.precision = sizeof(Real) == sizeof(float) ? "float" : "double";
@@ -103,9 +110,17 @@ RunSummary run_simulation(const Params& params, const RungInfo& info, RungFactor
   if (!params.final_state.empty()) check_creatable(params.final_state, "--final-state");
   if (params.write_output) check_creatable(params.output, "-o (output file)");
   std::unique_ptr<ObservablesWriter> observables;
-  if (!params.observables.empty()) observables = std::make_unique<ObservablesWriter>(params.observables);
   std::unique_ptr<SphViewWriter> writer;
-  if (params.write_output) writer = std::make_unique<SphViewWriter>(params.output);
+  std::string open_error;
+  if (role.writes) try {
+      if (!params.observables.empty()) observables = std::make_unique<ObservablesWriter>(params.observables);
+      if (params.write_output) writer = std::make_unique<SphViewWriter>(params.output);
+    } catch (const std::runtime_error& e) {
+      open_error = e.what();
+    }
+  if (role.all_ok && !role.all_ok(open_error.empty()) && open_error.empty())
+    throw std::runtime_error("rank 0 could not open the output files");
+  if (!open_error.empty()) throw std::runtime_error(open_error);
   normalise_mass(state, params);
   perturb_positions(state, params.h, params.perturb, params.seed, params.spacing_ratio);
   summary.n = state.n;
@@ -114,15 +129,16 @@ RunSummary run_simulation(const Params& params, const RungInfo& info, RungFactor
 
   const double dt = params.dt;  // the starter passes the float dt to the integrator as a double
   const bool tty = isatty(STDERR_FILENO) != 0;
-  Progress progress(params.progress || (tty && !params.json));
+  Progress progress(role.writes && (params.progress || (tty && !params.json)));
   std::vector<float> frame;
   PhaseTimes& times = summary.phases;
 
   const auto start = WallClock::now();  // mass normalisation excluded, output included (SPEC section 6)
   ParticleState<Real> observed;         // only with --observables / --final-state: a copy, with its own densities
   auto observe_frame = [&](bool last) {
-    if (!observables && !(last && !params.final_state.empty())) return;
-    sim->store(observed);
+    if (params.observables.empty() && !(last && !params.final_state.empty())) return;
+    sim->store(observed);  // every process: collective for the MPI rung, whose rank 0 receives the whole state
+    if (!role.writes) return;
     frame_densities(observed, params);
     if (observables)
       observables->write(summary.frames_written, static_cast<double>(summary.steps) * dt, observed.n,
@@ -131,9 +147,9 @@ RunSummary run_simulation(const Params& params, const RungInfo& info, RungFactor
   };
   auto write_frame = [&](bool last) {
     const auto t0 = WallClock::now();
-    if (writer) {
-      sim->positions(frame);
-      writer->write_frame(frame);
+    if (params.write_output) {
+      sim->positions(frame);  // every process (collective for the MPI rung); the writer's writes it
+      if (writer) writer->write_frame(frame);
     }
     observe_frame(last);
     ++summary.frames_written;
@@ -161,75 +177,83 @@ RunSummary run_simulation(const Params& params, const RungInfo& info, RungFactor
   summary.wall_s = seconds_since(start);
   if (summary.failure && !params.final_state.empty()) {  // the state the check refused, to see what went wrong
     sim->store(observed);
-    frame_densities(observed, params);
-    write_state_csv(params.final_state, observed, params);
+    if (role.writes) {
+      frame_densities(observed, params);
+      write_state_csv(params.final_state, observed, params);
+    }
   }
+  summary.extra_json = sim->extra_json();
   if (writer) writer->close();  // every frame was flushed as written; a failed run keeps them whole
   return summary;
 }
 
 template <class Real>
-int run_driver(int argc, const char* const* argv, const RungInfo& info, RungFactory<Real> make) {
+int run_driver(int argc, const char* const* argv, const RungInfo& info, RungFactory<Real> make, const RunRole& role) {
   const std::string program = program_name(argc > 0 ? argv[0] : nullptr);
+  // Under MPI every rank parses and decides the same; only rank 0 says so.
+  std::ostream& out = role.writes ? std::cout : null_stream();
+  std::ostream& err = role.writes ? std::cerr : null_stream();
   Params params;
   try {
     const CommandLine cl = parse_command_line(argc, argv);
     if (cl.request == Request::help) {
-      std::cout << usage(program) << "\nThis rung: " << info.report_name << " (" << info.summary << ")\n";
+      out << usage(program) << "\nThis rung: " << info.report_name << " (" << info.summary << ")\n";
       return kExitOk;
     }
     if (cl.request == Request::list) {
-      std::cout << format_catalogue();
+      out << format_catalogue();
       return kExitOk;
     }
     params = cl.params;
     if (params.threads > 0) omp_set_num_threads(params.threads);
   } catch (const BadInput& e) {
-    std::cerr << program << ": error: " << e.what() << "\nRun '" << program << " --help' for the options.\n";
+    err << program << ": error: " << e.what() << "\nRun '" << program << " --help' for the options.\n";
     return kExitBadInput;
   }
 
   RunSummary summary;
   try {
-    summary = run_simulation<Real>(params, info, make);
+    summary = run_simulation<Real>(params, info, make, role);
   } catch (const BadInput& e) {
-    std::cerr << program << ": error: " << e.what() << "\n";
+    err << program << ": error: " << e.what() << "\n";
     return kExitBadInput;
   } catch (const std::runtime_error& e) {
-    std::cerr << program << ": error: " << e.what() << "\n";
+    err << program << ": error: " << e.what() << "\n";
     return kExitBadInput;
   } catch (const std::bad_alloc&) {
-    std::cerr << program << ": error: out of memory for " << params.scene_description()
-              << "; use a larger -s (fewer particles)\n";
+    err << program << ": error: out of memory for " << params.scene_description()
+        << "; use a larger -s (fewer particles)\n";
     return kExitBadInput;
   }
 
   if (summary.failure) {
-    std::cerr << program << ": " << summary.failure->describe() << "\n";
+    err << program << ": " << summary.failure->describe() << "\n";
     if (params.acoustic_number() > kAcousticLimit)
-      std::cerr << program
-                << ": the time step is beyond the acoustic stability limit: c0*dt/h = " << params.acoustic_number()
-                << " with c0 = sqrt(k) (stable runs stay below about " << kAcousticLimit
-                << ", README 'Stability'); try -t " << kAcousticLimit * 0.8 * params.h / std::sqrt(params.k) << "\n";
-    std::cerr << program << ": " << summary.frames_written << " whole frames were written"
-              << (params.write_output ? " to " + params.output : std::string()) << " before it; exit "
-              << kExitCheckFailed << "\n";
+      err << program << ": the time step is beyond the acoustic stability limit: c0*dt/h = " << params.acoustic_number()
+          << " with c0 = sqrt(k) (stable runs stay below about " << kAcousticLimit << ", README 'Stability'); try -t "
+          << kAcousticLimit * 0.8 * params.h / std::sqrt(params.k) << "\n";
+    err << program << ": " << summary.frames_written << " whole frames were written"
+        << (params.write_output ? " to " + params.output : std::string()) << " before it; exit " << kExitCheckFailed
+        << "\n";
   }
   if (!params.json) {
-    std::printf("Ran in %g seconds\n", summary.wall_s);
     const double particle_steps = static_cast<double>(summary.n) * static_cast<double>(summary.steps);
-    std::printf("%s (%s): n = %zu, %lld steps, %d thread(s), %.3g ns per particle-step\n", info.report_name.c_str(),
-                summary.precision.c_str(), summary.n, summary.steps, summary.threads,
-                1e9 * summary.wall_s / particle_steps);
+    char line[256];
+    std::snprintf(line, sizeof line,
+                  "Ran in %g seconds\n%s (%s): n = %zu, %lld steps, %d thread(s)%s, %.3g ns per particle-step\n",
+                  summary.wall_s, info.report_name.c_str(), summary.precision.c_str(), summary.n, summary.steps,
+                  summary.threads, role.ranks > 1 ? (" x " + std::to_string(role.ranks) + " ranks").c_str() : "",
+                  1e9 * summary.wall_s / particle_steps);
+    out << line;
   } else {
-    std::cout << to_json(summary, params) << std::endl;
+    out << to_json(summary, params) << std::endl;
   }
   return summary.failure ? kExitCheckFailed : kExitOk;
 }
 
-template RunSummary run_simulation<float>(const Params&, const RungInfo&, RungFactory<float>);
-template RunSummary run_simulation<double>(const Params&, const RungInfo&, RungFactory<double>);
-template int run_driver<float>(int, const char* const*, const RungInfo&, RungFactory<float>);
-template int run_driver<double>(int, const char* const*, const RungInfo&, RungFactory<double>);
+template RunSummary run_simulation<float>(const Params&, const RungInfo&, RungFactory<float>, const RunRole&);
+template RunSummary run_simulation<double>(const Params&, const RungInfo&, RungFactory<double>, const RunRole&);
+template int run_driver<float>(int, const char* const*, const RungInfo&, RungFactory<float>, const RunRole&);
+template int run_driver<double>(int, const char* const*, const RungInfo&, RungFactory<double>, const RunRole&);
 
 }  // namespace sph

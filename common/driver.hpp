@@ -14,6 +14,15 @@ inline constexpr int kExitOk = 0;
 inline constexpr int kExitBadInput = 2;
 inline constexpr int kExitCheckFailed = 3;
 
+/// How a run is shared between processes. One process (every rung but MPI) does everything; under mpirun
+/// (variants/mpi_main.cpp) every rank takes part in every step, and rank 0 alone writes the files and prints.
+struct RunRole {
+  bool writes = true;  // this process opens and writes the output files and prints the messages
+  int ranks = 1;
+  /// True when every process could open what it had to (collective under MPI); null with one process.
+  bool (*all_ok)(bool ok_here) = nullptr;
+};
+
 /// Result of one run, also what --json prints.
 struct RunSummary {
   std::string variant;
@@ -26,18 +35,20 @@ struct RunSummary {
   PhaseTimes phases;
   std::optional<CheckFailure> failure;
   double mass = 0;
+  std::string extra_json;  // the rung's own members for --json (Simulation::extra_json)
 };
 
 std::string to_json(const RunSummary& summary, const Params& params);
 
 /// Runs rung `info` (built with factory `make`) over argv; returns the process exit status.
 template <class Real>
-int run_driver(int argc, const char* const* argv, const RungInfo& info, RungFactory<Real> make);
+int run_driver(int argc, const char* const* argv, const RungInfo& info, RungFactory<Real> make,
+               const RunRole& role = {});
 
 /// Runs a parsed, validated parameter set on a rung; writes frames when params.write_output.
 /// Throws BadInput when the rung refuses the size, std::runtime_error when the output cannot be opened.
 template <class Real>
-RunSummary run_simulation(const Params& params, const RungInfo& info, RungFactory<Real> make);
+RunSummary run_simulation(const Params& params, const RungInfo& info, RungFactory<Real> make, const RunRole& role = {});
 
 /// The number of threads a rung of this kind runs with.
 int threads_for(RungKind kind);

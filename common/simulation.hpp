@@ -50,6 +50,10 @@ class Simulation {
 
   /// Neighbour-list rungs: list length, rebuilds and memory (common/verlet_skin.hpp); others report zeros.
   [[nodiscard]] virtual ListStats list_stats() const { return {}; }
+
+  /// More for --json, as object members without braces ("ranks":2,...): the MPI rung's decomposition and its
+  /// traffic. Called once, at the end of a run, by every process (it may be collective).
+  [[nodiscard]] virtual std::string extra_json() const { return {}; }
 };
 
 /// One time step as the driver runs it: forces, leapfrog and walls, then the state check (timed as its

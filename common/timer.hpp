@@ -17,9 +17,12 @@ inline double seconds_since(WallClock::time_point start) {
 /// Where a step's time goes. `bin`: building or reshuffling the grid, copies in and out of it (for the
 /// neighbour-list rungs: the sort at a list rebuild); `lists`: building neighbour lists; `density`, `force`: the two
 /// pair loops; `integrate`: leapfrog and walls; `check`: the state check; `output`: frame export and writing.
-enum class Phase : std::size_t { bin, lists, density, force, integrate, check, output, count };
+/// The MPI rung's communication: `halo`: the ghosts' fields sent to the ranks that read them, every step;
+/// `migrate`: at a list rebuild, the column counts, the slabs' rebalance and the particles moved to their owners.
+enum class Phase : std::size_t { bin, lists, density, force, integrate, check, output, halo, migrate, count };
 
-inline constexpr const char* kPhaseNames[] = {"bin", "lists", "density", "force", "integrate", "check", "output"};
+inline constexpr const char* kPhaseNames[] = {"bin",   "lists",  "density", "force",  "integrate",
+                                              "check", "output", "halo",    "migrate"};
 
 struct PhaseTimes {
   std::array<double, static_cast<std::size_t>(Phase::count)> seconds{};

@@ -14,6 +14,8 @@ command -v valgrind >/dev/null || missing+=(valgrind)
 [ -f /usr/include/gtest/gtest.h ] || missing+=(libgtest-dev)
 [ -f /usr/include/benchmark/benchmark.h ] || missing+=(libbenchmark-dev)
 [ -f /usr/include/hwy/highway.h ] || missing+=(libhwy-dev)
+command -v mpirun >/dev/null || missing+=(openmpi-bin)      # the MPI rung (sph-mpi) and its tests
+command -v mpicxx >/dev/null || missing+=(libopenmpi-dev)
 if [ "$want_plots" = 1 ]; then  # the figures (plots/*.py) and the animation (plots/movie.py: Pillow for GIFs)
   for pair in matplotlib:python3-matplotlib numpy:python3-numpy PIL:python3-pil; do
     /usr/bin/python3 -c "import ${pair%%:*}" 2>/dev/null || missing+=("${pair#*:}")

@@ -39,3 +39,7 @@ sph_rung(soa SoA serial verlet after float naive "Verlet's lists over nine float
 sph_rung(gather Gather serial soa after float naive "SoA with full lists: each particle sums its own list and writes only itself")
 sph_rung(simd SIMD serial gather after float f64 "Gather vectorised with Google Highway over sliced-ELLPACK lists: float sqrt, FMA, one division")
 sph_rung(simdpar SimdPar parallel simd after float f64 "SIMD on every core: one contiguous range of particles per thread, resized by its measured rate; the rebuild parallel too")
+sph_rung(idorder IdOrder parallel simdpar after float f64 "SimdPar with every neighbour list sorted by the neighbours' original indices, so no sum depends on memory order")
+
+# Past one machine: distributed memory (README "On many machines: MPI"). sph-mpi runs under mpirun.
+sph_rung(mpi MPI parallel idorder after float f64 "IdOrder on slabs of grid columns, one per MPI rank: ghosts every step, migration at each rebuild, IdOrder's bits at any rank count")

@@ -282,6 +282,7 @@ struct ChunkedRuns {
     });
   }
   [[nodiscard]] const std::uint32_t* run(std::size_t s) const { return buffers[s / chunk].data() + local_start[s]; }
+  [[nodiscard]] std::uint32_t* run(std::size_t s) { return buffers[s / chunk].data() + local_start[s]; }
   [[nodiscard]] std::size_t bytes() const {
     std::size_t total = (local_start.capacity() + length.capacity()) * 4;
     for (const auto& b : buffers) total += b.capacity() * 4;
@@ -347,7 +348,9 @@ class SoaListRung final : public Simulation<float> {
     const FilterLimits filter = FilterLimits::from(limits);
     const std::size_t n = p.n;
     double largest = largest_displacement2_;
-    std::size_t first_bad = n;  // smallest slot the exact check refused
+    // The exact check's failure with the smallest original index, as a rung that checks in original order
+    // reports it (and the same at any thread or rank count: the MPI rung's slabs hold another order).
+    std::size_t first_bad = std::numeric_limits<std::size_t>::max();
     std::optional<CheckFailure> failure;
     share_.prepare(p.padded(), Threaded ? omp_get_max_threads() : 1);
     with_walls(params_.physics().walls, [&](auto walls) {
@@ -409,12 +412,14 @@ class SoaListRung final : public Simulation<float> {
     if (checked_) return failure_;  // run inside integrate's pass
     const CheckLimits limits = params_.check_limits();
     const SoaParticles& p = current_;
+    std::optional<CheckFailure> first;  // the failure with the smallest original index, as in integrate
     for (std::size_t i = 0; i < p.n; ++i) {
+      if (first && p.ids[i] > first->particle) continue;
       if (auto failure = check_particle(p.ids[i], p.x[i], p.y[i], p.vx[i], p.vy[i], p.vxh[i], p.vyh[i], p.ax[i],
                                         p.ay[i], p.rho[i], limits))
-        return failure;
+        first = std::move(failure);
     }
-    return std::nullopt;
+    return first;
   }
 
   void store(ParticleState<float>& out) const override {
@@ -483,7 +488,7 @@ class SoaListRung final : public Simulation<float> {
                                 p.rho[i], limits);
     if (!exact) return;
 #pragma omp critical(sph_soa_lists_check)
-    if (i < first_bad) first_bad = i, failure = std::move(exact);
+    if (p.ids[i] < first_bad) first_bad = p.ids[i], failure = std::move(exact);
   }
 
   // Stable counting sort of the slots by box rank, every field permuted, then the Traversal's lists.
@@ -675,8 +680,79 @@ struct FullListTraversal : CsrLists<OtherSlots> {
   }
 };
 
-/// SIMD: full lists in sliced ELLPACK (common/simd_kernels.hpp), walked by the Highway kernels.
-struct SellTraversal {
+/// The Highway kernels' constants from the shared ones.
+inline SimdConstants simd_constants(const KernelConstants<float>& K) {
+  SimdConstants S;
+  S.h2 = K.h2;
+  S.inv_h = 1.0f / K.h;
+  S.density_scale = K.density_scale;
+  S.self_density = static_cast<float>(K.self_density);
+  S.force_scale = K.force_scale;
+  S.pressure_scale = K.pressure_scale;
+  S.viscosity_scale = K.viscosity_scale;
+  S.twice_rest_density = K.twice_rest_density;
+  S.gravity = K.gravity;
+  S.viscous = K.viscous;
+  return S;
+}
+
+/// Sorts every particle's run by its neighbours' original indices (insertion sort: runs are a few to a few
+/// dozen entries), so that each particle's sums run in an order that depends on who its neighbours are, not on
+/// where they sit in memory (IdOrder; the MPI rung, whose slabs hold the particles in another order).
+template <bool Threaded>
+inline void sort_runs_by_identity(ChunkedRuns& runs, const std::uint32_t* ids, std::size_t n, std::size_t chunk) {
+#pragma omp parallel if (Threaded)
+  for_chunks<Threaded>(n, chunk, [&](std::size_t lo, std::size_t hi) {
+    for (std::size_t s = lo; s < hi; ++s) {
+      std::uint32_t* run = runs.run(s);
+      for (std::int32_t k = 1; k < runs.length[s]; ++k) {
+        const std::uint32_t t = run[k];
+        std::int32_t m = k;
+        for (; m > 0 && ids[run[m - 1]] > ids[t]; --m) run[m] = run[m - 1];
+        run[m] = t;
+      }
+    }
+  });
+}
+
+/// Lays the runs of particles [0, n) out as sliced ELLPACK over `padded` slots (whole groups): each group as
+/// wide as its longest run, shorter lists padded with the particle's own index (masked by length). Returns
+/// the number of real entries.
+template <bool Threaded>
+inline std::size_t lay_out_sell(const ChunkedRuns& runs, std::size_t n, std::size_t padded, std::size_t chunk,
+                                SellLists& lists) {
+  const std::size_t groups = padded / kSimdGroup;
+  lists.length = runs.length;
+  lists.length.resize(padded, 0);
+  lists.start.resize(groups + 1);
+  lists.start[0] = 0;
+  std::size_t real_entries = 0;
+  for (std::size_t g = 0; g < groups; ++g) {
+    std::int32_t width = 0;
+    for (std::size_t l = 0; l < kSimdGroup; ++l) width = std::max(width, lists.length[g * kSimdGroup + l]);
+    lists.start[g + 1] = lists.start[g] + static_cast<std::uint32_t>(width) * kSimdGroup;
+  }
+  for (std::size_t s = 0; s < n; ++s) real_entries += static_cast<std::size_t>(lists.length[s]);
+  lists.index.resize(lists.start[groups]);
+#pragma omp parallel if (Threaded)
+  for_chunks<Threaded>(padded, chunk, [&](std::size_t lo, std::size_t hi) {
+    for (std::size_t s = lo; s < hi; ++s) {
+      const std::size_t g = s / kSimdGroup, lane = s % kSimdGroup;
+      std::int32_t* column = lists.index.data() + lists.start[g] + lane;
+      std::size_t k = 0;
+      if (s < n)
+        for (const std::uint32_t *t = runs.run(s), *end = t + lists.length[s]; t != end; ++t)
+          column[kSimdGroup * k++] = static_cast<std::int32_t>(*t);
+      for (; k < lists.width(g); ++k) column[kSimdGroup * k] = static_cast<std::int32_t>(s);  // masked padding
+    }
+  });
+  return real_entries;
+}
+
+/// SIMD: full lists in sliced ELLPACK (common/simd_kernels.hpp), walked by the Highway kernels. ByIdentity
+/// (IdOrder): each list sorted by the neighbours' original indices before it is laid out.
+template <bool ByIdentity>
+struct SellTraversalT {
   static constexpr bool kFullLists = true;
   static constexpr bool kSimdIntegrate = true;  // the integrate-and-check pass in Highway too
   ChunkedRuns runs;
@@ -688,48 +764,16 @@ struct SellTraversal {
   void build(const ListBuildInput& in, std::size_t chunk, ThreadedTag) {
     constexpr bool threaded = ThreadedTag::value;
     const std::size_t n = in.particles.n, padded = in.particles.padded();
-    const std::size_t groups = padded / kSimdGroup;
     runs.collect<threaded>(in, chunk, [](std::size_t s, std::uint32_t t) { return t != s; });
-    lists.length = runs.length;
-    lists.start.resize(groups + 1);
-    lists.start[0] = 0;
-    real_entries = 0;
-    for (std::size_t g = 0; g < groups; ++g) {
-      std::int32_t width = 0;
-      for (std::size_t l = 0; l < kSimdGroup; ++l) width = std::max(width, lists.length[g * kSimdGroup + l]);
-      lists.start[g + 1] = lists.start[g] + static_cast<std::uint32_t>(width) * kSimdGroup;
-    }
-    for (std::size_t s = 0; s < n; ++s) real_entries += static_cast<std::size_t>(lists.length[s]);
-    lists.index.resize(lists.start[groups]);
-#pragma omp parallel if (threaded)
-    for_chunks<threaded>(padded, chunk, [&](std::size_t lo, std::size_t hi) {
-      for (std::size_t s = lo; s < hi; ++s) {
-        const std::size_t g = s / kSimdGroup, lane = s % kSimdGroup;
-        std::int32_t* column = lists.index.data() + lists.start[g] + lane;
-        std::size_t k = 0;
-        if (s < n)
-          for (const std::uint32_t *t = runs.run(s), *end = t + lists.length[s]; t != end; ++t)
-            column[kSimdGroup * k++] = static_cast<std::int32_t>(*t);
-        for (; k < lists.width(g); ++k) column[kSimdGroup * k] = static_cast<std::int32_t>(s);  // masked padding
-      }
-    });
+    if constexpr (ByIdentity) sort_runs_by_identity<threaded>(runs, in.particles.ids.data(), n, chunk);
+    real_entries = lay_out_sell<threaded>(runs, n, padded, chunk, lists);
   }
 
   template <class ThreadedTag>
   void forces(SoaParticles& p, const KernelConstants<float>& K, AdaptivePartition& share, PhaseStopwatch& watch,
               ThreadedTag) {
     constexpr bool threaded = ThreadedTag::value;
-    SimdConstants S;
-    S.h2 = K.h2;
-    S.inv_h = 1.0f / K.h;
-    S.density_scale = K.density_scale;
-    S.self_density = static_cast<float>(K.self_density);
-    S.force_scale = K.force_scale;
-    S.pressure_scale = K.pressure_scale;
-    S.viscosity_scale = K.viscosity_scale;
-    S.twice_rest_density = K.twice_rest_density;
-    S.gravity = K.gravity;
-    S.viscous = K.viscous;
+    const SimdConstants S = simd_constants(K);
     xy.resize(2 * p.padded());
     vxy.resize(2 * p.padded());
     const PairStreams streams{p.x.data(), p.y.data(), p.vx.data(), p.vy.data(), xy.data(), vxy.data()};
@@ -773,5 +817,7 @@ struct SellTraversal {
            runs.bytes();
   }
 };
+
+using SellTraversal = SellTraversalT<false>;
 
 }  // namespace sph

@@ -1,0 +1,65 @@
+// The few collective operations a domain-decomposed rung needs (variants/mpi.cpp), behind an interface, so
+// that the same rung runs in-process on one rank (OneRank below: the registry, the ladder tests and the
+// benchmark, with no MPI library) and on many under mpirun (MpiRanks in variants/mpi_main.cpp, the only
+// file that includes <mpi.h>). Every call is collective: all ranks make it, in the same order.
+#pragma once
+
+#include <cstddef>
+#include <cstring>
+#include <type_traits>
+#include <vector>
+
+namespace sph {
+
+class Ranks {
+ public:
+  virtual ~Ranks() = default;
+  [[nodiscard]] virtual int rank() const = 0;
+  [[nodiscard]] virtual int size() const = 0;
+
+  /// All-to-all with a variable count per pair: send[q] goes to rank q, recv[q] arrives from rank q.
+  virtual void exchange(const std::vector<std::vector<std::byte>>& send, std::vector<std::vector<std::byte>>& recv) = 0;
+  /// Element-wise maximum over the ranks, in place (the same vector length on every rank).
+  virtual void max(std::vector<double>& values) = 0;
+  /// Element-wise sum over the ranks, in place.
+  virtual void sum(std::vector<long long>& values) = 0;
+  /// root's bytes to every rank (the same length must be known to all: send it first if not).
+  virtual void broadcast(std::vector<std::byte>& bytes, int root) = 0;
+  /// Every rank's bytes, concatenated in rank order, at rank 0 (empty elsewhere).
+  virtual void gather(const std::vector<std::byte>& mine, std::vector<std::byte>& at_root) = 0;
+};
+
+/// One rank, no communication: what is sent to rank 0 arrives from rank 0.
+class OneRank final : public Ranks {
+ public:
+  [[nodiscard]] int rank() const override { return 0; }
+  [[nodiscard]] int size() const override { return 1; }
+  void exchange(const std::vector<std::vector<std::byte>>& send, std::vector<std::vector<std::byte>>& recv) override {
+    recv = send;
+  }
+  void max(std::vector<double>&) override {}
+  void sum(std::vector<long long>&) override {}
+  void broadcast(std::vector<std::byte>&, int) override {}
+  void gather(const std::vector<std::byte>& mine, std::vector<std::byte>& at_root) override { at_root = mine; }
+};
+
+/// Appends a trivially copyable value's bytes.
+template <class T>
+inline void put(std::vector<std::byte>& out, const T& value) {
+  static_assert(std::is_trivially_copyable_v<T>);
+  const std::size_t at = out.size();
+  out.resize(at + sizeof(T));
+  std::memcpy(out.data() + at, &value, sizeof(T));
+}
+
+/// Reads the value at `at` and advances it.
+template <class T>
+inline T take(const std::vector<std::byte>& in, std::size_t& at) {
+  static_assert(std::is_trivially_copyable_v<T>);
+  T value;
+  std::memcpy(&value, in.data() + at, sizeof(T));
+  at += sizeof(T);
+  return value;
+}
+
+}  // namespace sph

@@ -1,0 +1,113 @@
+#!/usr/bin/env bash
+# The MPI rung under mpirun (issue 12): the same bytes as its single-process twin, IdOrder, at 1-4 ranks and
+# several thread counts; particles crossing slab edges, a rank with no particles, a particle carried past an
+# empty slab; a state check failing on one rank stops every rank with exit 3 and whole frames; bad input exits 2
+# on every rank before any work. Every mpirun is under a timeout, so a hung rank fails the test instead of CI.
+# Usage: tests/mpi_ranks.sh BUILD_DIR
+set -uo pipefail
+bin="$1/bin"
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+failures=0
+fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+
+if ! command -v mpirun >/dev/null; then
+  echo "FAIL: mpirun not found (scripts/deps.sh installs openmpi-bin)"
+  exit 1
+fi
+if ! ldd "$bin/sph-mpi" | grep -q libmpi; then
+  echo "FAIL: $bin/sph-mpi is not linked with MPI (was libopenmpi-dev present when CMake ran?)"
+  exit 1
+fi
+
+# Root in CI containers; two cores: more ranks than cores must be allowed, and waiting ranks must not spin.
+mpi=(timeout 120 mpirun --oversubscribe --mca mpi_yield_when_idle 1 -x OMP_WAIT_POLICY=passive)
+[ "$(id -u)" -eq 0 ] && mpi+=(--allow-run-as-root)
+export OMP_WAIT_POLICY=passive
+
+json_field() { /usr/bin/python3 -c "import json,sys; d=json.load(open(sys.argv[1])); print(eval(sys.argv[2]))" "$@"; }
+
+# run NAME RANKS THREADS ARGS...: sph-mpi's frames in $work/NAME.out, its JSON in $work/NAME.json, status in rc
+run() {
+  local name=$1 ranks=$2 threads=$3
+  shift 3
+  "${mpi[@]}" -np "$ranks" -x OMP_NUM_THREADS="$threads" "$bin/sph-mpi" -o "$work/$name.out" --json "$@" \
+    >"$work/$name.json" 2>"$work/$name.err"
+  rc=$?
+}
+same_bytes() {  # same_bytes TWIN NAME WHAT
+  if ! cmp -s "$work/$1.out" "$work/$2.out"; then fail "$3: $2.out differs from the twin's $1.out"; return; fi
+  echo "ok: $3"
+}
+
+# --- the default dam: the twin at 1 and 2 threads, then 1-4 ranks ------------------------------------------------
+OMP_NUM_THREADS=1 "$bin/sph-idorder" -o "$work/twin.out" >/dev/null || fail "sph-idorder (1 thread) failed"
+OMP_NUM_THREADS=2 "$bin/sph-idorder" -o "$work/twin2.out" >/dev/null || fail "sph-idorder (2 threads) failed"
+same_bytes twin twin2 "IdOrder: the same bytes on 1 and 2 threads"
+# The comparison can fail: SimdPar, the same arithmetic with lists in memory order, differs from its twin.
+"$bin/sph-simdpar" -o "$work/simdpar.out" >/dev/null || fail "sph-simdpar failed"
+if cmp -s "$work/twin.out" "$work/simdpar.out"; then fail "SimdPar wrote IdOrder's bytes: the comparison tells nothing"; fi
+for spec in "1 2" "2 1" "2 2" "3 1" "4 1"; do
+  set -- $spec
+  run "dam_r$1_t$2" "$1" "$2"
+  [ "$rc" -eq 0 ] || fail "default dam at $1 ranks x $2 threads: exit $rc: $(tail -3 "$work/dam_r$1_t$2.err")"
+  same_bytes twin "dam_r$1_t$2" "default dam, $1 ranks x $2 threads: IdOrder's bytes"
+done
+[ "$(json_field "$work/dam_r4_t1.json" 'd["ranks"]')" = 4 ] || fail "the JSON does not say 4 ranks"
+
+# --- a flow that crosses slab edges every few steps (h = 0.02, 1,900 particles, 2,000 steps) --------------------
+flow=(-s 0.02 -F 50 -f 40)
+OMP_NUM_THREADS=2 "$bin/sph-idorder" "${flow[@]}" -o "$work/flow.out" >/dev/null || fail "sph-idorder flow failed"
+for spec in "2 2" "3 1" "4 1"; do
+  set -- $spec
+  run "flow_r$1" "$1" "$2" "${flow[@]}"
+  [ "$rc" -eq 0 ] || fail "flow at $1 ranks: exit $rc"
+  same_bytes flow "flow_r$1" "dam at h = 0.02, $1 ranks: IdOrder's bytes"
+  migrated=$(json_field "$work/flow_r$1.json" 'd["decomposition"]["migrated"]')
+  rebuilds=$(json_field "$work/flow_r$1.json" 'd["decomposition"]["rebuilds"]')
+  [ "$migrated" -gt 0 ] && [ "$rebuilds" -gt 20 ] ||
+    fail "flow at $1 ranks: expected particles to migrate at many rebuilds, got $migrated over $rebuilds"
+done
+
+# --- fixed slabs: rank 1 owns no column at all, so particles leaving rank 0 go straight to rank 2 (past a slab);
+# --- and rank 2 of the second cut starts with no particles -----------------------------------------------------
+run empty_middle 4 1 "${flow[@]}" --slabs 0.3,0.3,0.6
+[ "$rc" -eq 0 ] || fail "an empty middle slab: exit $rc: $(tail -3 "$work/empty_middle.err")"
+same_bytes flow empty_middle "4 ranks, rank 1 with no column: IdOrder's bytes"
+[ "$(json_field "$work/empty_middle.json" 'd["decomposition"]["first_columns"][1] == d["decomposition"]["first_columns"][2]')" = True ] ||
+  fail "--slabs 0.3,0.3,0.6 did not leave rank 1 without columns"
+[ "$(json_field "$work/empty_middle.json" 'd["decomposition"]["migrated_past_a_slab"]')" -gt 0 ] ||
+  fail "no particle was carried past the empty slab"
+run empty_right 4 1 "${flow[@]}" --slabs 0.2,0.9,0.95
+[ "$rc" -eq 0 ] || fail "empty right slabs: exit $rc"
+same_bytes flow empty_right "4 ranks, the two right slabs empty at the start: IdOrder's bytes"
+
+# --- a state check failing on one rank stops every rank: exit 3, whole frames, the twin's bytes and message -----
+blow=(-k 1e6 -f 10)
+OMP_NUM_THREADS=1 "$bin/sph-idorder" "${blow[@]}" -o "$work/blow.out" >/dev/null 2>"$work/blow.err"
+[ $? -eq 3 ] || fail "the twin's blow-up did not exit 3"
+run blow_r2 2 1 "${blow[@]}"
+[ "$rc" -eq 3 ] || fail "a blow-up under 2 ranks: exit $rc, expected 3"
+same_bytes blow blow_r2 "a failed check at 2 ranks: the twin's frames, whole"
+twin_message=$(grep -o 'state check failed at step [^:]*: particle [0-9]*' "$work/blow.err")
+mpi_message=$(grep -o 'state check failed at step [^:]*: particle [0-9]*' "$work/blow_r2.err")
+if [ -z "$twin_message" ] || [ "$twin_message" != "$mpi_message" ]; then
+  fail "the failure message differs: twin '$twin_message', 2 ranks '$mpi_message'"
+fi
+
+# --- bad input: exit 2 on every rank, before any output is created ---------------------------------------------
+for bad in "-s -1" "--slabs 0.5,0.4,0.9" "--slabs 0.5" "--slabs 0.2,x,0.9" "--scene nowhere"; do
+  rm -f "$work/bad.out"
+  # shellcheck disable=SC2086
+  "${mpi[@]}" -np 4 -x OMP_NUM_THREADS=1 "$bin/sph-mpi" $bad -o "$work/bad.out" >"$work/bad.txt" 2>&1
+  code=$?
+  [ "$code" -eq 2 ] || fail "'$bad' under 4 ranks: exit $code, expected 2"
+  [ ! -e "$work/bad.out" ] || fail "'$bad' created the output file"
+  [ "$(grep -c 'error:' "$work/bad.txt")" -eq 1 ] || fail "'$bad': expected one error line (from rank 0)"
+done
+
+if [ "$failures" -gt 0 ]; then
+  echo "$failures failure(s)"
+  exit 1
+fi
+echo "all MPI checks passed"

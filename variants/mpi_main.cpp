@@ -1,0 +1,144 @@
+// main() of sph-mpi: the MPI rung (variants/mpi.cpp) over MPI_COMM_WORLD, started by mpirun. Every rank
+// parses the same command line and places the same particles; rank 0 writes the frames and prints; bad input
+// exits 2 and a failed state check 3 on every rank, after MPI_Finalize, so that mpirun returns that status.
+// The only file that includes <mpi.h> (built when CMake finds MPI; otherwise sph-mpi is the one-rank rung).
+#include <mpi.h>
+
+#include <climits>
+#include <cstring>
+#include <iostream>
+#include <stdexcept>
+#include <string>
+
+#include "common/driver.hpp"
+#include "variants/mpi.hpp"
+
+namespace sph {
+namespace {
+
+void check(int status, const char* what) {
+  if (status != MPI_SUCCESS) throw std::runtime_error(std::string("MPI: ") + what + " failed");
+}
+
+int as_count(std::size_t bytes) {
+  if (bytes > static_cast<std::size_t>(INT_MAX)) throw std::runtime_error("MPI: a message over 2 GB");
+  return static_cast<int>(bytes);
+}
+
+class MpiRanks final : public Ranks {
+ public:
+  MpiRanks() {
+    MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
+    MPI_Comm_size(MPI_COMM_WORLD, &size_);
+  }
+  [[nodiscard]] int rank() const override { return rank_; }
+  [[nodiscard]] int size() const override { return size_; }
+
+  void exchange(const std::vector<std::vector<std::byte>>& send, std::vector<std::vector<std::byte>>& recv) override {
+    const auto n = static_cast<std::size_t>(size_);
+    std::vector<int> send_counts(n), recv_counts(n), send_at(n), recv_at(n);
+    std::size_t total = 0;
+    for (std::size_t q = 0; q < n; ++q)
+      send_counts[q] = as_count(send[q].size()), send_at[q] = as_count(total), total += send[q].size();
+    packed_.resize(total);
+    for (std::size_t q = 0; q < n; ++q)
+      if (!send[q].empty()) std::memcpy(packed_.data() + send_at[q], send[q].data(), send[q].size());
+    check(MPI_Alltoall(send_counts.data(), 1, MPI_INT, recv_counts.data(), 1, MPI_INT, MPI_COMM_WORLD), "MPI_Alltoall");
+    std::size_t received = 0;
+    for (std::size_t q = 0; q < n; ++q)
+      recv_at[q] = as_count(received), received += static_cast<std::size_t>(recv_counts[q]);
+    unpacked_.resize(received);
+    check(MPI_Alltoallv(packed_.data(), send_counts.data(), send_at.data(), MPI_BYTE, unpacked_.data(),
+                        recv_counts.data(), recv_at.data(), MPI_BYTE, MPI_COMM_WORLD),
+          "MPI_Alltoallv");
+    recv.resize(n);
+    for (std::size_t q = 0; q < n; ++q)
+      recv[q].assign(unpacked_.begin() + recv_at[q], unpacked_.begin() + recv_at[q] + recv_counts[q]);
+  }
+  void max(std::vector<double>& values) override {
+    check(MPI_Allreduce(MPI_IN_PLACE, values.data(), as_count(values.size()), MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD),
+          "MPI_Allreduce");
+  }
+  void sum(std::vector<long long>& values) override {
+    check(MPI_Allreduce(MPI_IN_PLACE, values.data(), as_count(values.size()), MPI_LONG_LONG, MPI_SUM, MPI_COMM_WORLD),
+          "MPI_Allreduce");
+  }
+  void broadcast(std::vector<std::byte>& bytes, int root) override {
+    check(MPI_Bcast(bytes.data(), as_count(bytes.size()), MPI_BYTE, root, MPI_COMM_WORLD), "MPI_Bcast");
+  }
+  void gather(const std::vector<std::byte>& mine, std::vector<std::byte>& at_root) override {
+    const int count = as_count(mine.size());
+    std::vector<int> counts(static_cast<std::size_t>(size_)), at(static_cast<std::size_t>(size_));
+    check(MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, MPI_COMM_WORLD), "MPI_Gather");
+    std::size_t total = 0;
+    for (int q = 0; q < size_; ++q) at[q] = as_count(total), total += static_cast<std::size_t>(counts[q]);
+    at_root.resize(rank_ == 0 ? total : 0);
+    check(MPI_Gatherv(mine.data(), count, MPI_BYTE, at_root.data(), counts.data(), at.data(), MPI_BYTE, 0,
+                      MPI_COMM_WORLD),
+          "MPI_Gatherv");
+  }
+
+ private:
+  int rank_ = 0, size_ = 1;
+  std::vector<std::byte> packed_, unpacked_;
+};
+
+MpiRanks* world = nullptr;
+std::vector<double> fixed_edges;  // --slabs
+
+std::unique_ptr<Simulation<float>> make_on_world(const RungConfig& config) {
+  return make_slab_rung(config, *world, fixed_edges);
+}
+
+bool all_ok(bool ok_here) {
+  int ok = ok_here ? 1 : 0;
+  MPI_Allreduce(MPI_IN_PLACE, &ok, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
+  return ok == 1;
+}
+
+}  // namespace
+}  // namespace sph
+
+int main(int argc, char** argv) {
+  // Threads inside a rank (OpenMP) never call MPI: only the main thread does.
+  int provided = 0;
+  MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided);
+  int status = sph::kExitBadInput;
+  {
+    sph::MpiRanks ranks;
+    sph::world = &ranks;
+    const sph::RunRole role{ranks.rank() == 0, ranks.size(), &sph::all_ok};
+    // sph-mpi's own option, taken out before the shared parser sees the rest.
+    std::vector<const char*> rest{argv[0]};
+    std::string slabs;
+    bool help = false;
+    for (int i = 1; i < argc; ++i) {
+      const std::string arg = argv[i];
+      if (arg == "--slabs" && i + 1 < argc)
+        slabs = argv[++i];
+      else if (arg.rfind("--slabs=", 0) == 0)
+        slabs = arg.substr(8);
+      else
+        rest.push_back(argv[i]), help = help || arg == "-h" || arg == "--help";
+    }
+    try {
+      if (!slabs.empty() && !help) sph::fixed_edges = sph::parse_slab_edges(slabs, ranks.size());
+      status = sph::run_driver<float>(static_cast<int>(rest.size()), rest.data(), sph::find_rung("mpi"),
+                                      &sph::make_on_world, role);
+      if (help && role.writes)
+        std::cout << "\nsph-mpi runs under mpirun: mpirun -np R sph-mpi [options] (-x OMP_NUM_THREADS=T for T threads "
+                     "per rank).\n  --slabs X1,..,X(R-1)  fix the slab edges at these x (nondecreasing, in [0, 1]; a "
+                     "slab may be empty)\n                       instead of balancing them by particle count at every "
+                     "list rebuild\n";
+    } catch (const sph::BadInput& e) {  // identical on every rank: each exits 2, rank 0 says why
+      if (role.writes) std::cerr << "sph-mpi: error: " << e.what() << "\nRun 'sph-mpi --help' for the options.\n";
+      status = sph::kExitBadInput;
+    } catch (const std::exception& e) {
+      // Only an error on some ranks lands here (the others may be waiting in a collective): stop them all.
+      std::fprintf(stderr, "sph-mpi: rank %d: %s\n", ranks.rank(), e.what());
+      MPI_Abort(MPI_COMM_WORLD, sph::kExitBadInput);
+    }
+  }
+  MPI_Finalize();
+  return status;
+}
