@@ -7,6 +7,7 @@ add_executable(sph_tests
   test_compare.cpp
   test_ladder.cpp
   test_lists.cpp
+  test_mpi.cpp
   test_parallel.cpp
   test_physics.cpp
   test_readers.cpp

@@ -1,0 +1,302 @@
+#!/usr/bin/env python3
+"""Strong and weak scaling of the MPI rung, and a cost model for a cluster: `make sweep-mpi`.
+
+    bench/mpi.py BUILD [--sizes 0.0025,0.00125,0.000625] [--ranks 1,2,3,4] [--weak-h 0.0025]
+                       [--particle-steps 2e7] [--reps 3] [--csv build/results/mpi.csv] [--readme PAGE ...]
+
+Every point runs `mpirun -np R sph-mpi` with one OpenMP thread per rank (pure MPI), on the dam break from
+its initial lattice, dt = 1e-4 min(1, h / 0.01) (the ladder's scaling of the step), for about
+--particle-steps particle-steps, writing its first and last frame (so rank 0's gather and write are in the
+output phase). Beside each size, the single-process twin IdOrder on 1 and 2 threads and sph-mpi on one
+rank with 2 threads (hybrid) run the same workload. Rank 0's --json gives the step split: compute (bin,
+lists, density, force, integrate, check), halo (the ghosts' exchange every step, including the wait for the
+slower rank), migrate (at list rebuilds) and output; and the decomposition: ghosts, bytes sent.
+
+- strong scaling: each --sizes h at every --ranks count;
+- weak scaling: particles per rank fixed at --weak-h's count (h / sqrt(R) at R ranks);
+- the model (written out in the page): per rank and step, compute c n / P, plus the halo exchanges, with
+  this machine's measured c and ghost count per slab edge, and an assumed cluster network.
+
+This VM has 2 cores: beyond 2 ranks the ranks share cores (oversubscribed); those rows say so.
+Medians of --reps runs, interleaved (every configuration once, then again).
+"""
+import argparse
+import csv
+import json
+import math
+import os
+import platform
+import shutil
+import statistics
+import subprocess
+import sys
+import tempfile
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from readme_table import add_pages_argument, commit_and_date, splice  # noqa: E402
+
+COMPUTE = ["bin", "lists", "density", "force", "integrate", "check"]
+GHOST_BYTES_PER_STEP = 20  # a ghost's x, y, vx, vy before the density pass and rho before the force pass
+# The cluster the model assumes (a typical InfiniBand HDR / 100 GbE fabric): per message, and per byte.
+LATENCY_S = 1.5e-6
+BANDWIDTH_B_PER_S = 12.5e9
+MODEL_RANKS = [8, 16, 32, 64, 128, 256]
+MODEL_N_PER_RANK = [1e4, 1e5, 1e6]
+
+
+def log(msg):
+    print(f"mpi: {msg}", file=sys.stderr, flush=True)
+
+
+def die(msg):
+    print(f"mpi: error: {msg}", file=sys.stderr)
+    sys.exit(2)
+
+
+def floats(text, what):
+    try:
+        values = [float(s) for s in text.split(",") if s]
+    except ValueError:
+        die(f"{what} takes comma-separated numbers, got '{text}'")
+    if not values:
+        die(f"{what} is empty")
+    return values
+
+
+def dt_for(h):
+    return 1e-4 * min(1.0, h / 0.01)
+
+
+def estimated_n(h):
+    """About the dam break's count at size h (a lattice h / 1.3 apart over 0.5 x 0.5), to size the runs."""
+    return (0.5 * 1.3 / h) ** 2
+
+
+def run(cmd, env):
+    r = subprocess.run(cmd, capture_output=True, text=True, env=env)
+    if r.returncode != 0:
+        die(f"{' '.join(cmd)} failed (exit {r.returncode}): {r.stderr.strip()[-600:]}")
+    try:
+        return json.loads(r.stdout.strip().splitlines()[-1])
+    except (ValueError, IndexError):
+        die(f"{' '.join(cmd)} printed no JSON summary: {r.stdout[-300:]}")
+
+
+def point(build, kind, ranks, threads, h, steps, out, mpirun):
+    """One run; returns its JSON summary. kind: mpi (sph-mpi under mpirun), twin (sph-idorder) or simdpar (what
+    the twin's identity order costs: the same arithmetic, lists in memory order)."""
+    args = ["-s", f"{h:g}", "-t", f"{dt_for(h):g}", "-F", str(steps), "-f", "2", "-o", out, "--json"]
+    env = dict(os.environ, OMP_NUM_THREADS=str(threads), OMP_WAIT_POLICY="passive")
+    if kind in ("twin", "simdpar"):
+        return run([os.path.join(build, "bin", "sph-idorder" if kind == "twin" else "sph-simdpar")] + args, env)
+    cmd = mpirun + ["-np", str(ranks), "-x", f"OMP_NUM_THREADS={threads}", "-x", "OMP_WAIT_POLICY=passive"]
+    if ranks * threads > (os.cpu_count() or 1):
+        cmd += ["--oversubscribe", "--bind-to", "none", "--mca", "mpi_yield_when_idle", "1"]
+    elif threads > 1:
+        cmd += ["--bind-to", "none"]  # a rank's threads need more than the one core Open MPI would bind it to
+    return run(cmd + [os.path.join(build, "bin", "sph-mpi")] + args, env)
+
+
+def summarise(runs):
+    """The median run's split (by wall time) and its decomposition."""
+    runs = sorted(runs, key=lambda s: s["wall_s"])
+    m = runs[len(runs) // 2]
+    steps = m["steps"]
+    ph = m["phases_s"]
+    row = {"n": m["n"], "steps": steps, "wall_s": statistics.median(s["wall_s"] for s in runs),
+           "ms_per_step": 1e3 * statistics.median(s["wall_s"] for s in runs) / steps,
+           "compute_ms": 1e3 * sum(ph.get(p, 0) for p in COMPUTE) / steps,
+           "halo_ms": 1e3 * ph.get("halo", 0) / steps, "migrate_ms": 1e3 * ph.get("migrate", 0) / steps,
+           "output_ms": 1e3 * ph.get("output", 0) / steps, "reps": len(runs)}
+    row["M_particle_steps_per_s"] = m["n"] * steps / row["wall_s"] / 1e6
+    d = m.get("decomposition")
+    if d:
+        row.update({"ghosts": d["ghosts"], "bytes_per_step": (d["halo_bytes"] + d["migrate_bytes"]) / steps,
+                    "rebuilds": d["rebuilds"], "imbalance": d["imbalance"]})
+    return row
+
+
+def model(rows, h_model):
+    """Step time and efficiency at MODEL_RANKS for MODEL_N_PER_RANK, from the measured compute rate (one rank)
+    and ghosts per slab edge (two ranks) at h_model's size. Returns (rows, assumptions)."""
+    one = next(r for r in rows if r["study"] == "strong" and r["h"] == h_model and r["ranks"] == 1 and r["threads"] == 1)
+    two = next(r for r in rows if r["study"] == "strong" and r["h"] == h_model and r["ranks"] == 2 and r["threads"] == 1)
+    c = one["compute_ms"] * 1e-3 / one["n"]  # seconds per particle-step on one core
+    # Two ranks have one edge, each side holding its neighbour's band: ghosts = 2 bands. A band is one column of
+    # the list grid, the full water height: it grows as sqrt(n) (the column is R wide, R ~ h ~ 1 / sqrt(n)).
+    band_per_sqrt_n = two["ghosts"] / 2 / math.sqrt(two["n"])
+    out = []
+    for n_rank in MODEL_N_PER_RANK:
+        for p in MODEL_RANKS:
+            n = n_rank * p
+            band = band_per_sqrt_n * math.sqrt(n)
+            compute = c * n_rank
+            # Two halo exchanges per step, each rank sending one band to each of its two neighbours and
+            # receiving two; plus the check's and the skin rule's allreduce (log2 P latencies).
+            wire = 2 * 2 * band * (GHOST_BYTES_PER_STEP / 2) / BANDWIDTH_B_PER_S
+            allreduce = math.log2(p) * LATENCY_S
+            as_built = compute + 2 * (2 * (p - 1) * LATENCY_S) + wire + allreduce  # all-to-all counts + data
+            neighbours = compute + 2 * (2 * 2 * LATENCY_S) + wire + allreduce      # two neighbours only
+            out.append({"n_per_rank": n_rank, "ranks": p, "n": n, "ghosts_per_rank": 2 * band,
+                        "compute_us": 1e6 * compute, "as_built_us": 1e6 * as_built, "neighbour_us": 1e6 * neighbours,
+                        "efficiency_as_built": compute / as_built, "efficiency_neighbour": compute / neighbours})
+    return out, {"c_ns": 1e9 * c, "band_per_sqrt_n": band_per_sqrt_n, "h": h_model, "n": one["n"]}
+
+
+def crossover(c, band_per_sqrt_n, p, neighbour_only):
+    """n per rank where the halo (latency and wire) equals the compute at p ranks (bisection on log n)."""
+    def halo(n_rank):
+        band = band_per_sqrt_n * math.sqrt(n_rank * p)
+        latency = 2 * (2 * 2 if neighbour_only else 2 * (p - 1)) * LATENCY_S + math.log2(p) * LATENCY_S
+        return latency + 2 * 2 * band * (GHOST_BYTES_PER_STEP / 2) / BANDWIDTH_B_PER_S
+    lo, hi = 1.0, 1e9
+    for _ in range(100):
+        mid = math.sqrt(lo * hi)
+        if c * mid > halo(mid):
+            hi = mid
+        else:
+            lo = mid
+    return hi
+
+
+def tables(rows, model_rows, assumptions, stamp, machine, cores):
+    def label(r):
+        what = {"mpi": f"{r['ranks']} rank{'s' if r['ranks'] > 1 else ''} x {r['threads']} thread{'s' if r['threads'] > 1 else ''}",
+                "twin": f"IdOrder, {r['threads']} thread{'s' if r['threads'] > 1 else ''}",
+                "simdpar": f"SimdPar, {r['threads']} thread{'s' if r['threads'] > 1 else ''}"}[r["kind"]]
+        return what + (" (oversubscribed)" if r["ranks"] * r["threads"] > cores else "")
+
+    lines = []
+    for study, title in (("strong", "Strong scaling"), ("weak", "Weak scaling")):
+        lines += [f"**{title}** " + ("(fixed n)" if study == "strong" else "(particles per rank fixed)") + ":", "",
+                  "| n | run | ms/step | M particle-steps/s | x 1 rank | compute | halo | migrate | output (ms/step) "
+                  "| ghosts | KB sent/step |",
+                  "|---|---|---|---|---|---|---|---|---|---|---|"]
+        for r in [r for r in rows if r["study"] == study]:
+            base = next((b for b in rows if b["study"] == study and b["kind"] == "mpi" and b["ranks"] == 1
+                         and b["threads"] == 1 and (b["h"] == r["h"] if study == "strong" else True)), None)
+            if study == "strong":
+                speedup = f"{base['ms_per_step'] / r['ms_per_step']:.2f}x" if base else ""
+            else:  # weak: efficiency = time at 1 rank / time at R ranks
+                speedup = f"{base['ms_per_step'] / r['ms_per_step']:.2f} (efficiency)" if base else ""
+            lines.append(
+                f"| {r['n']:,} | {label(r)} | {r['ms_per_step']:.3g} | {r['M_particle_steps_per_s']:.1f} | {speedup} | "
+                f"{r['compute_ms']:.3g} | {r['halo_ms']:.3g} | {r['migrate_ms']:.3g} | {r['output_ms']:.3g} | "
+                f"{r.get('ghosts', '') if r['kind'] == 'mpi' else ''} | "
+                f"{(r['bytes_per_step'] / 1e3):.1f} |" if r["kind"] == "mpi" else
+                f"| {r['n']:,} | {label(r)} | {r['ms_per_step']:.3g} | {r['M_particle_steps_per_s']:.1f} | {speedup} | "
+                f"{r['compute_ms']:.3g} | | | {r['output_ms']:.3g} | | |")
+        lines.append("")
+    lines.append(f"Rank 0's phases, medians of {rows[0]['reps']} runs; the halo column includes the wait for the slower "
+                 f"rank. {machine} ({cores} cores), {stamp}. Every row is in the CSV.")
+    scaling = "\n".join(lines)
+
+    c, band = assumptions["c_ns"] * 1e-9, assumptions["band_per_sqrt_n"]
+    head = "| n per rank | " + " | ".join(f"{p} ranks" for p in MODEL_RANKS) + " |"
+    m = [f"Projected parallel efficiency (compute / step time) on a cluster, as built (all-to-all) / with "
+         f"neighbour-only exchanges:", "", head, "|---|" + "---|" * len(MODEL_RANKS)]
+    for n_rank in MODEL_N_PER_RANK:
+        cells = []
+        for p in MODEL_RANKS:
+            r = next(x for x in model_rows if x["n_per_rank"] == n_rank and x["ranks"] == p)
+            cells.append(f"{100 * r['efficiency_as_built']:.0f}% / {100 * r['efficiency_neighbour']:.0f}%")
+        lines_ = f"| {n_rank:,.0f} | " + " | ".join(cells) + " |"
+        m.append(lines_)
+    m.append("")
+    cross = ", ".join(f"{p} ranks: {crossover(c, band, p, False):,.0f} / {crossover(c, band, p, True):,.0f}"
+                      for p in (8, 64, 256))
+    m.append(f"The halo exchange takes as long as the compute below these particles per rank (as built / "
+             f"neighbour-only): {cross}.")
+    m.append("")
+    m.append(f"Measured here (h = {assumptions['h']:g}, n = {assumptions['n']:,}): compute c = "
+             f"{assumptions['c_ns']:.1f} ns per particle-step on one core (one rank); a slab edge's band holds "
+             f"{band:.3f} sqrt(n) particles (ghosts at 2 ranks / 2). Assumed network: latency "
+             f"{1e6 * LATENCY_S:g} us per message, {BANDWIDTH_B_PER_S / 1e9:g} GB/s per link; "
+             f"{GHOST_BYTES_PER_STEP} bytes per ghost per step. {stamp}.")
+    return scaling, "\n".join(m)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("build")
+    ap.add_argument("--sizes", default="0.0025,0.00125,0.000625", help="h of the strong-scaling sizes")
+    ap.add_argument("--ranks", default="1,2,3,4")
+    ap.add_argument("--weak-h", type=float, default=0.0025, help="h at one rank of the weak-scaling series")
+    ap.add_argument("--particle-steps", type=float, default=2e7, help="about this many per run")
+    ap.add_argument("--reps", type=int, default=3)
+    ap.add_argument("--csv", default="build/results/mpi.csv")
+    ap.add_argument("--model-csv", default=None, help="default: the CSV's name with _model")
+    add_pages_argument(ap)
+    args = ap.parse_args()
+    sizes = floats(args.sizes, "--sizes")
+    try:
+        ranks = [int(r) for r in args.ranks.split(",") if r]
+    except ValueError:
+        die(f"--ranks takes comma-separated integers, got '{args.ranks}'")
+    if not ranks or min(ranks) < 1 or 1 not in ranks or 2 not in ranks:
+        die("--ranks must include 1 and 2 (the speedups and the model are measured against them)")
+    if any(not 0 < h <= 0.1 for h in sizes + [args.weak_h]):
+        die("sizes must be in (0, 0.1]")
+    if args.reps < 1:
+        die("--reps must be at least 1")
+    for exe in ("sph-mpi", "sph-idorder", "sph-simdpar"):
+        if not os.access(os.path.join(args.build, "bin", exe), os.X_OK):
+            die(f"{args.build}/bin/{exe} not found (build first)")
+    if not shutil.which("mpirun"):
+        die("mpirun not found (scripts/deps.sh installs openmpi-bin)")
+    mpirun = ["mpirun"] + (["--allow-run-as-root"] if os.geteuid() == 0 else [])
+    cores = os.cpu_count() or 1
+    commit, date = commit_and_date()
+    stamp = f"commit `{commit or 'unknown'}`, {date}"
+    machine = next((line.split(":", 1)[1].strip() for line in open("/proc/cpuinfo") if line.startswith("model name")),
+                   platform.processor()) if os.path.exists("/proc/cpuinfo") else platform.processor()
+
+    configs = []  # (study, kind, ranks, threads, h)
+    for h in sizes:
+        configs += [("strong", "simdpar", 1, 1, h), ("strong", "simdpar", 1, 2, h)]
+        configs += [("strong", "twin", 1, 1, h), ("strong", "twin", 1, 2, h), ("strong", "mpi", 1, 2, h)]
+        configs += [("strong", "mpi", r, 1, h) for r in ranks]
+    configs += [("weak", "mpi", r, 1, args.weak_h / math.sqrt(r)) for r in ranks]
+    configs = list(dict.fromkeys(configs))
+    results = {c: [] for c in configs}
+    with tempfile.TemporaryDirectory(prefix="sph-mpi-") as tmp:
+        for rep in range(args.reps):
+            for i, c in enumerate(configs):
+                study, kind, r, t, h = c
+                steps = max(10, int(args.particle_steps / estimated_n(h)))
+                log(f"rep {rep + 1}/{args.reps}, run {i + 1}/{len(configs)}: {study} {kind} {r} rank(s) x {t} "
+                    f"thread(s), h = {h:.4g}, {steps} steps")
+                results[c].append(point(args.build, kind, r, t, h, steps, os.path.join(tmp, "run.out"), mpirun))
+    rows = []
+    for (study, kind, r, t, h), runs in results.items():
+        rows.append({"study": study, "kind": kind, "ranks": r, "threads": t, "h": h, **summarise(runs)})
+    model_rows, assumptions = model(rows, sizes[len(sizes) // 2] if len(sizes) > 1 else sizes[0])
+
+    provenance = {"provenance": stamp, "cpu": machine, "cores": cores,
+                  "mpi": subprocess.run(["mpirun", "--version"], capture_output=True, text=True).stdout.splitlines()[0]}
+    fields = ["study", "kind", "ranks", "threads", "h", "n", "steps", "reps", "wall_s", "ms_per_step",
+              "M_particle_steps_per_s", "compute_ms", "halo_ms", "migrate_ms", "output_ms", "ghosts",
+              "bytes_per_step", "rebuilds", "imbalance", "oversubscribed"] + list(provenance)
+    os.makedirs(os.path.dirname(args.csv) or ".", exist_ok=True)
+    with open(args.csv, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=fields, extrasaction="ignore")
+        w.writeheader()
+        for row in rows:
+            w.writerow({**row, "oversubscribed": int(row["ranks"] * row["threads"] > cores), **provenance})
+    model_csv = args.model_csv or args.csv.replace(".csv", "_model.csv")
+    with open(model_csv, "w", newline="") as f:
+        keys = list(model_rows[0]) + ["c_ns", "band_per_sqrt_n", "latency_s", "bandwidth_B_per_s", "provenance"]
+        w = csv.DictWriter(f, fieldnames=keys)
+        w.writeheader()
+        for row in model_rows:
+            w.writerow({**row, "c_ns": assumptions["c_ns"], "band_per_sqrt_n": assumptions["band_per_sqrt_n"],
+                        "latency_s": LATENCY_S, "bandwidth_B_per_s": BANDWIDTH_B_PER_S, "provenance": stamp})
+    log(f"wrote {args.csv} and {model_csv}")
+    if args.readme:
+        scaling, projection = tables(rows, model_rows, assumptions, stamp, machine, cores)
+        splice(args.readme, "mpi", scaling, "MPI: strong and weak scaling (make sweep-mpi)", "bench/mpi.py")
+        splice(args.readme, "mpi-model", projection, "MPI: the cost model's projection", "bench/mpi.py")
+
+
+if __name__ == "__main__":
+    main()
