@@ -89,4 +89,33 @@ done
 /usr/bin/python3 "$src/bench/skin.py" "$work/skin_0.2.json" "$work/skin_0.5.json" --csv "$work/skin.csv" \
   --readme "$work/README.md" 2> /dev/null
 grep -q '| `simd` | 0.5 |' "$work/README.md" || { echo "no skin row"; cat "$work/README.md"; exit 1; }
+
+# The MPI sweep at tiny sizes (one rep): CSV rows for both studies, the model, both tables, the figure; bad options
+# refused with exit 2 before any run.
+ASAN_OPTIONS=detect_leaks=0 /usr/bin/python3 "$src/bench/mpi.py" "$build" --sizes 0.05,0.04 --weak-h 0.05 --ranks 1,2 --reps 1 \
+  --particle-steps 2e4 --csv "$work/mpi.csv" --readme "$work/README.md" 2> "$work/mpi.log" ||
+  { echo "bench/mpi.py failed"; cat "$work/mpi.log"; exit 1; }
+grep -q "^strong,mpi,2,1," "$work/mpi.csv" && grep -q "^weak,mpi,2,1," "$work/mpi.csv" ||
+  { echo "no 2-rank rows"; cat "$work/mpi.csv"; exit 1; }
+grep -q "^strong,twin,1,2," "$work/mpi.csv" || { echo "no twin row"; exit 1; }
+[ "$(wc -l < "$work/mpi_model.csv")" -eq 19 ] || { echo "model: expected 18 rows"; exit 1; }
+grep -q "mpi-table:begin" "$work/README.md" && grep -q "mpi-model-table:begin" "$work/README.md" &&
+  grep -q "| 2 ranks x 1 thread |" "$work/README.md" || { echo "no MPI tables"; exit 1; }
+/usr/bin/python3 "$src/plots/mpi.py" "$work/mpi.csv" -o "$work/plots/mpi.png" > /dev/null && [ -s "$work/plots/mpi.png" ]
+for bad in "--ranks 2,3" "--sizes 0.5" "--reps 0" "--sizes x"; do
+  # shellcheck disable=SC2086
+  code=0
+  ASAN_OPTIONS=detect_leaks=0 /usr/bin/python3 "$src/bench/mpi.py" "$build" $bad --csv "$work/bad.csv" > /dev/null 2>&1 ||
+    code=$?
+  [ "$code" -eq 2 ] || { echo "bench/mpi.py $bad: exit $code, expected 2"; exit 1; }
+done
+[ ! -e "$work/bad.csv" ] || { echo "a refused sweep wrote its CSV"; exit 1; }
+
+# Load balancing by work at a tiny size: both partitions' imbalance at each thread count, the table.
+/usr/bin/python3 "$src/bench/balance.py" "$build" --sizes 0.05 --times 0.01 --threads 2,8 --repeats 1 \
+  --csv "$work/balance.csv" --readme "$work/README.md" 2> /dev/null || { echo "bench/balance.py failed"; exit 1; }
+[ "$(grep -c '^0.05,169,0.01,' "$work/balance.csv")" -eq 2 ] || { echo "balance: expected 2 rows"; cat "$work/balance.csv"; exit 1; }
+awk -F, 'NR > 1 && !($6 >= 1 && $7 >= 1) { exit 1 }' "$work/balance.csv" || { echo "an imbalance below 1"; exit 1; }
+grep -q "| 169 | 0.01 |" "$work/README.md" || { echo "no balance table"; exit 1; }
+if "$build/bin/sph_balance" --threads=0 > /dev/null 2>&1; then echo "sph_balance --threads=0 accepted"; exit 1; fi
 echo "bench pipeline ok"

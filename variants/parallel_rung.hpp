@@ -68,6 +68,21 @@ class ContiguousLayout {
     const std::uint32_t* start = current_.box_start.data();
     return start[grid.box_index(c, 0) + grid.rows()] - start[grid.box_index(c, 0)];
   }
+  /// Column c's work in the half-shell traversal (WorkBal): its candidate pair tests, n (n - 1) / 2 within each
+  /// box and n times the particles of the box's higher neighbours, plus one per particle for its own terms.
+  [[nodiscard]] std::size_t column_work(const GridGeometry& grid, int c) const {
+    const std::uint32_t* start = current_.box_start.data();
+    auto count = [&](std::size_t b) { return static_cast<std::size_t>(start[b + 1] - start[b]); };
+    std::size_t work = 0;
+    for (int r = 0; r < grid.rows(); ++r) {
+      const std::size_t n = count(grid.box_index(c, r));
+      if (n == 0) continue;
+      std::size_t others = 0;
+      for_each_higher_neighbour(grid, c, r, [&](std::size_t q) { others += count(q); });
+      work += n + n * (n - 1) / 2 + n * others;
+    }
+    return work;
+  }
   /// f(original index, particle), in storage order.
   template <class F>
   void for_each(F&& f) const {
@@ -216,11 +231,18 @@ class PaddedBoxLayout {
 
 // ---- the rung ---------------------------------------------------------------------------------------
 
+/// A Schedule that plans from each column's work (Layout::column_work) instead of its particle count says so.
+template <class Schedule>
+inline constexpr bool weighs_columns_by_work = requires {
+  Schedule::kWeighsColumnsByWork;
+};
+
 /// A Schedule hands columns to the threads of a parallel region:
 ///   void plan(const std::vector<std::size_t>& column_counts, int threads)   once per step (LoadBal)
 ///   for_parity(parity, columns, f): f(c) for every column c of that parity; ends with a barrier
 ///   for_all(columns, f): f(c) for every column; ends with a barrier
-/// and says whether it needs per-column particle counts (kNeedsColumnCounts).
+/// and says whether it needs per-column particle counts (kNeedsColumnCounts), or their work instead
+/// (kWeighsColumnsByWork: WorkBal).
 template <class Real, class Layout, class Schedule>
 class ParallelNoState final : public Simulation<Real> {
   using P = typename Layout::Particle;
@@ -324,7 +346,9 @@ class ParallelNoState final : public Simulation<Real> {
   void plan() {
     if constexpr (Schedule::kNeedsColumnCounts) {
       column_counts_.resize(static_cast<std::size_t>(grid_.columns()));
-      for (int c = 0; c < grid_.columns(); ++c) column_counts_[c] = layout_.column_count(grid_, c);
+      for (int c = 0; c < grid_.columns(); ++c)
+        column_counts_[c] =
+            weighs_columns_by_work<Schedule> ? layout_.column_work(grid_, c) : layout_.column_count(grid_, c);
       schedule_.plan(column_counts_, omp_get_max_threads());
     }
   }
