@@ -8,9 +8,11 @@
 // estimated work, WorkBal) and the step time each predicts: the report's even/odd phases each end at a
 // barrier, so a phase lasts as long as its busiest thread, and the prediction is the sum over the four phases
 // (density even, odd; force even, odd) of the largest thread's cost. Imbalance = predicted / (total / threads).
+// A third partition, over the timed costs themselves, shows what partitionJobs does given exact weights.
 //
 //   sph_balance [--sizes=0.005,0.0025] [--times=0.1,0.3] [--threads=2,4,8,16,64] [--repeats=5]
-// Prints CSV: h,n,t,threads,columns,imbalance_count,imbalance_work,predicted_count_ms,predicted_work_ms.
+// Prints CSV: h,n,t,threads,columns,imbalance_count,imbalance_work,imbalance_measured,predicted_count_ms,
+// predicted_work_ms.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -101,7 +103,8 @@ int main(int argc, char** argv) {
     return 2;
   }
 
-  std::cout << "h,n,t,threads,columns,imbalance_count,imbalance_work,predicted_count_ms,predicted_work_ms\n";
+  std::cout << "h,n,t,threads,columns,imbalance_count,imbalance_work,imbalance_measured,predicted_count_ms,"
+               "predicted_work_ms\n";
   for (const double h : hs) {
     Params params;
     params.h = static_cast<float>(h);
@@ -150,12 +153,17 @@ int main(int argc, char** argv) {
       }
       double total = 0;
       for (int c = 0; c < columns; ++c) total += density[c] + force[c];
+      // The measured costs themselves as weights (in nanoseconds): partitionJobs given this state's true
+      // per-column costs (it balances whole ranges, not the even and odd phases separately).
+      std::vector<std::size_t> measured(count.size());
+      for (int c = 0; c < columns; ++c) measured[c] = static_cast<std::size_t>(1e9 * (density[c] + force[c]));
       for (const int p : team) {
         const double by_count = predicted(partition_jobs(count, p), density, force);
         const double by_work = predicted(partition_jobs(work, p), density, force);
+        const double by_time = predicted(partition_jobs(measured, p), density, force);
         const double ideal = total / p;
-        std::printf("%g,%zu,%g,%d,%d,%.4f,%.4f,%.4f,%.4f\n", h, now.n, t, p, columns, by_count / ideal, by_work / ideal,
-                    1e3 * by_count, 1e3 * by_work);
+        std::printf("%g,%zu,%g,%d,%d,%.4f,%.4f,%.4f,%.4f,%.4f\n", h, now.n, t, p, columns, by_count / ideal,
+                    by_work / ideal, by_time / ideal, 1e3 * by_count, 1e3 * by_work);
       }
       std::fflush(stdout);
     }

@@ -52,18 +52,23 @@ def main():
     if args.readme:
         teams = sorted({int(x["threads"]) for x in rows})
         head = "| n | t (s) | columns | " + " | ".join(f"{p} threads" for p in teams) + " |"
-        lines = ["Imbalance (predicted step time / ideal) of LoadBal's count-balanced / WorkBal's work-balanced "
-                 "column ranges:", "", head, "|---|---|---|" + "---|" * len(teams)]
+        lines = ["Imbalance (predicted step time / ideal) of the column ranges balanced by particle count (LoadBal) / "
+                 "by estimated work (WorkBal) / by the timed costs themselves (partitionJobs given exact weights):", "", head,
+                 "|---|---|---|" + "---|" * len(teams)]
         for key in dict.fromkeys((x["n"], x["t"]) for x in rows):
             at = {int(x["threads"]): x for x in rows if (x["n"], x["t"]) == key}
             first = next(iter(at.values()))
-            cells = [f"{float(at[p]['imbalance_count']):.2f} / {float(at[p]['imbalance_work']):.2f}" for p in teams]
+            cells = [f"{float(at[p]['imbalance_count']):.2f} / {float(at[p]['imbalance_work']):.2f} / "
+                     f"{float(at[p]['imbalance_measured']):.2f}" for p in teams]
             lines.append(f"| {int(key[0]):,} | {float(key[1]):g} | {first['columns']} | " + " | ".join(cells) + " |")
         better = sum(float(x["imbalance_work"]) < float(x["imbalance_count"]) - 0.01 for x in rows)
         worse = sum(float(x["imbalance_work"]) > float(x["imbalance_count"]) + 0.01 for x in rows)
-        lines += ["", f"Balancing by work is better (by more than 0.01) in {better} of {len(rows)} cases and worse in "
-                  f"{worse}. Per-column costs timed on one thread, minimum of {args.repeats}; {stamp}. Every row is "
-                  "in the CSV."]
+        ratios = [float(x["imbalance_count"]) / float(x["imbalance_measured"]) for x in rows]
+        lines += ["", f"Balancing by estimated work is better than by count (by more than 0.01) in {better} of "
+                  f"{len(rows)} cases and worse in {worse}; by the timed costs, the predicted step is between "
+                  f"{100 * (1 - 1 / max(ratios)):.0f}% shorter and {100 * (1 / min(ratios) - 1):.0f}% longer than by "
+                  f"count. Per-column costs timed on one thread, minimum of {args.repeats}; {stamp}. "
+                  "Every row is in the CSV."]
         splice(args.readme, "balance", "\n".join(lines), "Load balancing by work (make bench-balance)",
                "bench/balance.py")
 

@@ -52,6 +52,30 @@ inline void put(std::vector<std::byte>& out, const T& value) {
   std::memcpy(out.data() + at, &value, sizeof(T));
 }
 
+/// Appends make(0), .., make(count - 1) (trivially copyable T) with one resize: the per-step halo's packing.
+template <class T, class Make>
+inline void put_all(std::vector<std::byte>& out, std::size_t count, Make&& make) {
+  static_assert(std::is_trivially_copyable_v<T>);
+  const std::size_t at = out.size();
+  out.resize(at + count * sizeof(T));
+  std::byte* p = out.data() + at;
+  for (std::size_t k = 0; k < count; ++k) {
+    const T value = make(k);
+    std::memcpy(p + k * sizeof(T), &value, sizeof(T));
+  }
+}
+
+/// Calls use(value) for every T in `in`, in order.
+template <class T, class Use>
+inline void take_all(const std::vector<std::byte>& in, Use&& use) {
+  static_assert(std::is_trivially_copyable_v<T>);
+  for (std::size_t at = 0; at + sizeof(T) <= in.size(); at += sizeof(T)) {
+    T value;
+    std::memcpy(&value, in.data() + at, sizeof(T));
+    use(value);
+  }
+}
+
 /// Reads the value at `at` and advances it.
 template <class T>
 inline T take(const std::vector<std::byte>& in, std::size_t& at) {

@@ -115,7 +115,7 @@ done
 /usr/bin/python3 "$src/bench/balance.py" "$build" --sizes 0.05 --times 0.01 --threads 2,8 --repeats 1 \
   --csv "$work/balance.csv" --readme "$work/README.md" 2> /dev/null || { echo "bench/balance.py failed"; exit 1; }
 [ "$(grep -c '^0.05,169,0.01,' "$work/balance.csv")" -eq 2 ] || { echo "balance: expected 2 rows"; cat "$work/balance.csv"; exit 1; }
-awk -F, 'NR > 1 && !($6 >= 1 && $7 >= 1) { exit 1 }' "$work/balance.csv" || { echo "an imbalance below 1"; exit 1; }
+awk -F, 'NR > 1 && !($6 >= 1 && $7 >= 1 && $8 >= 1) { exit 1 }' "$work/balance.csv" || { echo "an imbalance below 1"; exit 1; }
 grep -q "| 169 | 0.01 |" "$work/README.md" || { echo "no balance table"; exit 1; }
 if "$build/bin/sph_balance" --threads=0 > /dev/null 2>&1; then echo "sph_balance --threads=0 accepted"; exit 1; fi
 echo "bench pipeline ok"

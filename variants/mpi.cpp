@@ -167,35 +167,29 @@ class SlabRung final : public Simulation<float> {
 
   void store(ParticleState<float>& out) const override {
     std::vector<std::byte> mine, all;
-    for (std::size_t s = 0; s < owned_; ++s) {
-      put(mine, ids_[s]);
-      for (const float v : {x_[s], y_[s], vx_[s], vy_[s], vxh_[s], vyh_[s], ax_[s], ay_[s], rho_[s]}) put(mine, v);
-    }
+    put_all<Migrant>(mine, owned_, [&](std::size_t s) { return carried(s); });
     ranks_.gather(mine, all);
     out.resize(ranks_.rank() == 0 ? total_ : 0);
     out.mass = mass_;
-    for (std::size_t at = 0; at < all.size();) {
-      const auto i = take<std::uint32_t>(all, at);
-      float f[9];
-      for (float& v : f) v = take<float>(all, at);
-      out.x[2 * i] = f[0], out.x[2 * i + 1] = f[1], out.v[2 * i] = f[2], out.v[2 * i + 1] = f[3];
-      out.vh[2 * i] = f[4], out.vh[2 * i + 1] = f[5], out.a[2 * i] = f[6], out.a[2 * i + 1] = f[7];
-      out.rho[i] = f[8];
-    }
+    take_all<Migrant>(all, [&](const Migrant& m) {
+      const std::size_t i = m.id;
+      out.x[2 * i] = m.x, out.x[2 * i + 1] = m.y, out.v[2 * i] = m.vx, out.v[2 * i + 1] = m.vy;
+      out.vh[2 * i] = m.vxh, out.vh[2 * i + 1] = m.vyh, out.a[2 * i] = m.ax, out.a[2 * i + 1] = m.ay;
+      out.rho[i] = m.rho;
+    });
   }
 
   /// Collective: rank 0 receives the frame, in original order; the other ranks an empty one.
   void positions(std::vector<float>& xy) const override {
+    struct Position {
+      std::uint32_t id;
+      float x, y;
+    };
     std::vector<std::byte> mine, all;
-    mine.reserve(owned_ * 12);
-    for (std::size_t s = 0; s < owned_; ++s) put(mine, ids_[s]), put(mine, x_[s]), put(mine, y_[s]);
+    put_all<Position>(mine, owned_, [&](std::size_t s) { return Position{ids_[s], x_[s], y_[s]}; });
     ranks_.gather(mine, all);
     xy.resize(ranks_.rank() == 0 ? 2 * total_ : 0);
-    for (std::size_t at = 0; at < all.size();) {
-      const auto i = take<std::uint32_t>(all, at);
-      xy[2 * i] = take<float>(all, at);
-      xy[2 * i + 1] = take<float>(all, at);
-    }
+    take_all<Position>(all, [&](const Position& p) { xy[2 * p.id] = p.x, xy[2 * p.id + 1] = p.y; });
   }
 
   /// The pairs this rank's lists find within h (each once, from the particle with the smaller index when
@@ -252,6 +246,9 @@ class SlabRung final : public Simulation<float> {
 
  private:
   [[nodiscard]] std::size_t column_of(float x) const { return static_cast<std::size_t>(boxes_.column_of(x)); }
+  [[nodiscard]] Migrant carried(std::size_t s) const {
+    return {ids_[s], x_[s], y_[s], vx_[s], vy_[s], vxh_[s], vyh_[s], ax_[s], ay_[s], rho_[s]};
+  }
 
   // The owned particles' arrays sized for `owned` (padded to whole groups with inert particles far outside),
   // ghosts none yet.
@@ -324,8 +321,7 @@ class SlabRung final : public Simulation<float> {
         vxh_[kept] = vxh_[s], vyh_[kept] = vyh_[s], ax_[kept] = ax_[s], ay_[kept] = ay_[s], rho_[kept] = rho_[s];
         ++kept;
       } else {
-        put(send_[static_cast<std::size_t>(q)],
-            Migrant{ids_[s], x_[s], y_[s], vx_[s], vy_[s], vxh_[s], vyh_[s], ax_[s], ay_[s], rho_[s]});
+        put(send_[static_cast<std::size_t>(q)], carried(s));
         ++migrated_;
         migrated_far_ += std::abs(q - ranks_.rank()) > 1;  // past a slab between (an empty one: a slab is
       }                                                    // wider than a particle moves between rebuilds)
@@ -337,12 +333,11 @@ class SlabRung final : public Simulation<float> {
     resize_owned(kept + arriving);
     std::size_t s = kept;
     for (const std::vector<std::byte>& b : recv_)
-      for (std::size_t at = 0; at < b.size();) {
-        const auto m = take<Migrant>(b, at);
+      take_all<Migrant>(b, [&](const Migrant& m) {
         ids_[s] = m.id, x_[s] = m.x, y_[s] = m.y, vx_[s] = m.vx, vy_[s] = m.vy, vxh_[s] = m.vxh, vyh_[s] = m.vyh;
         ax_[s] = m.ax, ay_[s] = m.ay, rho_[s] = m.rho;
         ++s;
-      }
+      });
   }
 
   // The owned particles sorted by box along the list grid's Z-order (locality only: no sum depends on it).
@@ -382,32 +377,38 @@ class SlabRung final : public Simulation<float> {
     ids_.resize(local);
     std::size_t g = padded_;
     for (const std::vector<std::byte>& b : recv_)
-      for (std::size_t at = 0; at < b.size(); ++g) {
-        const auto ghost = take<GhostInit>(b, at);
+      take_all<GhostInit>(b, [&](const GhostInit& ghost) {
         ids_[g] = ghost.id, x_[g] = ghost.x, y_[g] = ghost.y, vx_[g] = ghost.vx, vy_[g] = ghost.vy;
-      }
+        ++g;
+      });
   }
 
   // The halo between rebuilds: the same ghosts, in the same order, with their owners' new values.
   void refresh_ghost_kinematics(PhaseStopwatch& watch) {
-    for (std::size_t q = 0; q < exports_.size(); ++q)
-      for (const std::uint32_t s : exports_[q]) put(send_[q], GhostKinematics{x_[s], y_[s], vx_[s], vy_[s]});
+    for (std::size_t q = 0; q < exports_.size(); ++q) {
+      const std::vector<std::uint32_t>& e = exports_[q];
+      put_all<GhostKinematics>(send_[q], e.size(), [&](std::size_t k) {
+        const std::uint32_t s = e[k];
+        return GhostKinematics{x_[s], y_[s], vx_[s], vy_[s]};
+      });
+    }
     halo_bytes_ += exchange();
     std::size_t g = padded_;
     for (const std::vector<std::byte>& b : recv_)
-      for (std::size_t at = 0; at < b.size(); ++g) {
-        const auto k = take<GhostKinematics>(b, at);
+      take_all<GhostKinematics>(b, [&](const GhostKinematics& k) {
         x_[g] = k.x, y_[g] = k.y, vx_[g] = k.vx, vy_[g] = k.vy;
-      }
+        ++g;
+      });
     watch.lap(Phase::halo);
   }
   void refresh_ghost_densities(PhaseStopwatch& watch) {
-    for (std::size_t q = 0; q < exports_.size(); ++q)
-      for (const std::uint32_t s : exports_[q]) put(send_[q], rho_[s]);
+    for (std::size_t q = 0; q < exports_.size(); ++q) {
+      const std::vector<std::uint32_t>& e = exports_[q];
+      put_all<float>(send_[q], e.size(), [&](std::size_t k) { return rho_[e[k]]; });
+    }
     halo_bytes_ += exchange();
     std::size_t g = padded_;
-    for (const std::vector<std::byte>& b : recv_)
-      for (std::size_t at = 0; at < b.size(); ++g) rho_[g] = take<float>(b, at);
+    for (const std::vector<std::byte>& b : recv_) take_all<float>(b, [&](float rho) { rho_[g++] = rho; });
     watch.lap(Phase::halo);
   }
 
