@@ -7,7 +7,8 @@
 Runs build/bin/sph_balance (bench/balance.cpp: per-column costs of the dam break timed on one thread, then the
 step time LoadBal's count-balanced and WorkBal's work-balanced column ranges would take at each thread count,
 phase by phase) and writes the CSV and the balance table: the imbalance (predicted step time over the ideal
-total / threads) of each partition. The measured 2-thread rates of both rungs are the sweep's (make sweep).
+total / threads) of each partition. Then both rungs are timed side by side on this machine's 2 threads by
+sph_bench (the ladder's workload: the dam warmed 0.1 s; 5 interleaved repetitions, validated first).
 """
 import argparse
 import csv
@@ -15,9 +16,26 @@ import io
 import os
 import subprocess
 import sys
+import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from readme_table import add_pages_argument, commit_and_date, splice  # noqa: E402
+import summarise  # noqa: E402
+
+
+def timed(build, sizes, tmp):
+    """{(rung, n): ms per step} of loadbal and workbal on 2 threads, from sph_bench."""
+    out = os.path.join(tmp, "balance_bench.json")
+    cmd = [os.path.join(build, "bin", "sph_bench"), f"--sizes={sizes}", "--rungs=loadbal,workbal", "--max-threads=2",
+           "--benchmark_repetitions=5", "--benchmark_report_aggregates_only=true", "--benchmark_min_time=0.2",
+           "--benchmark_enable_random_interleaving=true", f"--benchmark_out={out}", "--benchmark_out_format=json"]
+    r = subprocess.run(cmd, capture_output=True, text=True, env=dict(os.environ, OMP_WAIT_POLICY="passive"))
+    if r.returncode != 0:
+        print(f"balance: error: sph_bench failed (exit {r.returncode}): {r.stderr.strip()[-400:]}", file=sys.stderr)
+        sys.exit(r.returncode)
+    _, points = summarise.load(out)
+    return {(rung, n): ms for (rung, threads), at in summarise.medians(points).items() if threads == 2
+            for n, ms, _ in at}
 
 
 def main():
@@ -40,6 +58,9 @@ def main():
         print(f"balance: error: sph_balance failed (exit {r.returncode}): {r.stderr.strip()[-400:]}", file=sys.stderr)
         sys.exit(r.returncode)
     rows = list(csv.DictReader(io.StringIO(r.stdout)))
+    print("balance: timing loadbal and workbal on 2 threads", file=sys.stderr, flush=True)
+    with tempfile.TemporaryDirectory(prefix="sph-balance-") as tmp:
+        ms = timed(args.build, args.sizes, tmp)
     commit, date = commit_and_date()
     stamp = f"commit `{commit or 'unknown'}`, {date}"
     os.makedirs(os.path.dirname(args.csv) or ".", exist_ok=True)
@@ -48,7 +69,13 @@ def main():
         w.writeheader()
         for row in rows:
             w.writerow({**row, "provenance": stamp})
-    print(f"balance: wrote {args.csv}", file=sys.stderr)
+    timed_csv = args.csv.replace(".csv", "_timed.csv")
+    with open(timed_csv, "w", newline="") as f:  # the measured 2-thread points
+        w = csv.writer(f)
+        w.writerow(["rung", "n", "threads", "ms_per_step", "provenance"])
+        for (rung, n), value in sorted(ms.items()):
+            w.writerow([rung, n, 2, f"{value:.4f}", stamp])
+    print(f"balance: wrote {args.csv} and {timed_csv}", file=sys.stderr)
     if args.readme:
         teams = sorted({int(x["threads"]) for x in rows})
         head = "| n | t (s) | columns | " + " | ".join(f"{p} threads" for p in teams) + " |"
@@ -69,6 +96,11 @@ def main():
                   f"{100 * (1 - 1 / max(ratios)):.0f}% shorter and {100 * (1 / min(ratios) - 1):.0f}% longer than by "
                   f"count. Per-column costs timed on one thread, minimum of {args.repeats}; {stamp}. "
                   "Every row is in the CSV."]
+        lines += ["", "Measured on this machine's 2 threads (sph_bench, the dam warmed 0.1 s, median of 5 interleaved "
+                  "repetitions): " + "; ".join(
+                      f"n = {n:,}: LoadBal {ms[('loadbal', n)]:.3g} ms/step, WorkBal {ms[('workbal', n)]:.3g} "
+                      f"({ms[('loadbal', n)] / ms[('workbal', n)]:.2f}x)"
+                      for n in sorted({n for _, n in ms}) if ("loadbal", n) in ms and ("workbal", n) in ms) + "."]
         splice(args.readme, "balance", "\n".join(lines), "Load balancing by work (make bench-balance)",
                "bench/balance.py")
 

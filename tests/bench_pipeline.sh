@@ -117,5 +117,7 @@ done
 [ "$(grep -c '^0.05,169,0.01,' "$work/balance.csv")" -eq 2 ] || { echo "balance: expected 2 rows"; cat "$work/balance.csv"; exit 1; }
 awk -F, 'NR > 1 && !($6 >= 1 && $7 >= 1 && $8 >= 1) { exit 1 }' "$work/balance.csv" || { echo "an imbalance below 1"; exit 1; }
 grep -q "| 169 | 0.01 |" "$work/README.md" || { echo "no balance table"; exit 1; }
+grep -q "^loadbal,169,2," "$work/balance_timed.csv" && grep -q "^workbal,169,2," "$work/balance_timed.csv" ||
+  { echo "no timed LoadBal / WorkBal rows"; cat "$work/balance_timed.csv"; exit 1; }
 if "$build/bin/sph_balance" --threads=0 > /dev/null 2>&1; then echo "sph_balance --threads=0 accepted"; exit 1; fi
 echo "bench pipeline ok"
