@@ -24,8 +24,8 @@ endif
 prepare = @mkdir -p $(OUT) $(FIG) && $(BUILD)/bin/sph-naive --list > $(OUT)/registry.tsv
 tables = tables in $(PAGES)
 
-.PHONY: all configure deps deps-plots test view movie plots sweep headline spacing bench accuracy validation stability bench-physics \
-        bench-bbox bench-skin cachegrind cachegrind-all format clean help
+.PHONY: all configure deps deps-plots test view movie plots sweep sweep-mpi headline spacing convergence bench accuracy validation stability bench-physics \
+        bench-bbox bench-skin bench-balance cachegrind cachegrind-all format clean help
 
 all: configure
 	cmake --build $(BUILD) -j $(JOBS)
@@ -81,6 +81,8 @@ plots: deps-plots
 	  --to $(TO)/validation_simdpar)
 	$(call draw,$(FROM)/cachegrind/summary.csv,plots/cachegrind.py $(FROM)/cachegrind/summary.csv \
 	  -o $(TO)/cachegrind.png)
+	$(call draw,$(FROM)/convergence.csv,plots/convergence.py $(FROM)/convergence.csv -o $(TO)/convergence.png)
+	$(call draw,$(FROM)/mpi.csv,plots/mpi.py $(FROM)/mpi.csv -o $(TO)/mpi.png)
 	@echo "$@: figures in $(TO)/ from $(FROM)/"
 
 ## make sweep: validate then time every rung x size x threads: OUT/sweep.{json,csv}, OUT/registry.tsv, the ladder
@@ -141,7 +143,7 @@ endif
 ## make headline [CHECK=1]: the front page's ladder table (README.md) from the curated results, one figure per
 ##               rung from the first of HEADLINE_RUNS that has it (make sweep CURATE=1 runs it; CHECK=1 only
 ##               checks that README.md agrees, as the test suite does)
-HEADLINE_RUNS ?= results/sweep.csv results/sweep_0578e61.csv results/limit.csv
+HEADLINE_RUNS ?= results/sweep.csv results/sweep_0578e61.csv results/limit.csv results/sweep_657c0e6.csv
 headline:
 	$(PYTHON) bench/headline.py --registry results/registry.tsv --runs $(HEADLINE_RUNS) --readme README.md \
 	  $(if $(strip $(CHECK)),--check)
@@ -191,6 +193,58 @@ spacing: all deps-plots
 	$(prepare)
 	$(PYTHON) bench/spacing.py $(BUILD) --ratios $(SPACING_RATIOS) --csv $(OUT)/spacing.csv --readme $(PAGES)
 	@echo "$@: $(tables), data in $(OUT)/spacing.csv"
+
+## make convergence: error in observables that chaos does not drown (dam-mm front, centre of mass, energies; still
+##                   water's pressure slope and profile), of ensembles against experiment and against a fine reference,
+##                   over h (simd, simdpar, nostate in float and double) and dt: OUT/convergence.csv, FIG/convergence.png
+##                   (work-precision over resolution), FIG/convergence_order.png, the convergence tables (about 20
+##                   minutes on 2 cores; CONVERGENCE_HS, CONVERGENCE_REF_H, CONVERGENCE_MEMBERS, CONVERGENCE_T,
+##                   CONVERGENCE_RUNGS, CONVERGENCE_STILL_HS, CONVERGENCE_STILL_T, CONVERGENCE_ARGS for the rest)
+CONVERGENCE_HS       ?= 0.02,0.014,0.01,0.007,0.005
+CONVERGENCE_REF_H    ?= 0.0025
+CONVERGENCE_MEMBERS  ?= 6
+CONVERGENCE_T        ?= 0.3
+CONVERGENCE_RUNGS    ?= simd,simdpar,nostate,nostate-f64
+CONVERGENCE_STILL_HS ?= 0.02,0.014,0.01,0.007
+CONVERGENCE_STILL_T  ?= 2
+CONVERGENCE_ARGS     ?=
+convergence: all deps-plots
+	$(prepare)
+	$(PYTHON) bench/convergence.py $(BUILD) --hs $(CONVERGENCE_HS) --ref-h $(CONVERGENCE_REF_H) \
+	  --members $(CONVERGENCE_MEMBERS) --t-end $(CONVERGENCE_T) --rungs $(CONVERGENCE_RUNGS) \
+	  --still-hs $(CONVERGENCE_STILL_HS) --still-seconds $(CONVERGENCE_STILL_T) $(CONVERGENCE_ARGS) \
+	  --registry $(OUT)/registry.tsv --csv $(OUT)/convergence.csv --readme $(PAGES)
+	$(PYTHON) plots/convergence.py $(OUT)/convergence.csv --registry $(OUT)/registry.tsv -o $(FIG)/convergence.png
+	@echo "$@: $(tables), figures $(FIG)/convergence{,_order}.png, data in $(OUT)/convergence.csv"
+
+## make sweep-mpi: the MPI rung (sph-mpi under mpirun, one thread per rank) at 1-4 ranks, strong scaling at each
+##                 MPI_SIZES h and weak scaling from MPI_WEAK_H, beside its twin IdOrder and SimdPar on 1 and 2
+##                 threads; the step split, bytes sent, and the cost model's projection to 8-256 ranks:
+##                 OUT/mpi.csv, OUT/mpi_model.csv, FIG/mpi.png, the MPI tables (about 10 minutes on 2 cores;
+##                 MPI_RANKS, MPI_REPS, MPI_PARTICLE_STEPS)
+MPI_SIZES          ?= 0.0025,0.00125,0.000625
+MPI_WEAK_H         ?= 0.0025
+MPI_RANKS          ?= 1,2,3,4
+MPI_REPS           ?= 3
+MPI_PARTICLE_STEPS ?= 2e7
+sweep-mpi: all deps-plots
+	$(prepare)
+	$(PYTHON) bench/mpi.py $(BUILD) --sizes $(MPI_SIZES) --weak-h $(MPI_WEAK_H) --ranks $(MPI_RANKS) --reps $(MPI_REPS) \
+	  --particle-steps $(MPI_PARTICLE_STEPS) --csv $(OUT)/mpi.csv --readme $(PAGES)
+	$(PYTHON) plots/mpi.py $(OUT)/mpi.csv -o $(FIG)/mpi.png
+	@echo "$@: $(tables), figure $(FIG)/mpi.png, data in $(OUT)/mpi.csv and $(OUT)/mpi_model.csv"
+
+## make bench-balance: the imbalance LoadBal's (particle count) and WorkBal's (work) column ranges would have at
+##                     2-64 threads, from timed per-column costs: OUT/balance.csv, the balance table (BALANCE_SIZES,
+##                     BALANCE_TIMES, BALANCE_THREADS)
+BALANCE_SIZES   ?= 0.005,0.0025
+BALANCE_TIMES   ?= 0.1,0.3
+BALANCE_THREADS ?= 2,4,8,16,64
+bench-balance: all
+	$(prepare)
+	$(PYTHON) bench/balance.py $(BUILD) --sizes $(BALANCE_SIZES) --times $(BALANCE_TIMES) --threads $(BALANCE_THREADS) \
+	  --csv $(OUT)/balance.csv --readme $(PAGES)
+	@echo "$@: $(tables), data in $(OUT)/balance.csv"
 
 ## make stability: the largest stable c0*dt/h per scene and rung; OUT/stability.csv, the stability table
 stability: all deps-plots

@@ -92,7 +92,7 @@ def provenance(build):
             return ""
     return {
         "git_commit": out("git rev-parse --short HEAD") or "unknown",
-        "git_dirty": "1" if out("git status --porcelain | head -c1") else "0",
+        "git_dirty": "1" if out("git status --porcelain | head -c2") else "0",
         "compiler": out("g++ --version | head -1"),
         "flags": "-O2 -g -ffp-contract=off -fno-fast-math",
         "host": platform.node(),

@@ -159,6 +159,37 @@ def crossover(c, band_per_sqrt_n, p, neighbour_only):
     return hi
 
 
+def findings(rows, cores):
+    """The sentences the page's analysis rests on, from this run's rows (so a rerun cannot contradict them)."""
+    def find(study, kind, ranks, threads, n=None, h=None):
+        return next((r for r in rows if r["study"] == study and r["kind"] == kind and r["ranks"] == ranks
+                     and r["threads"] == threads and (h is None or r["h"] == h)), None)
+    out = []
+    for h in dict.fromkeys(r["h"] for r in rows if r["study"] == "strong"):
+        one, two = find("strong", "mpi", 1, 1, h=h), find("strong", "mpi", 2, 1, h=h)
+        twin1, twin2 = find("strong", "twin", 1, 1, h=h), find("strong", "twin", 1, 2, h=h)
+        if not (one and two and twin1 and twin2):
+            continue
+        out.append(f"- n = {one['n']:,}: 2 ranks run {one['ms_per_step'] / two['ms_per_step']:.2f}x one rank's rate and "
+                   f"{twin2['ms_per_step'] / two['ms_per_step']:.2f}x the twin IdOrder's on 2 threads; the halo is "
+                   f"{100 * two['halo_ms'] / two['ms_per_step']:.1f}% of the 2-rank step "
+                   f"({two['bytes_per_step'] / 1e3:.0f} KB sent per step); one rank is "
+                   f"{one['ms_per_step'] / twin1['ms_per_step']:.2f}x slower than IdOrder on 1 thread (output "
+                   f"{one['output_ms']:.2g} against {twin1['output_ms']:.2g} ms/step, compute {one['compute_ms']:.3g} "
+                   f"against {twin1['compute_ms']:.3g}).")
+    weak = {r["ranks"]: r for r in rows if r["study"] == "weak"}
+    if 1 in weak and 2 in weak:
+        out.append(f"- Weak scaling: at 2 ranks, {weak[2]['n']:,} particles, {weak[1]['ms_per_step'] / weak[2]['ms_per_step']:.2f} "
+                   f"of one rank's step time ({weak[1]['n']:,} particles): efficiency on the machine's {cores} cores.")
+    over = [r for r in rows if r["kind"] == "mpi" and r["ranks"] > cores and r["study"] == "strong"]
+    if over:
+        worst = max(over, key=lambda r: r["halo_ms"] / r["ms_per_step"])
+        out.append(f"- Beyond {cores} ranks the ranks share the cores: the halo, which includes waiting for a "
+                   f"descheduled rank, grows to {100 * worst['halo_ms'] / worst['ms_per_step']:.0f}% of the step "
+                   f"({worst['ranks']} ranks, n = {worst['n']:,}).")
+    return out
+
+
 def tables(rows, model_rows, assumptions, stamp, machine, cores):
     def label(r):
         what = {"mpi": f"{r['ranks']} rank{'s' if r['ranks'] > 1 else ''} x {r['threads']} thread{'s' if r['threads'] > 1 else ''}",
@@ -189,6 +220,7 @@ def tables(rows, model_rows, assumptions, stamp, machine, cores):
         lines.append("")
     lines.append(f"Rank 0's phases, medians of {rows[0]['reps']} runs; the halo column includes the wait for the slower "
                  f"rank. {machine} ({cores} cores), {stamp}. Every row is in the CSV.")
+    lines += ["", "In this run:"] + findings(rows, cores)
     scaling = "\n".join(lines)
 
     c, band = assumptions["c_ns"] * 1e-9, assumptions["band_per_sqrt_n"]
@@ -216,6 +248,41 @@ def tables(rows, model_rows, assumptions, stamp, machine, cores):
     return scaling, "\n".join(m)
 
 
+def retable(args):
+    """--from-csv: the tables of a recorded sweep, with its own provenance."""
+    def read(path):
+        try:
+            with open(path, newline="") as f:
+                return list(csv.DictReader(f))
+        except OSError as e:
+            die(f"{path}: {e.strerror}")
+    rows, model_rows = read(args.from_csv), read(args.from_csv.replace(".csv", "_model.csv"))
+    if not rows or not model_rows:
+        die(f"{args.from_csv}: no rows")
+    for r in rows:
+        for k in ("ranks", "threads", "n", "steps", "reps"):
+            r[k] = int(r[k])
+        for k in ("h", "ms_per_step", "compute_ms", "halo_ms", "migrate_ms", "output_ms", "M_particle_steps_per_s"):
+            r[k] = float(r[k])
+        r["bytes_per_step"] = float(r["bytes_per_step"]) if r["bytes_per_step"] else 0.0
+        r["ghosts"] = int(r["ghosts"]) if r["ghosts"] else ""
+    for m in model_rows:
+        for k in m:
+            if k != "provenance":
+                m[k] = float(m[k])
+        m["ranks"] = int(m["ranks"])
+    first = model_rows[0]
+    assumptions = {"c_ns": first["c_ns"], "band_per_sqrt_n": first["band_per_sqrt_n"],
+                   "h": sorted({r["h"] for r in rows if r["study"] == "strong"})[1] if len(
+                       {r["h"] for r in rows if r["study"] == "strong"}) > 1 else rows[0]["h"]}
+    assumptions["n"] = next(r["n"] for r in rows if r["study"] == "strong" and r["h"] == assumptions["h"])
+    scaling, projection = tables(rows, model_rows, assumptions, rows[0]["provenance"], rows[0]["cpu"],
+                                 int(rows[0]["cores"]))
+    if args.readme:
+        splice(args.readme, "mpi", scaling, "MPI: strong and weak scaling (make sweep-mpi)", "bench/mpi.py")
+        splice(args.readme, "mpi-model", projection, "MPI: the cost model's projection", "bench/mpi.py")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("build")
@@ -226,8 +293,12 @@ def main():
     ap.add_argument("--reps", type=int, default=3)
     ap.add_argument("--csv", default="build/results/mpi.csv")
     ap.add_argument("--model-csv", default=None, help="default: the CSV's name with _model")
+    ap.add_argument("--from-csv", metavar="CSV", help="rebuild the tables from a sweep's CSV (and its _model.csv), "
+                                                      "running nothing")
     add_pages_argument(ap)
     args = ap.parse_args()
+    if args.from_csv:
+        return retable(args)
     sizes = floats(args.sizes, "--sizes")
     try:
         ranks = [int(r) for r in args.ranks.split(",") if r]

@@ -47,6 +47,7 @@ def simulate(build, rung, args):
     r = subprocess.run([exe, "--no-output"] + args, capture_output=True, text=True)
     if r.returncode != 0:
         sys.exit(f"validation: error: {rung} {' '.join(args)} failed: {r.stderr.strip()}")
+    return r.stdout
 
 
 def read_csv(path):
@@ -68,13 +69,35 @@ def ratio_args(spacing_ratio):
     return [] if spacing_ratio == 1.3 else ["--spacing-ratio", repr(spacing_ratio)]
 
 
+def step_for(h):
+    """The time step of these studies: 5e-5, scaled with h below h = 0.01 (c0 dt / h = 0.16 there)."""
+    return 5e-5 * min(1.0, h / 0.01)
+
+
+def front_against_experiments(h, T, fronts):
+    """The ensemble mean of the fronts (Z = x_max / a, one list per member, all at the times T) and one row per
+    tabulated experimental point with T in 0.8-2.6: the mean's relative error and the worst single member's."""
+    members = len(fronts)
+    mean = [sum(z) / members for z in zip(*fronts)]
+    rows = []
+    for name, table in (("Martin & Moyce", MARTIN_MOYCE), ("Koshizuka & Oka", KOSHIZUKA_OKA)):
+        for t, z in table:
+            if 0.8 <= t <= 2.6:
+                zs = interpolate(T, mean, t)
+                worst = max(abs(interpolate(T, f, t) / z - 1) for f in fronts)
+                rows.append({"h": h, "members": members, "experiment": name, "T": t, "Z_experiment": z,
+                             "Z_simulated_mean": round(zs, 4), "relative_error": round(zs / z - 1, 4),
+                             "worst_member_abs_error": round(worst, 4)})
+    return mean, rows
+
+
 def dam_mm(build, rung, sizes, members, tmp, spacing_ratio=1.3):
     """The front of an ensemble per h: the unperturbed run and members - 1 runs perturbed by 1e-6 of the
     spacing. The front is one leading particle, which chaos moves: the mean is what is compared."""
     time_scale = math.sqrt(2 * G / A)
     runs, rows = {}, []
     for h in sizes:
-        dt = 5e-5 * min(1.0, h / 0.01)
+        dt = step_for(h)
         steps_per_frame = max(1, round(1e-3 / dt))
         frames = int(0.45 / (steps_per_frame * dt)) + 1
         fronts = []
@@ -87,23 +110,54 @@ def dam_mm(build, rung, sizes, members, tmp, spacing_ratio=1.3):
             data = read_csv(obs)
             T = [float(r["t"]) * time_scale for r in data]
             fronts.append([float(r["x_max"]) / A for r in data])
-        mean = [sum(z) / members for z in zip(*fronts)]
+        mean, against = front_against_experiments(h, T, fronts)
         runs[h] = (T, mean, [min(z) for z in zip(*fronts)], [max(z) for z in zip(*fronts)])
-        for name, table in (("Martin & Moyce", MARTIN_MOYCE), ("Koshizuka & Oka", KOSHIZUKA_OKA)):
-            for t, z in table:
-                if 0.8 <= t <= 2.6:
-                    zs = interpolate(T, mean, t)
-                    worst = max(abs(interpolate(T, f, t) / z - 1) for f in fronts)
-                    rows.append({"h": h, "members": members, "experiment": name, "T": t, "Z_experiment": z,
-                                 "Z_simulated_mean": round(zs, 4), "relative_error": round(zs / z - 1, 4),
-                                 "worst_member_abs_error": round(worst, 4)})
+        rows += against
     return runs, rows
+
+
+def still_profile(h, series, particles, spacing_ratio=1.3):
+    """The still water's end state against hydrostatics, from one run's observables rows (`series`) and its
+    final particles (`particles`, rows of --final-state): the fitted pressure slope over rho0 g between 2h and
+    H - 2h, its offset, the mean |p - rho0 g (H - y)| / (rho0 g H), the profile in ten layers, the kinetic
+    energy series."""
+    h_float = struct.unpack("f", struct.pack("f", h))[0]  # the simulator's float h
+    hh = struct.unpack("f", struct.pack("f", h_float / spacing_ratio))[0]  # its lattice spacing, a float
+    depth = len(particles) * hh * hh  # the depth the particles fill at their initial spacing, unit width
+    ys = [float(p["y"]) for p in particles]
+    ps = [float(p["p"]) for p in particles]
+    inner = [(y, p) for y, p in zip(ys, ps) if 2 * h <= y <= depth - 2 * h]
+    n = len(inner)
+    sy = sum(y for y, _ in inner)
+    sp = sum(p for _, p in inner)
+    syy = sum(y * y for y, _ in inner)
+    syp = sum(y * p for y, p in inner)
+    slope = (n * syp - sy * sp) / (n * syy - sy * sy)
+    offset = (sp - slope * sy) / n
+    scale = RHO0 * G * depth
+    mean_abs = sum(abs(p - RHO0 * G * (depth - y)) for y, p in inner) / n / scale
+    bins = 10
+    profile = []
+    for b in range(bins):
+        lo, hi = depth * b / bins, depth * (b + 1) / bins
+        sel = [p for y, p in zip(ys, ps) if lo <= y < hi]
+        if sel:
+            mid = (lo + hi) / 2
+            mean = sum(sel) / len(sel)
+            profile.append({"h": h, "y_lo": round(lo, 4), "y_hi": round(hi, 4), "particles": len(sel),
+                            "p_mean": round(mean, 1), "p_hydrostatic": round(RHO0 * G * (depth - mid), 1),
+                            "error_over_rho0_g_H": round((mean - RHO0 * G * (depth - mid)) / scale, 3)})
+    ke = [(float(r["t"]), float(r["kinetic_energy"])) for r in series]
+    peak = max(ke, key=lambda p: p[1])
+    return {"n": len(particles), "depth": depth, "ys": ys, "ps": ps, "slope_ratio": -slope / (RHO0 * G),
+            "offset": offset, "mean_abs_error": mean_abs, "profile": profile, "ke": ke, "peak": peak,
+            "ke_end": ke[-1][1], "rho_rel_rms_end": float(series[-1]["rho_rel_rms"])}
 
 
 def still(build, rung, sizes, seconds, tmp, spacing_ratio=1.3):
     runs = {}
     for h in sizes:
-        dt = 5e-5 * min(1.0, h / 0.01)
+        dt = step_for(h)
         steps_per_frame = max(1, round(0.01 / dt))
         frames = int(seconds / (steps_per_frame * dt)) + 1
         obs, final = os.path.join(tmp, f"still-{h}.csv"), os.path.join(tmp, f"still-final-{h}.csv")
@@ -111,41 +165,10 @@ def still(build, rung, sizes, seconds, tmp, spacing_ratio=1.3):
         simulate(build, rung, ["--scene", "still", "-s", repr(h), "-t", repr(dt), "-f", str(steps_per_frame),
                                "-F", str(frames), "--observables", obs, "--final-state", final]
                  + ratio_args(spacing_ratio))
-        series = read_csv(obs)
-        particles = read_csv(final)
-        h_float = struct.unpack("f", struct.pack("f", h))[0]  # the simulator's float h
-        hh = struct.unpack("f", struct.pack("f", h_float / spacing_ratio))[0]  # its lattice spacing, a float
-        depth = len(particles) * hh * hh  # the depth the particles fill at their initial spacing, unit width
-        ys = [float(p["y"]) for p in particles]
-        ps = [float(p["p"]) for p in particles]
-        inner = [(y, p) for y, p in zip(ys, ps) if 2 * h <= y <= depth - 2 * h]
-        n = len(inner)
-        sy = sum(y for y, _ in inner)
-        sp = sum(p for _, p in inner)
-        syy = sum(y * y for y, _ in inner)
-        syp = sum(y * p for y, p in inner)
-        slope = (n * syp - sy * sp) / (n * syy - sy * sy)
-        offset = (sp - slope * sy) / n
-        scale = RHO0 * G * depth
-        mean_abs = sum(abs(p - RHO0 * G * (depth - y)) for y, p in inner) / n / scale
-        bins = 10
-        profile = []
-        for b in range(bins):
-            lo, hi = depth * b / bins, depth * (b + 1) / bins
-            sel = [p for y, p in zip(ys, ps) if lo <= y < hi]
-            if sel:
-                mid = (lo + hi) / 2
-                mean = sum(sel) / len(sel)
-                profile.append({"h": h, "y_lo": round(lo, 4), "y_hi": round(hi, 4), "particles": len(sel),
-                                "p_mean": round(mean, 1), "p_hydrostatic": round(RHO0 * G * (depth - mid), 1),
-                                "error_over_rho0_g_H": round((mean - RHO0 * G * (depth - mid)) / scale, 3)})
-        ke = [(float(r["t"]), float(r["kinetic_energy"])) for r in series]
-        peak = max(ke, key=lambda p: p[1])
-        runs[h] = {"n": len(particles), "depth": depth, "ys": ys, "ps": ps, "slope_ratio": -slope / (RHO0 * G),
-                   "offset": offset, "mean_abs_error": mean_abs, "profile": profile, "ke": ke, "peak": peak,
-                   "ke_end": ke[-1][1], "rho_rel_rms_end": float(series[-1]["rho_rel_rms"])}
-        log(f"still h = {h}: slope {runs[h]['slope_ratio']:.2f} rho0 g, mean |error| {mean_abs:.2f} rho0 g H, "
-            f"KE peak {peak[1]:.3g} at t = {peak[0]:.2f}, end {ke[-1][1]:.3g}")
+        runs[h] = still_profile(h, read_csv(obs), read_csv(final), spacing_ratio)
+        r = runs[h]
+        log(f"still h = {h}: slope {r['slope_ratio']:.2f} rho0 g, mean |error| {r['mean_abs_error']:.2f} rho0 g H, "
+            f"KE peak {r['peak'][1]:.3g} at t = {r['peak'][0]:.2f}, end {r['ke_end']:.3g}")
     return runs
 
 

@@ -102,6 +102,9 @@ grep -q "^strong,twin,1,2," "$work/mpi.csv" || { echo "no twin row"; exit 1; }
 grep -q "mpi-table:begin" "$work/README.md" && grep -q "mpi-model-table:begin" "$work/README.md" &&
   grep -q "| 2 ranks x 1 thread |" "$work/README.md" || { echo "no MPI tables"; exit 1; }
 /usr/bin/python3 "$src/plots/mpi.py" "$work/mpi.csv" -o "$work/plots/mpi.png" > /dev/null && [ -s "$work/plots/mpi.png" ]
+/usr/bin/python3 "$src/bench/mpi.py" "$build" --from-csv "$work/mpi.csv" --readme "$work/again.md" 2> /dev/null
+grep -q "In this run:" "$work/again.md" && grep -q "| 2 ranks x 1 thread |" "$work/again.md" ||
+  { echo "bench/mpi.py --from-csv did not rebuild the tables"; exit 1; }
 for bad in "--ranks 2,3" "--sizes 0.5" "--reps 0" "--sizes x"; do
   # shellcheck disable=SC2086
   code=0

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The accuracy, validation, stability and side-by-side scripts end to end at tiny sizes, so they cannot
+# The accuracy, validation, stability, convergence and side-by-side scripts end to end at tiny sizes, so they cannot
 # rot: each must write its CSVs and its table (into a page holding its markers), its plots script the figure from
 # the CSV only, and each must refuse bad arguments.
 # Usage: study_pipeline.sh BUILD_DIR SOURCE_DIR
@@ -16,7 +16,7 @@ mkdir -p "$work/plots" "$work/results"
 mv "$work/results.tsv" "$work/results/registry.tsv"
 reg=(--registry "$work/results/registry.tsv")
 # Only the generated sections: the scripts must find their markers and leave the rest alone.
-for m in accuracy validation stability physics bbox spacing; do
+for m in accuracy validation stability physics bbox spacing convergence convergence-errors convergence-orders; do
   printf 'before %s\n<!-- %s-table:begin -->\n<!-- %s-table:end -->\nafter %s\n' "$m" "$m" "$m" "$m"
 done > "$work/README.md"
 
@@ -81,7 +81,66 @@ $py "$src/bench/ab_tables.py" physics "$work/physics.json" --csv "$work/results/
   --readme "$work/README.md" > /dev/null 2>&1 || fail "ab_tables.py physics"
 grep -q 'viscous / inviscid' "$work/README.md" || fail "physics table not written"
 ! "$build/bin/sph_bench_physics" --sizes=abc > /dev/null 2>&1 || fail "sph_bench_physics accepted --sizes=abc"
-for m in accuracy validation stability physics bbox spacing; do
+for m in accuracy validation stability physics bbox spacing convergence convergence-errors convergence-orders; do
   grep -q "^before $m" "$work/README.md" && grep -q "^after $m" "$work/README.md" || fail "the page around $m damaged"
 done
+
+# convergence over resolution: two rungs (float and double), three h, two members, a short run; the CSV's rows and
+# columns, finite orders, the three tables in the page, both figures, and bad arguments refused with exit 2
+conv=(--hs 0.05,0.04,0.03 --ref-h 0.02 --members 2 --ref-members 2 --t-end 0.1 --dt-h 0.05 --dts 2.5e-4,1.25e-4,6.25e-5
+      --ref-dt 3.125e-5 --still-hs 0.05,0.04,0.03 --still-ref-h 0.02 --still-seconds 0.05 --still-members 2
+      --still-ref-members 2 --still-rungs nostate,nostate-f64 --bootstrap 20 "${reg[@]}")
+$py "$src/bench/convergence.py" "$build" "${conv[@]}" --rungs nostate,nostate-f64 --ref-rung nostate \
+  --csv "$work/results/convergence.csv" --readme "$work/README.md" 2> "$work/conv.log" \
+  || { cat "$work/conv.log"; fail "convergence.py"; }
+csv="$work/results/convergence.csv"
+head -1 "$csv" | grep -q '^kind,study,scene,rung,precision,.*,error,error_lo,error_hi,noise_floor,.*,order,order_se,' \
+  || fail "convergence.csv lacks its columns: $(head -1 "$csv")"
+count() {  # count KIND STUDY SCENE: the rows of that kind, study and scene whose status is ok
+  awk -F, -v k="$1" -v s="$2" -v sc="$3" 'NR == 1 { for (i = 1; i <= NF; i++) col[$i] = i; next }
+    $col["kind"] == k && $col["study"] == s && $col["scene"] == sc && $col["status"] == "ok" { n++ } END { print n + 0 }' "$csv"
+}
+# runs: dam-mm 2 references x 2 members, 2 rungs x 3 h x 2 members, 3 dt x 2 members; still 2 + 2 x 3 x 2
+[ "$(count run reference dam-mm)" -eq 2 ] && [ "$(count run dt-reference dam-mm)" -eq 2 ] \
+  && [ "$(count run h dam-mm)" -eq 12 ] && [ "$(count run dt dam-mm)" -eq 6 ] \
+  && [ "$(count run reference still)" -eq 2 ] && [ "$(count run h still)" -eq 12 ] || fail "convergence.csv run rows"
+# errors: dam-mm 6 measures x 3 h x 2 rungs and 6 x 3 dt; still 4 x 3 x 2; orders: one per measure and rung (+ dt)
+[ "$(count error h dam-mm)" -eq 36 ] && [ "$(count error dt dam-mm)" -eq 18 ] && [ "$(count error h still)" -eq 24 ] \
+  || fail "convergence.csv error rows"
+[ "$(count order h dam-mm)" -eq 12 ] && [ "$(count order dt dam-mm)" -eq 6 ] && [ "$(count order h still)" -eq 8 ] \
+  || fail "convergence.csv order rows"
+awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) col[$i] = i; next }
+         $1 == "order" { o = $col["order"]; s = $col["order_se"]
+                         if (o !~ /^-?[0-9.]+(e-?[0-9]+)?$/ || s !~ /^[0-9.]+(e-?[0-9]+)?$/) { print "order " o " +- " s; bad = 1 } }
+         $1 == "error" && $col["status"] == "ok" && $col["error"] == "" && $col["observable"] != "front" { bad = 1 }
+         END { exit bad }' "$csv" || fail "an order or an error is not a finite number"
+grep -q ',double,' "$csv" && grep -q ',float,' "$csv" || fail "convergence.csv lacks float or double rows"
+grep -q '<!-- convergence-table:begin' "$work/README.md" && grep -q '| dam-mm front vs the reference | one run | ' "$work/README.md" \
+  || fail "convergence budget table not written"
+grep -q '| still: pressure slope vs hydrostatics |' "$work/README.md" || fail "convergence errors table not written"
+grep -q '| order p of the error | in h: `nostate` | in h: `nostate` (double) | in dt: `nostate`' "$work/README.md" \
+  || fail "convergence orders table not written"
+grep -Eq 'Still water (approaches|does not converge to) hydrostatics' "$work/README.md" && grep -q 'The work-precision diagram: [0-9]* of [0-9]* points' "$work/README.md" \
+  || fail "no convergence findings"
+$py "$src/plots/convergence.py" "$csv" -o "$work/plots/convergence.png" > /dev/null || fail "plots/convergence.py"
+test -s "$work/plots/convergence.png" && test -s "$work/plots/convergence_order.png" || fail "no convergence figures"
+$py "$src/bench/convergence.py" --from-csv "$csv" --readme "$work/run/README.md" 2> /dev/null \
+  || fail "convergence.py --from-csv"
+grep -q '<!-- convergence-orders-table:begin' "$work/run/README.md" || fail "no tables in the run page from --from-csv"
+refused() {  # refused WHAT ARGS...: exit 2 and one line on stderr, nothing written
+  local what=$1; shift
+  set +e; $py "$src/bench/convergence.py" "$build" "${conv[@]}" "$@" --csv "$work/bad.csv" 2> "$work/bad.log"; local rc=$?
+  set -e
+  [ "$rc" -eq 2 ] || fail "convergence.py accepted $what (exit $rc)"
+  [ "$(wc -l < "$work/bad.log")" -eq 1 ] || { cat "$work/bad.log"; fail "convergence.py: not one line for $what"; }
+  [ ! -e "$work/bad.csv" ] || fail "convergence.py wrote a CSV for $what"
+}
+refused "an unknown rung" --rungs nostate,no-such-rung
+grep -q "unknown rung 'no-such-rung'" "$work/bad.log" || fail "no message naming the unknown rung"
+refused "a double build that does not exist" --rungs simd-f64
+refused "two h" --hs 0.05,0.04
+refused "a reference coarser than an h" --ref-h 0.04
+refused "one member" --members 1
+refused "an unknown option" --no-such-option
+refused "h = abc" --hs abc,0.04,0.03
 echo "study pipeline ok"
