@@ -75,7 +75,9 @@ def estimated_n(h):
 def run(cmd, env):
     r = subprocess.run(cmd, capture_output=True, text=True, env=env)
     if r.returncode != 0:
-        die(f"{' '.join(cmd)} failed (exit {r.returncode}): {r.stderr.strip()[-600:]}")
+        err = r.stderr.strip()
+        die(f"{' '.join(cmd)} failed (exit {r.returncode}): " + (err if len(err) < 1500 else err[:900] + " ... "
+                                                                   + err[-500:]))
     try:
         return json.loads(r.stdout.strip().splitlines()[-1])
     except (ValueError, IndexError):

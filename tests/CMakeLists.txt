@@ -32,14 +32,16 @@ set_tests_properties(BenchHarness.AFailedGateStopsTheSweepBeforeAnyTiming PROPER
 # own allocations until exit, which LeakSanitizer would report as the rung's: leaks are not checked here.
 add_test(NAME MpiRanks.TheTwinsBytesAtAnyRankCountFailuresAndBadInput
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi_ranks.sh ${CMAKE_BINARY_DIR})
+# The two tests that start mpirun take turns (RESOURCE_LOCK): two Open MPI jobs at once on two cores only slow each
+# other down, and one CI run saw a one-rank job exit without MPI_Finalize while the other ran (not reproduced).
 set_tests_properties(MpiRanks.TheTwinsBytesAtAnyRankCountFailuresAndBadInput PROPERTIES TIMEOUT 900
-                     ENVIRONMENT "OMP_WAIT_POLICY=passive;ASAN_OPTIONS=detect_leaks=0")
+                     ENVIRONMENT "OMP_WAIT_POLICY=passive;ASAN_OPTIONS=detect_leaks=0" RESOURCE_LOCK mpirun)
 add_test(NAME Docs.FrontPageTableLinksAndMarkersAgreeWithTheResults
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/front_page.sh ${CMAKE_SOURCE_DIR})
 # The pipelines end to end at tiny sizes: bench script -> CSV and tables in a page -> plots script -> figures.
 add_test(NAME BenchPipeline.JsonCsvTablesAndFigures
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench_pipeline.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
-set_tests_properties(BenchPipeline.JsonCsvTablesAndFigures PROPERTIES TIMEOUT 300
+set_tests_properties(BenchPipeline.JsonCsvTablesAndFigures PROPERTIES TIMEOUT 300 RESOURCE_LOCK mpirun
                      ENVIRONMENT "OMP_WAIT_POLICY=passive;PYTHONDONTWRITEBYTECODE=1")
 add_test(NAME StudyPipeline.AccuracyStabilityValidationTables
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/study_pipeline.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})

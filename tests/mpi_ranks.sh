@@ -15,7 +15,8 @@ if ! command -v mpirun >/dev/null; then
   echo "FAIL: mpirun not found (scripts/deps.sh installs openmpi-bin)"
   exit 1
 fi
-if ! ldd "$bin/sph-mpi" | grep -q libmpi; then
+libraries=$(ldd "$bin/sph-mpi")  # not ldd | grep -q: under pipefail, grep's early exit can fail ldd with SIGPIPE
+if [[ "$libraries" != *libmpi* ]]; then
   echo "FAIL: $bin/sph-mpi is not linked with MPI (was libopenmpi-dev present when CMake ran?)"
   exit 1
 fi
