@@ -28,14 +28,14 @@ add_test(NAME BenchHarness.AFailedGateStopsTheSweepBeforeAnyTiming
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/harness_gate.sh ${CMAKE_BINARY_DIR})
 set_tests_properties(BenchHarness.AFailedGateStopsTheSweepBeforeAnyTiming PROPERTIES TIMEOUT 300
                      ENVIRONMENT "OMP_WAIT_POLICY=passive")
-# The MPI rung under mpirun at 1-4 ranks against its single-process twin (issue 12). Open MPI keeps some of its
-# own allocations until exit, which LeakSanitizer would report as the rung's: leaks are not checked here.
+# The MPI rung under mpirun at 1-4 ranks against its single-process twin (issue 12). (Under ASan, sph-mpi itself
+# is exempt from the leak check, for Open MPI's allocations: variants/mpi_main.cpp.)
 add_test(NAME MpiRanks.TheTwinsBytesAtAnyRankCountFailuresAndBadInput
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi_ranks.sh ${CMAKE_BINARY_DIR})
 # The two tests that start mpirun take turns (RESOURCE_LOCK): two Open MPI jobs at once on two cores only slow each
 # other down, and one CI run saw a one-rank job exit without MPI_Finalize while the other ran (not reproduced).
 set_tests_properties(MpiRanks.TheTwinsBytesAtAnyRankCountFailuresAndBadInput PROPERTIES TIMEOUT 900
-                     ENVIRONMENT "OMP_WAIT_POLICY=passive;ASAN_OPTIONS=detect_leaks=0" RESOURCE_LOCK mpirun)
+                     ENVIRONMENT "OMP_WAIT_POLICY=passive" RESOURCE_LOCK mpirun)
 add_test(NAME Docs.FrontPageTableLinksAndMarkersAgreeWithTheResults
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/front_page.sh ${CMAKE_SOURCE_DIR})
 # The pipelines end to end at tiny sizes: bench script -> CSV and tables in a page -> plots script -> figures.

@@ -92,7 +92,7 @@ grep -q '| `simd` | 0.5 |' "$work/README.md" || { echo "no skin row"; cat "$work
 
 # The MPI sweep at tiny sizes (one rep): CSV rows for both studies, the model, both tables, the figure; bad options
 # refused with exit 2 before any run.
-ASAN_OPTIONS=detect_leaks=0 /usr/bin/python3 "$src/bench/mpi.py" "$build" --sizes 0.05,0.04 --weak-h 0.05 --ranks 1,2 --reps 1 \
+/usr/bin/python3 "$src/bench/mpi.py" "$build" --sizes 0.05,0.04 --weak-h 0.05 --ranks 1,2 --reps 1 \
   --particle-steps 2e4 --csv "$work/mpi.csv" --readme "$work/README.md" 2> "$work/mpi.log" ||
   { echo "bench/mpi.py failed"; cat "$work/mpi.log"; exit 1; }
 grep -q "^strong,mpi,2,1," "$work/mpi.csv" && grep -q "^weak,mpi,2,1," "$work/mpi.csv" ||
@@ -108,7 +108,7 @@ grep -q "In this run:" "$work/again.md" && grep -q "| 2 ranks x 1 thread |" "$wo
 for bad in "--ranks 2,3" "--sizes 0.5" "--reps 0" "--sizes x"; do
   # shellcheck disable=SC2086
   code=0
-  ASAN_OPTIONS=detect_leaks=0 /usr/bin/python3 "$src/bench/mpi.py" "$build" $bad --csv "$work/bad.csv" > /dev/null 2>&1 ||
+  /usr/bin/python3 "$src/bench/mpi.py" "$build" $bad --csv "$work/bad.csv" > /dev/null 2>&1 ||
     code=$?
   [ "$code" -eq 2 ] || { echo "bench/mpi.py $bad: exit $code, expected 2"; exit 1; }
 done

@@ -13,6 +13,14 @@
 #include "common/driver.hpp"
 #include "variants/mpi.hpp"
 
+#if defined(__SANITIZE_ADDRESS__)
+// Under AddressSanitizer (CI's second build): Open MPI keeps allocations of its dlopen'ed components until exit,
+// which LeakSanitizer would report as leaks, with no symbols left to suppress them by. This executable alone is
+// exempt from the leak check (not from ASan's other checks); the rung's own code is leak-checked in-process,
+// where the registry runs the same class on one rank without MPI.
+extern "C" int __lsan_is_turned_off() { return 1; }
+#endif
+
 namespace sph {
 namespace {
 
