@@ -227,7 +227,8 @@ class SlabRung final : public Simulation<float> {
     return stats;
   }
 
-  /// Collective: the decomposition and its traffic, summed (bytes, ghosts) or the slowest rank's (seconds).
+  /// Collective: the decomposition and its traffic, summed over the ranks (ghosts, bytes, migrations); the
+  /// imbalance from the most particles any rank owns.
   [[nodiscard]] std::string extra_json() const override {
     std::vector<long long> sums{static_cast<long long>(ghosts_), halo_bytes_, migrate_bytes_, migrated_, migrated_far_};
     ranks_.sum(sums);
