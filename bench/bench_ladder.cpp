@@ -11,6 +11,7 @@
 //   build/bin/sph_bench [--sizes=0.05,0.02,0.01,0.005] [--rungs=naive,nostate] [--window=10]
 //                       [--max-threads=N] [--max-step-seconds=S] [--scene=dam] [--progress]
 //                       [--calibrate] [--pin-core=K|fastest] [--warm-rung=static] [--warm-seconds=0.1] [--skin=S]
+//                       [--box-scale=S]
 //                       [--spacing-ratio=R]
 //                       [Google Benchmark flags]
 // --scene: any scene of --help (default dam, the report's workload); e.g. dam-mm, a small fluid body,
@@ -18,7 +19,9 @@
 // --calibrate: each core's one-thread rate (NoState, pinned) before and after, in the JSON context and in
 // $SPH_CALIBRATION_OUT; --pin-core: where one-thread points run (fastest: the faster core of the calibration);
 // --warm-rung / --warm-seconds: the warm-up (the large sweep warms with SimdPar for 0.02 s); --skin: the list
-// rungs' skin (Params::skin); --spacing-ratio: h over the initial lattice spacing (more neighbours per kernel).
+// rungs' skin (Params::skin); --box-scale: the binned rungs' box side over their search radius
+// (Params::box_scale; the warm-up runs at 1, so every scale times the same state); --spacing-ratio: h over the initial
+// lattice spacing (more neighbours per kernel).
 // --fault=RUNG: a test hook; RUNG is built with h 1% too large, so its gate must stop the run (exit 3).
 // --max-step-seconds: a point whose validation step took longer is skipped (with its measured step
 // time as the reason), never extrapolated: how the sweep keeps Naive to the sizes it can afford.
@@ -157,6 +160,12 @@ float& list_skin() {
   return skin;
 }
 
+/// --box-scale: the binned rungs' box side over their search radius (Params::box_scale; 1, the report's).
+float& box_scale() {
+  static float scale = Params{}.box_scale;
+  return scale;
+}
+
 /// --spacing-ratio: h over the initial lattice spacing of the workload (the starter's 1.3 by default).
 double& workload_spacing_ratio() {
   static double ratio = Params{}.spacing_ratio;
@@ -191,12 +200,12 @@ struct Workload {
 };
 
 /// Others within h per particle, and the candidates per particle of the report's half-shell traversal over
-/// boxes of side >= h (each pair counted for both particles): the work the traversal does against the work
-/// the physics needs.
+/// boxes of side >= h x --box-scale (each pair counted for both particles): the work the traversal does
+/// against the work the physics needs.
 void count_neighbours(Workload& w) {
   const std::size_t n = w.start.n;
   w.neighbours_per_particle = static_cast<double>(find_neighbours(w.start, w.params.h).neighbours.size()) / n;
-  const GridGeometry grid(w.params.h);
+  const GridGeometry grid(w.params.grid_box_side());
   std::vector<double> count(grid.boxes(), 0);
   for (std::size_t i = 0; i < n; ++i) ++count[grid.box_of(w.start.x[2 * i], w.start.x[2 * i + 1])];
   double pairs = 0;
@@ -236,6 +245,9 @@ const Workload& workload(float h) {
       std::exit(3);
     }
     warm->store(slot->start);
+    // After the warm-up, so that every --box-scale times the same state (the warm rung's sums depend on
+    // its boxes).
+    slot->params.box_scale = box_scale();
     count_neighbours(*slot);
   }
   return *slot;
@@ -473,6 +485,11 @@ Options parse_options(int& argc, char** argv) {
         o.scene = *scene;
       } else if (arg.rfind("--skin=", 0) == 0) {
         list_skin() = static_cast<float>(parse_real("--skin", value("--skin=")));
+      } else if (arg.rfind("--box-scale=", 0) == 0) {
+        box_scale() = static_cast<float>(parse_real("--box-scale", value("--box-scale=")));
+        Params check;
+        check.box_scale = box_scale();
+        validate(check);  // the run's own range check, so sph_bench refuses what the rungs would
       } else if (arg.rfind("--spacing-ratio=", 0) == 0) {
         workload_spacing_ratio() = parse_spacing_ratio("--spacing-ratio", value("--spacing-ratio="));
       } else if (arg.rfind("--warm-seconds=", 0) == 0) {
@@ -571,6 +588,7 @@ int main(int argc, char** argv) {
   add_provenance_context(processors);
   benchmark::AddCustomContext("simd_target", simd_target_name());
   benchmark::AddCustomContext("skin", std::to_string(list_skin()));
+  benchmark::AddCustomContext("box_scale", std::to_string(box_scale()));
   benchmark::AddCustomContext("spacing_ratio", std::to_string(workload_spacing_ratio()));
   benchmark::AddCustomContext("workload",
                               std::string(scene_name(options.scene)) + ", dt = 1e-4 * min(1, h / 1e-2), warmed " +

@@ -66,4 +66,25 @@ class GridGeometry {
   float scale_;
 };
 
+/// GridGeometry's boxes stored in another order (Morton's, Hilbert's): sizes, clamping and the epsilon
+/// argument are GridGeometry's; the derived class numbers the boxes (boxes, box_index, box_of).
+class RenumberedGrid {
+ public:
+  explicit RenumberedGrid(float h) : columns_(h) {}
+  [[nodiscard]] int columns() const { return columns_.columns(); }
+  [[nodiscard]] int rows() const { return columns_.rows(); }
+  [[nodiscard]] double box_size() const { return columns_.box_size(); }
+  template <class Real>
+  [[nodiscard]] int column_of(Real x) const {
+    return columns_.column_of(x);
+  }
+  template <class Real>
+  [[nodiscard]] int row_of(Real y) const {
+    return columns_.row_of(y);
+  }
+
+ protected:
+  GridGeometry columns_;
+};
+
 }  // namespace sph

@@ -10,24 +10,13 @@
 namespace sph {
 
 /// GridGeometry's boxes, numbered along a Z-order curve.
-class MortonGeometry {
+class MortonGeometry : public RenumberedGrid {
  public:
-  explicit MortonGeometry(float h) : columns_(h), bits_(0) {
+  explicit MortonGeometry(float h) : RenumberedGrid(h), bits_(0) {
     while ((1 << bits_) < columns_.columns()) ++bits_;
   }
-  [[nodiscard]] int columns() const { return columns_.columns(); }
-  [[nodiscard]] int rows() const { return columns_.rows(); }
   /// The Morton index space: every (c, r) with c, r < 2^bits, most of it empty at the edges.
   [[nodiscard]] std::size_t boxes() const { return std::size_t{1} << (2 * bits_); }
-  [[nodiscard]] double box_size() const { return columns_.box_size(); }
-  template <class Real>
-  [[nodiscard]] int column_of(Real x) const {
-    return columns_.column_of(x);
-  }
-  template <class Real>
-  [[nodiscard]] int row_of(Real y) const {
-    return columns_.row_of(y);
-  }
   [[nodiscard]] std::size_t box_index(int column, int row) const {
     return spread(static_cast<std::uint32_t>(row)) | (spread(static_cast<std::uint32_t>(column)) << 1);
   }
@@ -47,7 +36,6 @@ class MortonGeometry {
     return static_cast<std::size_t>(x);
   }
 
-  GridGeometry columns_;  // sizes, clamping and the epsilon argument are GridGeometry's (common/grid.hpp)
   int bits_;
 };
 

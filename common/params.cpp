@@ -83,6 +83,8 @@ void validate(const Params& p) {
   if (!(p.k >= 0)) refuse("-k (bulk modulus)", format_value(p.k), "k >= 0");
   if (!(p.mu >= 0)) refuse("-v (viscosity)", format_value(p.mu), "mu >= 0");
   if (!(p.skin >= 0 && p.skin <= 2)) refuse("--skin", format_value(p.skin), "0 <= skin <= 2 (fractions of h)");
+  if (!(p.box_scale >= 1 && p.box_scale <= 4))
+    refuse("--box-scale", format_value(p.box_scale), "1 <= S <= 4 (box side over the search radius)");
   if (p.threads < 0) refuse("--threads", format_value(p.threads), "an integer >= 1");
   if (static_cast<double>(p.frames) * p.steps_per_frame > 1e12)
     refuse("-F x -f (total steps)", format_value(static_cast<double>(p.frames) * p.steps_per_frame),
@@ -156,6 +158,7 @@ CommandLine parse_command_line(int argc, const char* const* argv) {
        }},
       {nullptr, "--scene", true, [&](const std::string&, const std::string& v) { p.scene = parse_scene(v); }},
       {nullptr, "--skin", true, real_into(p.skin)},
+      {nullptr, "--box-scale", true, real_into(p.box_scale)},
       {nullptr, "--threads", true,
        [&](const std::string& flag, const std::string& v) {
          int_into(p.threads)(flag, v);
@@ -264,6 +267,9 @@ std::string usage(const std::string& program) {
       << "      --skin S               neighbour-list rungs: lists hold pairs within (1 + S) h and are rebuilt\n"
       << "                             when a particle has moved S h / 2 since the last build (default " << d.skin
       << ")\n"
+      << "      --box-scale S          binned rungs: boxes of side S x h (list rungs' build: S x (1 + skin) h),\n"
+      << "                             so each box meets more candidates but the grid has fewer boxes\n"
+      << "                             (default 1, the report's; 1 <= S <= 4; make bench-boxsize)\n"
       << "      --threads N            OpenMP threads for parallel rungs (default: OMP_NUM_THREADS)\n"
       << "      --json                 print one JSON summary object as the last line of stdout\n"
       << "      --no-output            write no frames (for timing and Cachegrind)\n"

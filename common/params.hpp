@@ -50,6 +50,7 @@ struct Params {
 
   Scene scene = Scene::dam;  // --scene
   float skin = 0.3f;         // --skin: neighbour-list skin as a fraction of h (list rungs; measured default)
+  float box_scale = 1;       // --box-scale: boxes of side box_scale x the search radius (h, or R for lists)
   int threads = 0;           // --threads; 0 = leave OMP_NUM_THREADS / the OpenMP default alone
   std::string observables;   // --observables: per-frame CSV of observables ("" = none)
   std::string final_state;   // --final-state: the last frame's particles as CSV ("" = none)
@@ -66,6 +67,12 @@ struct Params {
     p.gravity = p.gravity && g != 0;
     p.viscosity = p.viscosity && mu != 0;
     return p;
+  }
+
+  /// The side the grid rungs ask their boxes to have: h scaled by --box-scale (exactly h at the default 1).
+  /// GridGeometry then fits floor(1 / (side + epsilon)) boxes per axis (common/grid.hpp).
+  [[nodiscard]] float grid_box_side() const {
+    return static_cast<float>(static_cast<double>(h) * static_cast<double>(box_scale));
   }
 
   /// What the state check allows after a step of this run (common/check.hpp).

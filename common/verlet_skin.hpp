@@ -23,9 +23,11 @@ inline constexpr double kListRadiusMargin = 2e-6;
 struct SkinRule {
   double list_radius = 0;      // R = h (1 + skin) + margin: pairs closer than this are listed
   double trigger_squared = 0;  // (skin h / 2)^2: rebuild once a displacement squared exceeds it
+  double box_side = 0;         // the list build's boxes: R x --box-scale (R at the default)
 
   explicit SkinRule(const Params& p)
-      : list_radius(static_cast<double>(p.h) * (1.0 + static_cast<double>(p.skin)) + kListRadiusMargin) {
+      : list_radius(static_cast<double>(p.h) * (1.0 + static_cast<double>(p.skin)) + kListRadiusMargin),
+        box_side(list_radius * static_cast<double>(p.box_scale)) {
     const double trigger = static_cast<double>(p.skin) * static_cast<double>(p.h) / 2;
     trigger_squared = trigger * trigger;
   }

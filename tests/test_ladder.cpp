@@ -64,9 +64,11 @@ ParticleState<float> boundary_points(float h) {
   return from_points(points);
 }
 
-void expect_pairs_equal_brute_force(const RungEntry& entry, const ParticleState<float>& s, float h, const char* what) {
+void expect_pairs_equal_brute_force(const RungEntry& entry, const ParticleState<float>& s, float h, const char* what,
+                                    float box_scale = 1) {
   Params p;
   p.h = h;
+  p.box_scale = box_scale;
   auto sim = make_rung<float>(entry, p);
   sim->load(s);
   Pairs got = sim->interacting_pairs();
@@ -89,6 +91,16 @@ TEST_P(Ladder, NeighbourSetsEqualBruteForce) {
   expect_pairs_equal_brute_force(e, random_points(60, 7, 0.30f, 0.34f), 0.05f, "all particles in one box");
   expect_pairs_equal_brute_force(e, random_points(1, 8, 0.0f, 1.0f), 0.05f, "a single particle");
   expect_pairs_equal_brute_force(e, random_points(200, 9, 0.0f, 1.0f), 0.6f, "h = 0.6: a grid of one box");
+}
+
+// Boxes larger than the search radius (--box-scale, the box-size study): more candidates per box, the same
+// pairs. Scales that leave a partial box at the square's edge (2.5 at h = 0.05: 7 boxes of 0.143) and that
+// make the grid a single box (4 at h = 0.3).
+TEST_P(Ladder, NeighbourSetsEqualBruteForceWithLargerBoxes) {
+  const RungEntry& e = entry();
+  expect_pairs_equal_brute_force(e, random_points(600, 5, 0.0f, 1.0f), 0.05f, "random points, boxes 2.5 h", 2.5f);
+  expect_pairs_equal_brute_force(e, boundary_points(0.05f), 0.05f, "box boundaries and walls, boxes 1.7 h", 1.7f);
+  expect_pairs_equal_brute_force(e, random_points(300, 6, 0.0f, 1.0f), 0.3f, "one box of 4 h", 4.0f);
 }
 
 // ---- same state, one evaluation -----------------------------------------------------------------------

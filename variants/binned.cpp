@@ -29,7 +29,7 @@ class Binned final : public StateVectorRung<Real> {
   using Base::s_;
 
  public:
-  explicit Binned(const RungConfig& config) : Base(config), grid_(config.params.h) {}
+  explicit Binned(const RungConfig& config) : Base(config), grid_(config.params.grid_box_side()) {}
 
   void compute_forces(PhaseTimes& times) override {
     PhaseStopwatch watch(times);

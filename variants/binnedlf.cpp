@@ -22,7 +22,7 @@ class BinnedLF final : public StateVectorRung<Real> {
   using Base::s_;
 
  public:
-  explicit BinnedLF(const RungConfig& config) : Base(config), grid_(config.params.h) {}
+  explicit BinnedLF(const RungConfig& config) : Base(config), grid_(config.params.grid_box_side()) {}
 
   void load(const ParticleState<Real>& state) override {
     Base::load(state);

@@ -67,7 +67,7 @@ class SlabRung final : public Simulation<float> {
   SlabRung(const RungConfig& config, Ranks& ranks, std::vector<double> fixed_edges)
       : params_(config.params),
         skin_(config.params),
-        boxes_(static_cast<float>(skin_.list_radius)),
+        boxes_(static_cast<float>(skin_.box_side)),
         ranks_(ranks),
         send_(static_cast<std::size_t>(ranks.size())),
         recv_(static_cast<std::size_t>(ranks.size())),

@@ -24,7 +24,7 @@ class NoStateRung final : public Simulation<Real> {
   using P = Particle<Real>;
 
  public:
-  explicit NoStateRung(const RungConfig& config) : params_(config.params), grid_(config.params.h) {}
+  explicit NoStateRung(const RungConfig& config) : params_(config.params), grid_(config.params.grid_box_side()) {}
 
   void load(const ParticleState<Real>& state) override {
     mass_ = state.mass;

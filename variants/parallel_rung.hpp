@@ -248,7 +248,7 @@ class ParallelNoState final : public Simulation<Real> {
   using P = typename Layout::Particle;
 
  public:
-  explicit ParallelNoState(const RungConfig& config) : params_(config.params), grid_(config.params.h) {}
+  explicit ParallelNoState(const RungConfig& config) : params_(config.params), grid_(config.params.grid_box_side()) {}
 
   void load(const ParticleState<Real>& state) override {
     mass_ = state.mass;

@@ -24,7 +24,7 @@ class PtrMath final : public StateVectorRung<Real> {
   using Base::s_;
 
  public:
-  explicit PtrMath(const RungConfig& config) : Base(config), grid_(config.params.h) {}
+  explicit PtrMath(const RungConfig& config) : Base(config), grid_(config.params.grid_box_side()) {}
 
   void compute_forces(PhaseTimes& times) override {
     PhaseStopwatch watch(times);

@@ -34,7 +34,7 @@ class SingleAlloc final : public StateVectorRung<Real> {
   using Base::s_;
 
  public:
-  explicit SingleAlloc(const RungConfig& config) : Base(config), grid_(config.params.h) {
+  explicit SingleAlloc(const RungConfig& config) : Base(config), grid_(config.params.grid_box_side()) {
     refuse_if_over_budget(grid_.boxes(), config.n);
   }
 

@@ -33,6 +33,7 @@
 #include <utility>
 #include <vector>
 
+#include "common/curve.hpp"
 #include "common/grid.hpp"
 #include "common/integrate.hpp"
 #include "common/kernels.hpp"
@@ -45,21 +46,8 @@ namespace sph {
 /// (no power-of-two padding, unlike the Morton rung's index space), computed once per grid.
 class MortonRanks {
  public:
-  explicit MortonRanks(float radius) : grid_(radius) {
-    const std::size_t columns = static_cast<std::size_t>(grid_.columns());
-    rank_.assign(columns * columns, 0);
-    std::uint32_t next = 0;
-    std::size_t bits = 0;
-    while ((std::size_t{1} << bits) < columns) ++bits;
-    for (std::size_t code = 0; code < (std::size_t{1} << (2 * bits)); ++code) {
-      std::size_t c = 0, r = 0;
-      for (std::size_t b = 0; b < bits; ++b) {
-        r |= ((code >> (2 * b)) & 1) << b;
-        c |= ((code >> (2 * b + 1)) & 1) << b;
-      }
-      if (c < columns && r < columns) rank_[c * columns + r] = next++;
-    }
-  }
+  explicit MortonRanks(float radius)
+      : grid_(radius), rank_(rank_along_curve(grid_.columns(), grid_.rows(), morton_cell)) {}
   [[nodiscard]] int columns() const { return grid_.columns(); }
   [[nodiscard]] std::size_t boxes() const { return rank_.size(); }
   [[nodiscard]] int column_of(float x) const { return grid_.column_of(x); }
@@ -310,7 +298,7 @@ template <class Traversal, bool Threaded>
 class SoaListRung final : public Simulation<float> {
  public:
   explicit SoaListRung(const RungConfig& config)
-      : params_(config.params), skin_(config.params), boxes_(static_cast<float>(skin_.list_radius)) {}
+      : params_(config.params), skin_(config.params), boxes_(static_cast<float>(skin_.box_side)) {}
 
   void load(const ParticleState<float>& state) override {
     mass_ = state.mass;

@@ -25,7 +25,7 @@ class Struct final : public StateVectorRung<Real> {
   using Base::s_;
 
  public:
-  explicit Struct(const RungConfig& config) : Base(config), grid_(config.params.h) {}
+  explicit Struct(const RungConfig& config) : Base(config), grid_(config.params.grid_box_side()) {}
 
   void compute_forces(PhaseTimes& times) override {
     PhaseStopwatch watch(times);

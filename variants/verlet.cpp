@@ -37,7 +37,7 @@ class Verlet final : public Simulation<Real> {
 
  public:
   explicit Verlet(const RungConfig& config)
-      : params_(config.params), skin_(config.params), grid_(static_cast<float>(skin_.list_radius)) {}
+      : params_(config.params), skin_(config.params), grid_(static_cast<float>(skin_.box_side)) {}
 
   void load(const ParticleState<Real>& state) override {
     mass_ = state.mass;
