@@ -35,8 +35,11 @@ add_test(NAME MpiRanks.TheTwinsBytesAtAnyRankCountFailuresAndBadInput
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi_ranks.sh ${CMAKE_BINARY_DIR})
 # The two tests that start mpirun take turns (RESOURCE_LOCK): two Open MPI jobs at once on two cores only slow each
 # other down, and one CI run saw a one-rank job exit without MPI_Finalize while the other ran (not reproduced).
+# The rank test also runs alone (RUN_SERIAL): its ranks exchange halos a few times per step, 40,000 steps, and
+# each exchange waits for the other rank to be scheduled; beside another test on two cores that wait is a time
+# slice, and one CI run saw three runs that take 1.2 s alone pass their 120 s timeout.
 set_tests_properties(MpiRanks.TheTwinsBytesAtAnyRankCountFailuresAndBadInput PROPERTIES TIMEOUT 900
-                     ENVIRONMENT "OMP_WAIT_POLICY=passive" RESOURCE_LOCK mpirun)
+                     ENVIRONMENT "OMP_WAIT_POLICY=passive" RESOURCE_LOCK mpirun RUN_SERIAL TRUE)
 add_test(NAME Docs.FrontPageTableLinksAndMarkersAgreeWithTheResults
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/front_page.sh ${CMAKE_SOURCE_DIR})
 # The pipelines end to end at tiny sizes: bench script -> CSV and tables in a page -> plots script -> figures.

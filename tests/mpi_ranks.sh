@@ -21,8 +21,9 @@ if [[ "$libraries" != *libmpi* ]]; then
   exit 1
 fi
 
-# Root in CI containers; two cores: more ranks than cores must be allowed, and waiting ranks must not spin.
-mpi=(timeout 120 mpirun --oversubscribe --mca mpi_yield_when_idle 1 -x OMP_WAIT_POLICY=passive)
+# Root in CI containers; two cores: more ranks than cores must be allowed, waiting ranks must not spin, and ranks
+# stay unbound so the scheduler can move one off a core that another process holds.
+mpi=(timeout 120 mpirun --oversubscribe --bind-to none --mca mpi_yield_when_idle 1 -x OMP_WAIT_POLICY=passive)
 [ "$(id -u)" -eq 0 ] && mpi+=(--allow-run-as-root)
 export OMP_WAIT_POLICY=passive
 
