@@ -20,12 +20,13 @@ else
 FIG   := $(OUT)/plots
 PAGES := $(OUT)/README.md
 endif
+comma := ,
 # every measuring target starts with this: the folders, and the rung registry the tables and figures read
 prepare = @mkdir -p $(OUT) $(FIG) && $(BUILD)/bin/sph-naive --list > $(OUT)/registry.tsv
 tables = tables in $(PAGES)
 
 .PHONY: all configure deps deps-plots test view movie plots sweep sweep-mpi headline spacing convergence bench accuracy validation stability bench-physics \
-        bench-bbox bench-skin bench-balance cachegrind cachegrind-all format clean help
+        bench-bbox bench-skin bench-balance bench-curves cachegrind-curves bench-boxsize cachegrind cachegrind-all format clean help
 
 all: configure
 	cmake --build $(BUILD) -j $(JOBS)
@@ -284,6 +285,33 @@ bench-bbox: all
 	$(PYTHON) bench/ab_tables.py bbox $(OUT)/bbox_dam-mm.json $(OUT)/bbox_dam.json --csv $(OUT)/bbox.csv \
 	  --readme $(PAGES)
 	@echo "$@: $(tables), data in $(OUT)/bbox*.{json,csv}"
+
+## make cachegrind-curves: NoState, Morton and Hilbert under Cachegrind (Table I caches) at sizes past the 4 MB LL
+##                   (CURVE_CG_SIZES, CURVE_CG_STEPS; deterministic, so load does not matter; ~10 minutes):
+##                   OUT/curves_cachegrind/summary.csv (bench-curves puts it in the curves table)
+## make bench-curves: the same three rungs timed at 67,600 .. 1.08e6 particles (CURVE_SIZES), the curves table
+##                   with the Cachegrind counts beside the times: OUT/curves.{json,csv}
+CURVE_RUNGS    ?= nostate,morton,hilbert
+CURVE_CG_SIZES ?= 0.0025 0.00125 0.000625
+CURVE_CG_STEPS ?= 2
+CURVE_SIZES    ?= 0.0025,0.00125,0.000625
+CURVE_REPS     ?= 5
+cachegrind-curves: all
+	$(prepare)
+	rm -f $(OUT)/curves_cachegrind/summary.csv
+	for h in $(CURVE_CG_SIZES); do for r in $(subst $(comma), ,$(CURVE_RUNGS)); do \
+	  $(PYTHON) bench/cachegrind.py $(BUILD) $$r $$h $(CURVE_CG_STEPS) --out $(OUT)/curves_cachegrind || exit 1; done; done
+	@echo "$@: data in $(OUT)/curves_cachegrind/summary.csv (make bench-curves puts it in the curves table)"
+
+bench-curves: all
+	$(prepare)
+	$(BUILD)/bin/sph_bench --rungs=$(CURVE_RUNGS) --sizes=$(CURVE_SIZES) --progress --pin-core=fastest \
+	  --warm-rung=simdpar --warm-seconds=0.02 --benchmark_repetitions=$(CURVE_REPS) \
+	  --benchmark_report_aggregates_only=true --benchmark_min_time=0.2 --benchmark_enable_random_interleaving=true \
+	  --benchmark_context=repetitions=$(CURVE_REPS) --benchmark_out=$(OUT)/curves.json --benchmark_out_format=json
+	$(PYTHON) bench/curves.py $(OUT)/curves.json --cachegrind $(OUT)/curves_cachegrind/summary.csv \
+	  --csv $(OUT)/curves.csv --readme $(PAGES)
+	@echo "$@: $(tables), data in $(OUT)/curves.{json,csv}"
 
 ## make cachegrind VARIANT=<rung> [H=0.01] [STEPS=10]: one rung under Cachegrind (report's Table I caches):
 ##                 OUT/cachegrind/<rung>-h<H>.{long.cg,annotate.txt}, a row appended to OUT/cachegrind/summary.csv
