@@ -313,6 +313,24 @@ bench-curves: all
 	  --csv $(OUT)/curves.csv --readme $(PAGES)
 	@echo "$@: $(tables), data in $(OUT)/curves.{json,csv}"
 
+## make bench-boxsize: the report's box-size sweep: boxes of side s x the search radius (--box-scale; h for NoState and
+##                   Hilbert, R for SIMD's list build) at BOX_SCALES, BOX_SIZES: OUT/boxsize_*.json, OUT/boxsize.csv,
+##                   the boxsize table, FIG/boxsize.png (about 5 minutes)
+BOX_RUNGS  ?= nostate,hilbert,simd
+BOX_SIZES  ?= 0.005,0.0025
+BOX_SCALES ?= 1 1.25 1.5 2 2.5 3
+BOX_REPS   ?= 5
+bench-boxsize: all deps-plots
+	$(prepare)
+	for s in $(BOX_SCALES); do $(BUILD)/bin/sph_bench --rungs=$(BOX_RUNGS) --sizes=$(BOX_SIZES) --box-scale=$$s \
+	  --pin-core=fastest --warm-rung=simdpar --window=40 --benchmark_repetitions=$(BOX_REPS) --benchmark_report_aggregates_only=true \
+	  --benchmark_min_time=0.2 --benchmark_enable_random_interleaving=true --benchmark_context=repetitions=$(BOX_REPS) \
+	  --benchmark_out=$(OUT)/boxsize_$$s.json --benchmark_out_format=json || exit 1; done
+	$(PYTHON) bench/boxsize.py $(foreach s,$(BOX_SCALES),$(OUT)/boxsize_$(s).json) --csv $(OUT)/boxsize.csv \
+	  --readme $(PAGES)
+	$(PYTHON) plots/boxsize.py $(OUT)/boxsize.csv --registry $(OUT)/registry.tsv -o $(FIG)/boxsize.png
+	@echo "$@: $(tables), figure $(FIG)/boxsize.png, data in $(OUT)/boxsize*.{json,csv}"
+
 ## make cachegrind VARIANT=<rung> [H=0.01] [STEPS=10]: one rung under Cachegrind (report's Table I caches):
 ##                 OUT/cachegrind/<rung>-h<H>.{long.cg,annotate.txt}, a row appended to OUT/cachegrind/summary.csv
 ## make cachegrind-all: every rung afresh, then the cachegrind table and FIG/cachegrind.png

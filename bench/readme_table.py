@@ -101,6 +101,7 @@ TABLES = {"ladder": "bench/summarise.py", "parallel": "bench/summarise.py", "lim
           "skin": "bench/skin.py", "accuracy": "bench/accuracy.py", "validation": "bench/validation.py",
           "stability": "bench/stability.py", "physics": "bench/ab_tables.py", "bbox": "bench/ab_tables.py",
           "cachegrind": "bench/cachegrind.py", "headline": "bench/headline.py", "curves": "bench/curves.py",
+          "boxsize": "bench/boxsize.py",
           "mpi": "bench/mpi.py", "mpi-model": "bench/mpi.py", "balance": "bench/balance.py", "spacing": "bench/spacing.py",
           "convergence": "bench/convergence.py", "convergence-errors": "bench/convergence.py",
           "convergence-orders": "bench/convergence.py"}  # every table a script writes

@@ -123,4 +123,35 @@ grep -q "| 169 | 0.01 |" "$work/README.md" || { echo "no balance table"; exit 1;
 grep -q "^loadbal,169,2," "$work/balance_timed.csv" && grep -q "^workbal,169,2," "$work/balance_timed.csv" ||
   { echo "no timed LoadBal / WorkBal rows"; cat "$work/balance_timed.csv"; exit 1; }
 if "$build/bin/sph_balance" --threads=0 > /dev/null 2>&1; then echo "sph_balance --threads=0 accepted"; exit 1; fi
+
+# The curve study at a tiny size: times beside Cachegrind rows (a hand-written summary row stands in for valgrind,
+# which Cachegrind.OneRungTiny covers), every curve against NoState.
+"$build/bin/sph_bench" --sizes=0.07 --rungs=nostate,morton,hilbert --window=2 --warm-seconds=0.001 \
+  --benchmark_min_time=0.01 --benchmark_repetitions=2 --benchmark_report_aggregates_only=true \
+  --benchmark_out="$work/curves.json" --benchmark_out_format=json > /dev/null 2>&1
+n=$(/usr/bin/python3 -c "import json, sys; print(int(json.load(open(sys.argv[1]))['benchmarks'][0]['n']))" "$work/curves.json")
+printf 'rung,n,h,instructions_per_particle_step,d1_misses_per_particle_step,ll_misses_per_particle_step,d1_miss_rate,ll_miss_rate,steps,cache_geometry,git_commit\n' > "$work/cg.csv"
+printf 'nostate,%s,0.07,1000,5,0.5,0.02,0.001,1,test,abc\nhilbert,%s,0.07,1000,5,0.25,0.02,0.001,1,test,abc\n' "$n" "$n" >> "$work/cg.csv"
+/usr/bin/python3 "$src/bench/curves.py" "$work/curves.json" --cachegrind "$work/cg.csv" --csv "$work/curves.csv" \
+  --readme "$work/README.md" > /dev/null
+grep -q '| `hilbert` | .* | 0.50 |$' "$work/README.md" || { echo "curves: no LL ratio for hilbert"; sed -n '/curves-table/,$p' "$work/README.md"; exit 1; }
+grep -q '| `morton` | .* | - | - | - | - |$' "$work/README.md" || { echo "curves: morton without Cachegrind not '-'"; exit 1; }
+if /usr/bin/python3 "$src/bench/curves.py" "$work/missing.json" 2> "$work/err.txt"; then echo "curves: a missing JSON accepted"; exit 1; fi
+# The box-size study: two scales; the list rung's column names its list build; a run without s = 1 is refused.
+for s in 1 2; do
+  "$build/bin/sph_bench" --sizes=0.07 --rungs=nostate,simd --box-scale=$s --window=4 --warm-seconds=0.001 \
+    --benchmark_min_time=0.01 --benchmark_repetitions=2 --benchmark_report_aggregates_only=true \
+    --benchmark_out="$work/box_$s.json" --benchmark_out_format=json > /dev/null 2>&1
+done
+/usr/bin/python3 "$src/bench/boxsize.py" "$work/box_1.json" "$work/box_2.json" --csv "$work/box.csv" \
+  --readme "$work/README.md" > /dev/null
+grep -q '| `nostate` | .* | \*\*1.00\*\* | .* | 1 | candidates' "$work/README.md" ||
+  grep -q '| `nostate` | .* | 2 | candidates' "$work/README.md" || { echo "boxsize: no nostate row"; exit 1; }
+grep -q '| `simd` | .* | list build ' "$work/README.md" || { echo "boxsize: simd row lacks its list build"; exit 1; }
+/usr/bin/python3 "$src/plots/boxsize.py" "$work/box.csv" -o "$work/plots/boxsize.png" > /dev/null
+[ -s "$work/plots/boxsize.png" ] || { echo "no boxsize.png"; exit 1; }
+if /usr/bin/python3 "$src/bench/boxsize.py" "$work/box_2.json" 2> "$work/err.txt"; then echo "boxsize: no s = 1 accepted"; exit 1; fi
+grep -q "box-scale=1" "$work/err.txt" || { cat "$work/err.txt"; exit 1; }
+if "$build/bin/sph_bench" --box-scale=0.5 > /dev/null 2> "$work/err.txt"; then echo "sph_bench --box-scale=0.5 accepted"; exit 1; fi
+grep -q -- "--box-scale" "$work/err.txt" || { cat "$work/err.txt"; exit 1; }
 echo "bench pipeline ok"
