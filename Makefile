@@ -25,7 +25,7 @@ prepare = @mkdir -p $(OUT) $(FIG) && $(BUILD)/bin/sph-naive --list > $(OUT)/regi
 tables = tables in $(PAGES)
 
 .PHONY: all configure deps deps-plots test view movie plots sweep sweep-mpi headline spacing convergence bench accuracy validation stability bench-physics \
-        bench-bbox bench-skin bench-balance cachegrind cachegrind-all format clean help
+        bench-bbox bench-kdtree bench-skin bench-balance cachegrind cachegrind-all format clean help
 
 all: configure
 	cmake --build $(BUILD) -j $(JOBS)
@@ -284,6 +284,28 @@ bench-bbox: all
 	$(PYTHON) bench/ab_tables.py bbox $(OUT)/bbox_dam-mm.json $(OUT)/bbox_dam.json --csv $(OUT)/bbox.csv \
 	  --readme $(PAGES)
 	@echo "$@: $(tables), data in $(OUT)/bbox*.{json,csv}"
+
+## make bench-kdtree: KdTree (k-d tree leaves of varying size) against NoState and BBox on the dam and dam-mm at
+##                    KD_SIZES, then KdTree's leaf size (KD_LEAF_SIZES) at h = KD_LEAF_H on the dam:
+##                    OUT/kdtree_*.json, OUT/kdtree.csv, the kdtree table
+KD_SIZES      ?= 0.01,0.005,0.0025
+KD_LEAF_SIZES ?= 4 8 16 32
+KD_LEAF_H     ?= 0.005
+KD_REPS       ?= 7
+KD_MIN_TIME   ?= 0.2
+kd_bench = --benchmark_repetitions=$(KD_REPS) --benchmark_report_aggregates_only=true \
+  --benchmark_min_time=$(KD_MIN_TIME) --benchmark_enable_random_interleaving=true \
+  --benchmark_context=repetitions=$(KD_REPS) --benchmark_out_format=json
+bench-kdtree: all
+	$(prepare)
+	for s in dam dam-mm; do $(BUILD)/bin/sph_bench --scene=$$s --rungs=nostate,bbox,kdtree --sizes=$(KD_SIZES) \
+	  $(kd_bench) --benchmark_context=scene=$$s --benchmark_out=$(OUT)/kdtree_$$s.json || exit 1; done
+	for L in $(KD_LEAF_SIZES); do $(BUILD)/bin/sph_bench --scene=dam --rungs=nostate,kdtree --sizes=$(KD_LEAF_H) \
+	  --leaf-size=$$L $(kd_bench) --benchmark_context=scene=dam --benchmark_out=$(OUT)/kdtree_leaf_$$L.json \
+	  || exit 1; done
+	$(PYTHON) bench/ab_tables.py kdtree $(OUT)/kdtree_dam.json $(OUT)/kdtree_dam-mm.json \
+	  $(foreach L,$(KD_LEAF_SIZES),$(OUT)/kdtree_leaf_$(L).json) --csv $(OUT)/kdtree.csv --readme $(PAGES)
+	@echo "$@: $(tables), data in $(OUT)/kdtree*.{json,csv}"
 
 ## make cachegrind VARIANT=<rung> [H=0.01] [STEPS=10]: one rung under Cachegrind (report's Table I caches):
 ##                 OUT/cachegrind/<rung>-h<H>.{long.cg,annotate.txt}, a row appended to OUT/cachegrind/summary.csv

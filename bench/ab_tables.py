@@ -4,9 +4,13 @@
     bench/ab_tables.py physics results/physics_cost.json [--csv results/physics_cost.csv] [--readme PAGE ...]
     bench/ab_tables.py bbox results/bbox_dam-mm.json results/bbox_dam.json [--csv results/bbox.csv]
                        [--readme PAGE ...]
+    bench/ab_tables.py kdtree results/kdtree_dam.json results/kdtree_dam-mm.json results/kdtree_leaf_8.json ...
+                       [--csv results/kdtree.csv] [--readme PAGE ...]
 
 physics: the force pass with and without the viscosity term, the integration with and without walls
-(bench/bench_physics.cpp). bbox: BBox against NoState per scene and size (sph_bench --scene=...).
+(bench/bench_physics.cpp). bbox: BBox against NoState per scene and size (sph_bench --scene=...). kdtree: every
+rung of each file against NoState measured in the same file, per scene, leaf size (sph_bench --leaf-size) and size,
+with the phase split and the rung's own candidate pairs per particle.
 Medians of the repetitions; ratios are of medians measured in the same run.
 """
 import argparse
@@ -94,6 +98,50 @@ def bbox(args):
     finish(args, rows, lines, "bbox", "BBox against NoState (make bench-bbox)")
 
 
+def against_baseline(args, baseline="nostate"):
+    """Every rung of each JSON against `baseline` at the same size in the same file: one row per rung."""
+    rows = []
+    ctx = {}
+    for path in args.json:
+        ctx, med = medians(path)
+        scene, leaf = ctx.get("scene", path), ctx.get("leaf_size", "")
+        sizes = sorted({name.split("/")[1] for name in med if name.startswith(f"{baseline}/")},
+                       key=lambda s: -float(s.split(":")[1]))
+        rungs = list(dict.fromkeys(name.split("/")[0] for name in med))  # in the file's order
+        for size in sizes:
+            base = med.get(f"{baseline}/{size}/threads:1")
+            for rung in rungs:
+                b = med.get(f"{rung}/{size}/threads:1")
+                if not base or not b:
+                    continue
+                row = {"scene": scene, "leaf_size": leaf, "h": float(size.split(":")[1]), "n": int(b["n"]),
+                       "rung": rung, "ms_per_step": b["real_time"] / b["steps_per_iteration"],
+                       "speedup_over_" + baseline: base["real_time"] / b["real_time"]}
+                for phase in ("bin", "density", "force"):
+                    row[f"{phase}_us"] = b[f"s_per_step_{phase}"] * 1e6
+                row["candidates_per_particle"] = b.get("candidates_per_particle", float("nan"))
+                row["neighbours_per_particle"] = b.get("neighbours_per_particle", float("nan"))
+                row["provenance"] = provenance(ctx)
+                rows.append(row)
+    return rows, ctx
+
+
+def kdtree(args):
+    rows, ctx = against_baseline(args)
+    lines = ["| scene | leaf size | h | n | rung | ms/step | speedup over NoState | bin (us) | density (us) | "
+             "force (us) | candidates per particle (within h) |", "|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        leaf = r["leaf_size"] if r["rung"] == "kdtree" else ""
+        lines.append(f"| {r['scene']} | {leaf} | {r['h']} | {r['n']} | `{r['rung']}` | {r['ms_per_step']:.3f} | "
+                     f"{r['speedup_over_nostate']:.2f}x | {r['bin_us']:.0f} | {r['density_us']:.0f} | "
+                     f"{r['force_us']:.0f} | {r['candidates_per_particle']:.1f} ({r['neighbours_per_particle']:.1f}) |")
+    lines.append("")
+    lines.append(f"Medians of {ctx.get('repetitions', 'the')} interleaved repetitions of a 10-step window after 0.1 s "
+                 "of fall, one thread, `make bench-kdtree`; candidates: the pairs the rung's traversal tests, counted for "
+                 f"both particles, on the window's first state (within h: the pairs that interact); {provenance(ctx)}.")
+    finish(args, rows, lines, "kdtree", "KdTree against NoState and BBox (make bench-kdtree)")
+
+
 def finish(args, rows, lines, name, heading):
     if not rows:
         sys.exit("ab_tables: error: nothing to tabulate")
@@ -112,12 +160,12 @@ def finish(args, rows, lines, name, heading):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("what", choices=["physics", "bbox"])
+    ap.add_argument("what", choices=["physics", "bbox", "kdtree"])
     ap.add_argument("json", nargs="+")
     ap.add_argument("--csv")
     add_pages_argument(ap)
     args = ap.parse_args()
-    {"physics": physics, "bbox": bbox}[args.what](args)
+    {"physics": physics, "bbox": bbox, "kdtree": kdtree}[args.what](args)
 
 
 if __name__ == "__main__":

@@ -11,14 +11,15 @@
 //   build/bin/sph_bench [--sizes=0.05,0.02,0.01,0.005] [--rungs=naive,nostate] [--window=10]
 //                       [--max-threads=N] [--max-step-seconds=S] [--scene=dam] [--progress]
 //                       [--calibrate] [--pin-core=K|fastest] [--warm-rung=static] [--warm-seconds=0.1] [--skin=S]
-//                       [--spacing-ratio=R]
+//                       [--spacing-ratio=R] [--leaf-size=L]
 //                       [Google Benchmark flags]
 // --scene: any scene of --help (default dam, the report's workload); e.g. dam-mm, a small fluid body,
 // for BBox against NoState.
 // --calibrate: each core's one-thread rate (NoState, pinned) before and after, in the JSON context and in
 // $SPH_CALIBRATION_OUT; --pin-core: where one-thread points run (fastest: the faster core of the calibration);
 // --warm-rung / --warm-seconds: the warm-up (the large sweep warms with SimdPar for 0.02 s); --skin: the list
-// rungs' skin (Params::skin); --spacing-ratio: h over the initial lattice spacing (more neighbours per kernel).
+// rungs' skin (Params::skin); --spacing-ratio: h over the initial lattice spacing (more neighbours per kernel);
+// --leaf-size: the KdTree rung's leaf capacity (Params::leaf_size).
 // --fault=RUNG: a test hook; RUNG is built with h 1% too large, so its gate must stop the run (exit 3).
 // --max-step-seconds: a point whose validation step took longer is skipped (with its measured step
 // time as the reason), never extrapolated: how the sweep keeps Naive to the sizes it can afford.
@@ -157,6 +158,12 @@ float& list_skin() {
   return skin;
 }
 
+/// --leaf-size: the most particles in a KdTree leaf.
+int& leaf_size() {
+  static int size = Params{}.leaf_size;
+  return size;
+}
+
 /// --spacing-ratio: h over the initial lattice spacing of the workload (the starter's 1.3 by default).
 double& workload_spacing_ratio() {
   static double ratio = Params{}.spacing_ratio;
@@ -197,15 +204,12 @@ void count_neighbours(Workload& w) {
   const std::size_t n = w.start.n;
   w.neighbours_per_particle = static_cast<double>(find_neighbours(w.start, w.params.h).neighbours.size()) / n;
   const GridGeometry grid(w.params.h);
-  std::vector<double> count(grid.boxes(), 0);
-  for (std::size_t i = 0; i < n; ++i) ++count[grid.box_of(w.start.x[2 * i], w.start.x[2 * i + 1])];
-  double pairs = 0;
-  for (int c = 0; c < grid.columns(); ++c)
-    for (int r = 0; r < grid.rows(); ++r) {
-      const double nb = count[grid.box_index(c, r)];
-      pairs += nb * (nb - 1) / 2;
-      for_each_higher_neighbour(grid, c, r, [&](std::size_t q) { pairs += nb * count[q]; });
-    }
+  struct BoxCounts {
+    std::vector<std::size_t> of;
+    [[nodiscard]] std::size_t count(std::size_t b) const { return of[b]; }
+  } boxes{std::vector<std::size_t>(grid.boxes(), 0)};
+  for (std::size_t i = 0; i < n; ++i) ++boxes.of[grid.box_of(w.start.x[2 * i], w.start.x[2 * i + 1])];
+  const double pairs = count_candidate_pairs(grid, boxes);
   w.grid_candidates_per_particle = 2 * pairs / static_cast<double>(n);
 }
 
@@ -217,6 +221,7 @@ const Workload& workload(float h) {
     slot->params = workload_params(h);
     slot->params.scene = workload_scene();
     slot->params.skin = list_skin();
+    slot->params.leaf_size = leaf_size();
     slot->params.spacing_ratio = workload_spacing_ratio();
 #pragma omp parallel
     pin_to(-1);  // the warm-up runs on every core, whatever the last point was pinned to
@@ -400,6 +405,11 @@ void run_window(benchmark::State& bench, const RungEntry& entry, float h, int th
       }
     }
   }
+  // The rung's own candidates (each pair its traversal tests, counted for both particles) on the window's
+  // first state, outside the timing; rungs that do not count them report none.
+  sim->load(w.start);
+  if (const double candidates = sim->candidate_pairs(); candidates > 0)
+    bench.counters["candidates_per_particle"] = 2 * candidates / static_cast<double>(w.start.n);
   const double steps = static_cast<double>(bench.iterations()) * window;
   const double particle_steps = steps * static_cast<double>(w.start.n);
   bench.counters["n"] = static_cast<double>(w.start.n);
@@ -473,6 +483,8 @@ Options parse_options(int& argc, char** argv) {
         o.scene = *scene;
       } else if (arg.rfind("--skin=", 0) == 0) {
         list_skin() = static_cast<float>(parse_real("--skin", value("--skin=")));
+      } else if (arg.rfind("--leaf-size=", 0) == 0) {
+        leaf_size() = parse_leaf_size("--leaf-size", value("--leaf-size="));
       } else if (arg.rfind("--spacing-ratio=", 0) == 0) {
         workload_spacing_ratio() = parse_spacing_ratio("--spacing-ratio", value("--spacing-ratio="));
       } else if (arg.rfind("--warm-seconds=", 0) == 0) {
@@ -571,6 +583,7 @@ int main(int argc, char** argv) {
   add_provenance_context(processors);
   benchmark::AddCustomContext("simd_target", simd_target_name());
   benchmark::AddCustomContext("skin", std::to_string(list_skin()));
+  benchmark::AddCustomContext("leaf_size", std::to_string(leaf_size()));
   benchmark::AddCustomContext("spacing_ratio", std::to_string(workload_spacing_ratio()));
   benchmark::AddCustomContext("workload",
                               std::string(scene_name(options.scene)) + ", dt = 1e-4 * min(1, h / 1e-2), warmed " +

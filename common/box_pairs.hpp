@@ -14,7 +14,8 @@
 //                                                  field names (rho, x, y, vxh, vyh, vx, vy, ax, ay)
 //   std::uint32_t id(std::size_t box, std::size_t k) const;   its original index
 // and the kernels below do the rest. Grid is GridGeometry (column-major numbering, the report's) or any
-// type with its interface (columns, rows, boxes, box_index, box_of, column_of, row_of), e.g. Morton's.
+// type with its interface (columns, rows, boxes, box_index, box_of, column_of, row_of), e.g. Morton's; the
+// serial passes (density_all, ...) also take a partition with its own visit_pairs (visit_all below).
 #pragma once
 
 #include <cstdint>
@@ -56,77 +57,123 @@ inline void visit_column(const Grid& grid, const Boxes& boxes, int c, Self&& sel
   }
 }
 
-/// Densities of one column's pairs (rho must have been zeroed). Adds the self term of each particle of
-/// the column, and each pair's poly6 term to both particles.
-template <class Grid, class Boxes, class Real>
-inline void density_column(const Grid& grid, Boxes& boxes, int c, const KernelConstants<Real>& K) {
-  visit_column(
-      grid, boxes, c, [&](std::size_t b, std::size_t i) { add_self_density(boxes.item(b, i).rho, K); },
-      [&](std::size_t b, std::size_t i, std::size_t q, std::size_t j) {
-        auto&& pi = boxes.item(b, i);
-        auto&& pj = boxes.item(q, j);
-        Real rho_ij;
-        if (density_contribution(pi.x - pj.x, pi.y - pj.y, K, rho_ij)) {
-          pi.rho += rho_ij;
-          pj.rho += rho_ij;
-        }
-      });
+/// Every box's half-shell pairs: the grid's columns left to right, or, for a partition that is not a grid
+/// of columns (KdTree's leaves, common/kdtree.hpp), its own visit_pairs(boxes, self, pair) with the same
+/// contract (self once per particle, pair once per candidate pair).
+template <class Grid, class Boxes, class Self, class Pair>
+inline void visit_all(const Grid& grid, const Boxes& boxes, Self&& self, Pair&& pair) {
+  if constexpr (requires { grid.visit_pairs(boxes, self, pair); }) {
+    grid.visit_pairs(boxes, self, pair);
+  } else {
+    for (int c = 0; c < grid.columns(); ++c) visit_column(grid, boxes, c, self, pair);
+  }
 }
 
-/// Pressure (and, with ViscousPairs, viscosity) terms of one column's pairs (a must hold gravity already).
-template <class Grid, class Boxes, class Real, class Terms>
-inline void force_column(const Grid& grid, Boxes& boxes, int c, const KernelConstants<Real>& K, Terms terms) {
-  visit_column(
-      grid, boxes, c, [](std::size_t, std::size_t) {},
-      [&](std::size_t b, std::size_t i, std::size_t q, std::size_t j) {
-        auto&& pi = boxes.item(b, i);
-        auto&& pj = boxes.item(q, j);
-        Real fx, fy;
-        if (force_contribution(terms, pi.x - pj.x, pi.y - pj.y, pi.vx - pj.vx, pi.vy - pj.vy, pi.rho, pj.rho, K, fx,
-                               fy)) {
-          pi.ax += fx;
-          pi.ay += fy;
-          pj.ax -= fx;
-          pj.ay -= fy;
-        }
-      });
+// The pair passes, each written once over a traversal: traverse(self, pair) calls self(b, i) and pair(b, i,
+// q, j) as visit_column does (one column, for the parallel rungs) or visit_all (every box).
+
+/// Densities (rho must have been zeroed): the self term of each particle, each pair's poly6 term to both.
+template <class Boxes, class Real, class Traverse>
+inline void density_pass(Boxes& boxes, const KernelConstants<Real>& K, Traverse&& traverse) {
+  traverse([&](std::size_t b, std::size_t i) { add_self_density(boxes.item(b, i).rho, K); },
+           [&](std::size_t b, std::size_t i, std::size_t q, std::size_t j) {
+             auto&& pi = boxes.item(b, i);
+             auto&& pj = boxes.item(q, j);
+             Real rho_ij;
+             if (density_contribution(pi.x - pj.x, pi.y - pj.y, K, rho_ij)) {
+               pi.rho += rho_ij;
+               pj.rho += rho_ij;
+             }
+           });
+}
+
+/// Pressure (and, with ViscousPairs, viscosity) terms of the pairs (a must hold gravity already).
+template <class Boxes, class Real, class Terms, class Traverse>
+inline void force_pass(Boxes& boxes, const KernelConstants<Real>& K, Terms terms, Traverse&& traverse) {
+  traverse([](std::size_t, std::size_t) {},
+           [&](std::size_t b, std::size_t i, std::size_t q, std::size_t j) {
+             auto&& pi = boxes.item(b, i);
+             auto&& pj = boxes.item(q, j);
+             Real fx, fy;
+             if (force_contribution(terms, pi.x - pj.x, pi.y - pj.y, pi.vx - pj.vx, pi.vy - pj.vy, pi.rho, pj.rho, K,
+                                    fx, fy)) {
+               pi.ax += fx;
+               pi.ay += fy;
+               pj.ax -= fx;
+               pj.ay -= fy;
+             }
+           });
 }
 
 /// The pairs within h that the traversal meets, as (smaller id, larger id), for the neighbour-set tests.
+template <class Boxes, class Real, class Traverse>
+inline void collect_pass(const Boxes& boxes, Real h2, std::vector<std::pair<std::uint32_t, std::uint32_t>>& out,
+                         Traverse&& traverse) {
+  traverse([](std::size_t, std::size_t) {},
+           [&](std::size_t b, std::size_t i, std::size_t q, std::size_t j) {
+             const auto& pi = boxes.item(b, i);
+             const auto& pj = boxes.item(q, j);
+             const Real dx = pi.x - pj.x;
+             const Real dy = pi.y - pj.y;
+             if (dx * dx + dy * dy < h2) {
+               const std::uint32_t a = boxes.id(b, i), z = boxes.id(q, j);
+               out.emplace_back(std::min(a, z), std::max(a, z));
+             }
+           });
+}
+
+/// The passes over one column (what the parallel rungs hand to a thread).
+template <class Grid, class Boxes, class Real>
+inline void density_column(const Grid& grid, Boxes& boxes, int c, const KernelConstants<Real>& K) {
+  density_pass(boxes, K, [&](auto&& self, auto&& pair) { visit_column(grid, boxes, c, self, pair); });
+}
+template <class Grid, class Boxes, class Real, class Terms>
+inline void force_column(const Grid& grid, Boxes& boxes, int c, const KernelConstants<Real>& K, Terms terms) {
+  force_pass(boxes, K, terms, [&](auto&& self, auto&& pair) { visit_column(grid, boxes, c, self, pair); });
+}
 template <class Grid, class Boxes, class Real>
 inline void collect_pairs_column(const Grid& grid, const Boxes& boxes, int c, Real h2,
                                  std::vector<std::pair<std::uint32_t, std::uint32_t>>& out) {
-  visit_column(
-      grid, boxes, c, [](std::size_t, std::size_t) {},
-      [&](std::size_t b, std::size_t i, std::size_t q, std::size_t j) {
-        const auto& pi = boxes.item(b, i);
-        const auto& pj = boxes.item(q, j);
-        const Real dx = pi.x - pj.x;
-        const Real dy = pi.y - pj.y;
-        if (dx * dx + dy * dy < h2) {
-          const std::uint32_t a = boxes.id(b, i), z = boxes.id(q, j);
-          out.emplace_back(std::min(a, z), std::max(a, z));
-        }
-      });
+  collect_pass(boxes, h2, out, [&](auto&& self, auto&& pair) { visit_column(grid, boxes, c, self, pair); });
 }
 
-/// The serial sweep over all columns, left to right.
+/// The serial sweep over every box (visit_all).
 template <class Grid, class Boxes, class Real>
 inline void density_all(const Grid& grid, Boxes& boxes, const KernelConstants<Real>& K) {
-  for (int c = 0; c < grid.columns(); ++c) density_column(grid, boxes, c, K);
+  density_pass(boxes, K, [&](auto&& self, auto&& pair) { visit_all(grid, boxes, self, pair); });
 }
 template <class Grid, class Boxes, class Real>
 inline void force_all(const Grid& grid, Boxes& boxes, const KernelConstants<Real>& K) {
   with_pair_terms(K.viscous, [&](auto terms) {
-    for (int c = 0; c < grid.columns(); ++c) force_column(grid, boxes, c, K, terms);
+    force_pass(boxes, K, terms, [&](auto&& self, auto&& pair) { visit_all(grid, boxes, self, pair); });
   });
 }
 template <class Grid, class Boxes, class Real>
 inline std::vector<std::pair<std::uint32_t, std::uint32_t>> collect_pairs(const Grid& grid, const Boxes& boxes,
                                                                           Real h2) {
   std::vector<std::pair<std::uint32_t, std::uint32_t>> out;
-  for (int c = 0; c < grid.columns(); ++c) collect_pairs_column(grid, boxes, c, h2, out);
+  collect_pass(boxes, h2, out, [&](auto&& self, auto&& pair) { visit_all(grid, boxes, self, pair); });
   return out;
+}
+
+/// The candidate pairs the traversal tests (each pair once: n (n - 1) / 2 inside a box, n m with each higher
+/// neighbour), counted from the boxes' sizes, for the benchmark's work counters; not timed. A partition with
+/// its own visit_pairs counts its own (candidate_pairs).
+template <class Grid, class Boxes>
+inline double count_candidate_pairs(const Grid& grid, const Boxes& boxes) {
+  if constexpr (requires { grid.candidate_pairs(boxes); }) {
+    return grid.candidate_pairs(boxes);
+  } else {
+    double pairs = 0;
+    for (int c = 0; c < grid.columns(); ++c)
+      for (int r = 0; r < grid.rows(); ++r) {
+        const double nb = static_cast<double>(boxes.count(grid.box_index(c, r)));
+        pairs += nb * (nb - 1) / 2;
+        for_each_higher_neighbour(grid, c, r,
+                                  [&](std::size_t q) { pairs += nb * static_cast<double>(boxes.count(q)); });
+      }
+    return pairs;
+  }
 }
 
 }  // namespace sph

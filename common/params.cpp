@@ -27,6 +27,8 @@ void refuse(const std::string& flag, const std::string& value, const std::string
 
 namespace {
 
+constexpr const char* kLeafSizeRange = "an integer, 1 <= L <= 2^30 (particles per leaf)";
+
 std::string format_value(double value) {
   std::ostringstream out;
   out << value;
@@ -51,6 +53,12 @@ double parse_spacing_ratio(const std::string& flag, const std::string& text) {
   if (!(ratio >= kMinSpacingRatio && ratio <= kMaxSpacingRatio))
     refuse(flag, text, "1 <= R <= 4 (h over the initial lattice spacing)");
   return ratio;
+}
+
+int parse_leaf_size(const std::string& flag, const std::string& text) {
+  const long long size = parse_integer(flag, text);
+  if (size < 1 || size > kMaxLeafSize) refuse(flag, text, kLeafSizeRange);
+  return static_cast<int>(size);
 }
 
 double parse_real(const std::string& flag, const std::string& text) {
@@ -83,6 +91,8 @@ void validate(const Params& p) {
   if (!(p.k >= 0)) refuse("-k (bulk modulus)", format_value(p.k), "k >= 0");
   if (!(p.mu >= 0)) refuse("-v (viscosity)", format_value(p.mu), "mu >= 0");
   if (!(p.skin >= 0 && p.skin <= 2)) refuse("--skin", format_value(p.skin), "0 <= skin <= 2 (fractions of h)");
+  if (!(p.leaf_size >= 1 && p.leaf_size <= kMaxLeafSize))
+    refuse("--leaf-size", format_value(p.leaf_size), kLeafSizeRange);
   if (p.threads < 0) refuse("--threads", format_value(p.threads), "an integer >= 1");
   if (static_cast<double>(p.frames) * p.steps_per_frame > 1e12)
     refuse("-F x -f (total steps)", format_value(static_cast<double>(p.frames) * p.steps_per_frame),
@@ -156,6 +166,8 @@ CommandLine parse_command_line(int argc, const char* const* argv) {
        }},
       {nullptr, "--scene", true, [&](const std::string&, const std::string& v) { p.scene = parse_scene(v); }},
       {nullptr, "--skin", true, real_into(p.skin)},
+      {nullptr, "--leaf-size", true,
+       [&](const std::string& flag, const std::string& v) { p.leaf_size = parse_leaf_size(flag, v); }},
       {nullptr, "--threads", true,
        [&](const std::string& flag, const std::string& v) {
          int_into(p.threads)(flag, v);
@@ -264,6 +276,8 @@ std::string usage(const std::string& program) {
       << "      --skin S               neighbour-list rungs: lists hold pairs within (1 + S) h and are rebuilt\n"
       << "                             when a particle has moved S h / 2 since the last build (default " << d.skin
       << ")\n"
+      << "      --leaf-size L          the kdtree rung: a leaf holds at most L particles, 1 <= L <= 2^30 (default "
+      << d.leaf_size << ")\n"
       << "      --threads N            OpenMP threads for parallel rungs (default: OMP_NUM_THREADS)\n"
       << "      --json                 print one JSON summary object as the last line of stdout\n"
       << "      --no-output            write no frames (for timing and Cachegrind)\n"

@@ -37,6 +37,11 @@ inline constexpr double kStarterSpacingRatio = 1.3;
 inline constexpr double kMinSpacingRatio = 1;
 inline constexpr double kMaxSpacingRatio = 4;
 
+/// The KdTree rung's leaf capacity (--leaf-size) by default, and the largest accepted. See variants/kdtree.cpp
+/// for the choice.
+inline constexpr int kDefaultLeafSize = 8;
+inline constexpr int kMaxLeafSize = 1 << 30;
+
 struct Params {
   std::string output = "run.out";  // -o
   int frames = 400;                // -F: frames written, frame 0 (the initial state) included
@@ -56,6 +61,7 @@ struct Params {
   double perturb = 0;        // --perturb: initial positions moved by up to this many lattice spacings
   unsigned seed = 1;         // --seed: of that perturbation (an ensemble is runs with different seeds)
   double spacing_ratio = kStarterSpacingRatio;  // --spacing-ratio: h over the initial lattice spacing
+  int leaf_size = kDefaultLeafSize;             // --leaf-size: the most particles in a leaf of the KdTree rung
   bool json = false;                            // --json: one JSON object as the last line of stdout
   bool write_output = true;                     // --no-output turns frame writing off (timing, Cachegrind)
   bool progress = false;                        // --progress: frame counter on stderr (also on when stderr is a tty)
@@ -113,6 +119,9 @@ long long parse_integer(const std::string& flag, const std::string& text);
 
 /// Throws the one form of refusal every command line here uses: "FLAG got 'VALUE'; accepted: ACCEPTED".
 [[noreturn]] void refuse(const std::string& flag, const std::string& value, const std::string& accepted);
+
+/// A --leaf-size value, parsed and range-checked the same way by every tool that takes one.
+int parse_leaf_size(const std::string& flag, const std::string& text);
 
 /// A --spacing-ratio value, parsed and range-checked the same way by every tool that takes one.
 double parse_spacing_ratio(const std::string& flag, const std::string& text);

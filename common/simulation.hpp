@@ -48,6 +48,10 @@ class Simulation {
   /// neighbour-set tests: it must equal the brute-force set. May rebuild the rung's grid.
   [[nodiscard]] virtual std::vector<std::pair<std::uint32_t, std::uint32_t>> interacting_pairs() = 0;
 
+  /// The candidate pairs the rung's traversal tests in one force pass over the current particles (each pair
+  /// once, within h or not): the benchmark's work counter, asked outside the timed loop. 0: not reported.
+  [[nodiscard]] virtual double candidate_pairs() { return 0; }
+
   /// Neighbour-list rungs: list length, rebuilds and memory (common/verlet_skin.hpp); others report zeros.
   [[nodiscard]] virtual ListStats list_stats() const { return {}; }
 

@@ -90,6 +90,21 @@ done
   --readme "$work/README.md" 2> /dev/null
 grep -q '| `simd` | 0.5 |' "$work/README.md" || { echo "no skin row"; cat "$work/README.md"; exit 1; }
 
+# The KdTree study at a tiny size: NoState, BBox and KdTree side by side, a leaf size passed through, the rungs' own
+# candidate counts (KdTree at leaf size 1 tests only pairs within h + 1e-6: fewer than NoState's 3x3 boxes).
+for L in 1 4; do
+  "$build/bin/sph_bench" --scene=dam-mm --sizes=0.07 --rungs=nostate,bbox,kdtree --leaf-size=$L --window=2 \
+    --benchmark_min_time=0.01 --benchmark_repetitions=2 --benchmark_report_aggregates_only=true \
+    --benchmark_context=scene=dam-mm --benchmark_out="$work/kdtree_$L.json" --benchmark_out_format=json > /dev/null
+done
+grep -q '"leaf_size": "4"' "$work/kdtree_4.json" || { echo "no leaf_size context"; exit 1; }
+/usr/bin/python3 "$src/bench/ab_tables.py" kdtree "$work/kdtree_1.json" "$work/kdtree_4.json" --csv "$work/kdtree.csv" \
+  --readme "$work/README.md" > /dev/null
+grep -q '| dam-mm | 4 | 0.07 | [0-9]* | `kdtree` |' "$work/README.md" && grep -q '| `bbox` |' "$work/README.md" ||
+  { echo "no kdtree rows"; cat "$work/README.md"; exit 1; }
+awk -F, 'NR > 1 && $2 == 1 && $5 == "kdtree" { kd = $11 } NR > 1 && $2 == 1 && $5 == "nostate" { ns = $11 }
+  END { exit !(kd > 0 && ns > kd) }' "$work/kdtree.csv" || { echo "kdtree candidates not below nostate's"; cat "$work/kdtree.csv"; exit 1; }
+
 # The MPI sweep at tiny sizes (one rep): CSV rows for both studies, the model, both tables, the figure; bad options
 # refused with exit 2 before any run.
 /usr/bin/python3 "$src/bench/mpi.py" "$build" --sizes 0.05,0.04 --weak-h 0.05 --ranks 1,2 --reps 1 \

@@ -1,8 +1,10 @@
 // NoState's implementation (report section VI), templated on the grid so that the rungs after the
-// report that only change the boxes (Morton renumbers them, BBox fits them to the particles) reuse it
-// unchanged. See variants/nostate.cpp for the rung's delta.
+// report that only change the boxes (Morton renumbers them, BBox fits them to the particles, KdTree
+// replaces them by the leaves of a tree built from the particles) reuse it unchanged. See
+// variants/nostate.cpp for the rung's delta.
 #pragma once
 
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -18,18 +20,57 @@ inline void fit_grid_to_particles(Grid& grid, std::size_t n, Position&& position
   if constexpr (requires { grid.fit(n, position); }) grid.fit(n, position);
 }
 
+/// A partition built from the particles themselves (KdTree, common/kdtree.hpp) rather than a grid that bins
+/// each particle by its position: build(n, position) decides where every particle goes, order()[k] is the
+/// particle stored in slot k and leaf_start() the boxes' (its leaves') slot offsets.
+template <class Grid>
+concept BuiltPartition = requires(const Grid& g) {
+  g.order();
+  g.leaf_start();
+};
+
+/// A grid or partition for a run: from the run's parameters where it takes them (KdTree's leaf size),
+/// else from h.
+template <class Grid>
+Grid make_partition(const Params& params) {
+  if constexpr (std::is_constructible_v<Grid, const Params&>)
+    return Grid(params);
+  else
+    return Grid(params.h);
+}
+
+/// Stores the particles in a built partition's order: slot k of `to` gets particle order[k] of the source,
+/// through fetch(k, source_index, destination particle) (a state vector's or another grid's).
+template <class Grid, class P, class Fetch>
+void store_in_partition_order(const Grid& partition, ParticleGrid<P>& to, Fetch&& fetch) {
+  const auto& order = partition.order();
+  to.particles.resize(order.size());
+  to.ids.resize(order.size());
+  to.box_start = partition.leaf_start();
+  for (std::size_t k = 0; k < order.size(); ++k) to.ids[k] = fetch(order[k], to.particles[k]);
+}
+
 /// Grid: GridGeometry (column-major boxes, the report's) or any type with its interface.
 template <class Real, class Grid = GridGeometry>
 class NoStateRung final : public Simulation<Real> {
   using P = Particle<Real>;
 
  public:
-  explicit NoStateRung(const RungConfig& config) : params_(config.params), grid_(config.params.h) {}
+  explicit NoStateRung(const RungConfig& config) : params_(config.params), grid_(make_partition<Grid>(config.params)) {}
 
   void load(const ParticleState<Real>& state) override {
     mass_ = state.mass;
-    fit_grid_to_particles(grid_, state.n, [&](std::size_t i) { return std::pair{state.x[2 * i], state.x[2 * i + 1]}; });
-    build_grid_ptrmath(grid_, state, current_, box_end_);  // the first and only grid built from a state
+    auto position = [&](std::size_t i) { return std::pair{state.x[2 * i], state.x[2 * i + 1]}; };
+    if constexpr (BuiltPartition<Grid>) {
+      grid_.build(state.n, position);
+      store_in_partition_order(grid_, current_, [&](std::uint32_t i, P& p) {
+        load_particle(p, state, i);
+        return i;
+      });
+    } else {
+      fit_grid_to_particles(grid_, state.n, position);
+      build_grid_ptrmath(grid_, state, current_, box_end_);  // the first and only grid built from a state
+    }
     stale_ = false;
   }
 
@@ -63,15 +104,27 @@ class NoStateRung final : public Simulation<Real> {
     return collect_pairs(grid_, ContiguousBoxes<P>(current_), h2);
   }
 
+  [[nodiscard]] double candidate_pairs() override {
+    rebin_if_moved();
+    return count_candidate_pairs(grid_, ContiguousBoxes<P>(current_));
+  }
+
  private:
   // Reads the current grid, writes the other in box order, swaps.
   void rebin_if_moved() {
     if (!stale_) return;
     const P* particles = current_.particles.data();
-    fit_grid_to_particles(grid_, current_.particles.size(), [&](std::size_t k) {
-      return std::pair{particles[k].x, particles[k].y};
-    });
-    reshuffle(grid_, current_, next_, box_end_);
+    auto position = [&](std::size_t k) { return std::pair{particles[k].x, particles[k].y}; };
+    if constexpr (BuiltPartition<Grid>) {
+      grid_.build(current_.particles.size(), position);  // the whole tree again, every step
+      store_in_partition_order(grid_, next_, [&](std::uint32_t k, P& p) {
+        p = particles[k];
+        return current_.ids[k];
+      });
+    } else {
+      fit_grid_to_particles(grid_, current_.particles.size(), position);
+      reshuffle(grid_, current_, next_, box_end_);
+    }
     std::swap(current_, next_);
     stale_ = false;
   }

@@ -1,0 +1,45 @@
+// KdTree (after the report: section IX, "flexible partitioning ... boxes of varying size"): NoState with the
+// grid of h-boxes replaced by the leaves of a k-d tree rebuilt from the particles at every step.
+//
+// Delta against NoState: instead of the counting sort into a fixed grid, every step builds a k-d tree over
+// the particles (common/kdtree.hpp): recursive median splits along the longer side of each node's bounding
+// box, down to leaves of at most L = --leaf-size particles (between about L / 2 and L each, whatever the
+// distribution). The particles are stored contiguously leaf by leaf in the tree's depth-first order (NoState's
+// two swapped particle arrays, the leaves as its boxes), each leaf's rectangle is the bounding box of its
+// particles, and each leaf meets the leaves of higher index whose rectangles come within h + 1e-6 of its own
+// (one pruned descent of the tree per leaf). The pair loops are NoState's half-shell with leaves for boxes:
+// pairs inside a leaf (i < j), then with each higher neighbour leaf, each pair once, updating both, through
+// the shared kernels (common/box_pairs.hpp). A k-d tree rather than a quadtree: a median split always halves
+// the count, so crowded corners and coincident particles cannot make leaves overflow or the tree deep
+// (common/kdtree.hpp says more).
+//
+// What it costs: the tree is rebuilt from scratch every step, as NoState re-bins every step (the faithful
+// version of section IX's idea, with no reuse between steps): O(n log(n / L)) for the splits (nth_element
+// on every level) and a tree descent per leaf for its neighbours, against NoState's O(n + boxes) counting
+// sort. What it can save: the 3x3 neighbourhood of h-boxes tests about 9 x 1.69 ~ 15 candidates per
+// particle at the starter's spacing (about 4 of them within h); a leaf's rectangle hugs its particles, so
+// empty space costs nothing (BBox's gain, everywhere and at every scale) and small leaves test fewer
+// candidates (L = 1: only particles within h + 1e-6 of each other), at the price of more leaves to visit and
+// more tree per particle. Large leaves test more candidates than the h-grid (a leaf of 8 is about 2.2 h wide,
+// and its neighbours come whole).
+//
+// Leaf size default: 8, between the per-leaf overheads of small leaves and the candidates of large ones;
+// make bench-kdtree measures 4, 8, 16 and 32, and the default should follow that measurement.
+//
+// Report: proposed, not built. Expect: slower than NoState on the dam, the binning several times dearer
+// (a log factor and a data-dependent sort instead of one counting pass), the pair loops perhaps a little
+// faster at small leaves (fewer candidates, storage along a k-d curve); results equal to NoState's to
+// rounding (another summation order).
+
+#include "common/kdtree.hpp"
+
+#include "variants/nostate.hpp"
+
+namespace sph {
+
+template <class Real>
+using KdTreeRung = NoStateRung<Real, KdTree>;
+
+}  // namespace sph
+
+SPH_RUNG_FLOAT_AND_DOUBLE(kdtree, sph::KdTreeRung)
