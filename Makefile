@@ -289,7 +289,7 @@ bench-bbox: all
 ##                    KD_SIZES, then KdTree's leaf size (KD_LEAF_SIZES) at h = KD_LEAF_H on the dam:
 ##                    OUT/kdtree_*.json, OUT/kdtree.csv, the kdtree table
 KD_SIZES      ?= 0.01,0.005,0.0025
-KD_LEAF_SIZES ?= 4 8 16 32
+KD_LEAF_SIZES ?= 2 4 8 16 32
 KD_LEAF_H     ?= 0.005
 KD_REPS       ?= 7
 KD_MIN_TIME   ?= 0.2

@@ -107,7 +107,7 @@ def against_baseline(args, baseline="nostate"):
         scene, leaf = ctx.get("scene", path), ctx.get("leaf_size", "")
         sizes = sorted({name.split("/")[1] for name in med if name.startswith(f"{baseline}/")},
                        key=lambda s: -float(s.split(":")[1]))
-        rungs = list(dict.fromkeys(name.split("/")[0] for name in med))  # in the file's order
+        rungs = [baseline] + sorted({name.split("/")[0] for name in med} - {baseline})  # the baseline first
         for size in sizes:
             base = med.get(f"{baseline}/{size}/threads:1")
             for rung in rungs:
