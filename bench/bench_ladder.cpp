@@ -11,14 +11,15 @@
 //   build/bin/sph_bench [--sizes=0.05,0.02,0.01,0.005] [--rungs=naive,nostate] [--window=10]
 //                       [--max-threads=N] [--max-step-seconds=S] [--scene=dam] [--progress]
 //                       [--calibrate] [--pin-core=K|fastest] [--warm-rung=static] [--warm-seconds=0.1] [--skin=S]
-//                       [--spacing-ratio=R]
+//                       [--spacing-ratio=R] [--evict-every=K] [--evict-margin=M]
 //                       [Google Benchmark flags]
 // --scene: any scene of --help (default dam, the report's workload); e.g. dam-mm, a small fluid body,
 // for BBox against NoState.
 // --calibrate: each core's one-thread rate (NoState, pinned) before and after, in the JSON context and in
 // $SPH_CALIBRATION_OUT; --pin-core: where one-thread points run (fastest: the faster core of the calibration);
 // --warm-rung / --warm-seconds: the warm-up (the large sweep warms with SimdPar for 0.02 s); --skin: the list
-// rungs' skin (Params::skin); --spacing-ratio: h over the initial lattice spacing (more neighbours per kernel).
+// rungs' skin (Params::skin); --spacing-ratio: h over the initial lattice spacing (more neighbours per kernel);
+// --evict-every / --evict-margin: Evict's re-grid period and box margin (Params::evict_every, evict_margin).
 // --fault=RUNG: a test hook; RUNG is built with h 1% too large, so its gate must stop the run (exit 3).
 // --max-step-seconds: a point whose validation step took longer is skipped (with its measured step
 // time as the reason), never extrapolated: how the sweep keeps Naive to the sizes it can afford.
@@ -157,6 +158,12 @@ float& list_skin() {
   return skin;
 }
 
+/// --evict-every, --evict-margin: Evict's re-grid period and box margin, for every point of this run.
+Params& evict_settings() {
+  static Params settings;
+  return settings;
+}
+
 /// --spacing-ratio: h over the initial lattice spacing of the workload (the starter's 1.3 by default).
 double& workload_spacing_ratio() {
   static double ratio = Params{}.spacing_ratio;
@@ -217,6 +224,8 @@ const Workload& workload(float h) {
     slot->params = workload_params(h);
     slot->params.scene = workload_scene();
     slot->params.skin = list_skin();
+    slot->params.evict_every = evict_settings().evict_every;
+    slot->params.evict_margin = evict_settings().evict_margin;
     slot->params.spacing_ratio = workload_spacing_ratio();
 #pragma omp parallel
     pin_to(-1);  // the warm-up runs on every core, whatever the last point was pinned to
@@ -389,6 +398,7 @@ void run_window(benchmark::State& bench, const RungEntry& entry, float h, int th
 
   PhaseTimes phases;
   const ListStats before = sim->list_stats();
+  const std::vector<std::pair<std::string, double>> tallies_before = sim->tallies();
   for (auto _ : bench) {
     bench.PauseTiming();
     sim->load(w.start);
@@ -430,6 +440,10 @@ void run_window(benchmark::State& bench, const RungEntry& entry, float h, int th
     bench.counters["bytes_per_particle"] = static_cast<double>(after.bytes) / static_cast<double>(w.start.n);
     bench.counters["list_bytes_per_particle"] = static_cast<double>(after.list_bytes) / static_cast<double>(w.start.n);
   }
+  // The rung's own tallies (Simulation::tallies: Evict's re-grids and eviction-list lengths), per timed step.
+  const std::vector<std::pair<std::string, double>> tallies_after = sim->tallies();
+  for (std::size_t t = 0; t < tallies_after.size() && t < tallies_before.size(); ++t)
+    bench.counters[tallies_after[t].first + "_per_step"] = (tallies_after[t].second - tallies_before[t].second) / steps;
   if (errors.baseline_acceleration >= 0) bench.counters["naive_f64_acceleration_error"] = errors.baseline_acceleration;
   bench.counters["density_error"] = errors.density;
   bench.counters["acceleration_error"] = errors.acceleration;
@@ -473,6 +487,10 @@ Options parse_options(int& argc, char** argv) {
         o.scene = *scene;
       } else if (arg.rfind("--skin=", 0) == 0) {
         list_skin() = static_cast<float>(parse_real("--skin", value("--skin=")));
+      } else if (arg.rfind("--evict-every=", 0) == 0) {
+        evict_settings().evict_every = parse_evict_every("--evict-every", value("--evict-every="));
+      } else if (arg.rfind("--evict-margin=", 0) == 0) {
+        evict_settings().evict_margin = parse_evict_margin("--evict-margin", value("--evict-margin="));
       } else if (arg.rfind("--spacing-ratio=", 0) == 0) {
         workload_spacing_ratio() = parse_spacing_ratio("--spacing-ratio", value("--spacing-ratio="));
       } else if (arg.rfind("--warm-seconds=", 0) == 0) {
@@ -571,6 +589,8 @@ int main(int argc, char** argv) {
   add_provenance_context(processors);
   benchmark::AddCustomContext("simd_target", simd_target_name());
   benchmark::AddCustomContext("skin", std::to_string(list_skin()));
+  benchmark::AddCustomContext("evict_every", std::to_string(evict_settings().evict_every));
+  benchmark::AddCustomContext("evict_margin", std::to_string(evict_settings().evict_margin));
   benchmark::AddCustomContext("spacing_ratio", std::to_string(workload_spacing_ratio()));
   benchmark::AddCustomContext("workload",
                               std::string(scene_name(options.scene)) + ", dt = 1e-4 * min(1, h / 1e-2), warmed " +

@@ -56,6 +56,39 @@ inline void visit_column(const Grid& grid, const Boxes& boxes, int c, Self&& sel
   }
 }
 
+/// One candidate pair's density term, added to both particles when they are within h. pi is the
+/// traversal's outer particle, pj the inner one (Particle& or a proxy with the same field names).
+template <class A, class B, class Real>
+inline void density_pair(A&& pi, B&& pj, const KernelConstants<Real>& K) {
+  Real rho_ij;
+  if (density_contribution(pi.x - pj.x, pi.y - pj.y, K, rho_ij)) {
+    pi.rho += rho_ij;
+    pj.rho += rho_ij;
+  }
+}
+
+/// One candidate pair's pressure (and viscosity) term: added to pi, subtracted from pj. Which particle
+/// is "i" matters at the bit level (force_contribution).
+template <class Terms, class A, class B, class Real>
+inline void force_pair(Terms terms, A&& pi, B&& pj, const KernelConstants<Real>& K) {
+  Real fx, fy;
+  if (force_contribution(terms, pi.x - pj.x, pi.y - pj.y, pi.vx - pj.vx, pi.vy - pj.vy, pi.rho, pj.rho, K, fx, fy)) {
+    pi.ax += fx;
+    pi.ay += fy;
+    pj.ax -= fx;
+    pj.ay -= fy;
+  }
+}
+
+/// One candidate pair for the neighbour-set tests: recorded as (smaller id, larger id) when within h.
+template <class A, class B, class Real>
+inline void collect_pair(const A& pi, const B& pj, std::uint32_t a, std::uint32_t z, Real h2,
+                         std::vector<std::pair<std::uint32_t, std::uint32_t>>& out) {
+  const Real dx = pi.x - pj.x;
+  const Real dy = pi.y - pj.y;
+  if (dx * dx + dy * dy < h2) out.emplace_back(std::min(a, z), std::max(a, z));
+}
+
 /// Densities of one column's pairs (rho must have been zeroed). Adds the self term of each particle of
 /// the column, and each pair's poly6 term to both particles.
 template <class Grid, class Boxes, class Real>
@@ -63,13 +96,7 @@ inline void density_column(const Grid& grid, Boxes& boxes, int c, const KernelCo
   visit_column(
       grid, boxes, c, [&](std::size_t b, std::size_t i) { add_self_density(boxes.item(b, i).rho, K); },
       [&](std::size_t b, std::size_t i, std::size_t q, std::size_t j) {
-        auto&& pi = boxes.item(b, i);
-        auto&& pj = boxes.item(q, j);
-        Real rho_ij;
-        if (density_contribution(pi.x - pj.x, pi.y - pj.y, K, rho_ij)) {
-          pi.rho += rho_ij;
-          pj.rho += rho_ij;
-        }
+        density_pair(boxes.item(b, i), boxes.item(q, j), K);
       });
 }
 
@@ -79,16 +106,7 @@ inline void force_column(const Grid& grid, Boxes& boxes, int c, const KernelCons
   visit_column(
       grid, boxes, c, [](std::size_t, std::size_t) {},
       [&](std::size_t b, std::size_t i, std::size_t q, std::size_t j) {
-        auto&& pi = boxes.item(b, i);
-        auto&& pj = boxes.item(q, j);
-        Real fx, fy;
-        if (force_contribution(terms, pi.x - pj.x, pi.y - pj.y, pi.vx - pj.vx, pi.vy - pj.vy, pi.rho, pj.rho, K, fx,
-                               fy)) {
-          pi.ax += fx;
-          pi.ay += fy;
-          pj.ax -= fx;
-          pj.ay -= fy;
-        }
+        force_pair(terms, boxes.item(b, i), boxes.item(q, j), K);
       });
 }
 
@@ -99,14 +117,7 @@ inline void collect_pairs_column(const Grid& grid, const Boxes& boxes, int c, Re
   visit_column(
       grid, boxes, c, [](std::size_t, std::size_t) {},
       [&](std::size_t b, std::size_t i, std::size_t q, std::size_t j) {
-        const auto& pi = boxes.item(b, i);
-        const auto& pj = boxes.item(q, j);
-        const Real dx = pi.x - pj.x;
-        const Real dy = pi.y - pj.y;
-        if (dx * dx + dy * dy < h2) {
-          const std::uint32_t a = boxes.id(b, i), z = boxes.id(q, j);
-          out.emplace_back(std::min(a, z), std::max(a, z));
-        }
+        collect_pair(boxes.item(b, i), boxes.item(q, j), boxes.id(b, i), boxes.id(q, j), h2, out);
       });
 }
 

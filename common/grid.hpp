@@ -29,8 +29,12 @@ inline constexpr double kBoxEpsilon = 1e-6;
 
 class GridGeometry {
  public:
-  explicit GridGeometry(float h)
-      : per_axis_(std::max(1, static_cast<int>(std::floor(1.0 / (static_cast<double>(h) + kBoxEpsilon))))),
+  /// Boxes of side >= h (1 + margin) + epsilon. Margin 0 is every binned rung's grid; Evict
+  /// (variants/evict.hpp) asks for wider boxes, so particles may wander margin h / 2 out of theirs.
+  /// h (1 + 0) is h exactly in double, so margin 0 gives the grid this class always gave.
+  explicit GridGeometry(float h, double margin = 0)
+      : per_axis_(
+            std::max(1, static_cast<int>(std::floor(1.0 / (static_cast<double>(h) * (1.0 + margin) + kBoxEpsilon))))),
         scale_(static_cast<float>(per_axis_)) {}
 
   [[nodiscard]] int columns() const { return per_axis_; }

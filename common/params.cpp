@@ -53,6 +53,23 @@ double parse_spacing_ratio(const std::string& flag, const std::string& text) {
   return ratio;
 }
 
+namespace {
+const char* const kEvictEveryRange = "an integer 1 <= K <= 100000 (steps between re-grids)";
+const char* const kEvictMarginRange = "0 <= M <= 2 (fractions of h)";
+}  // namespace
+
+int parse_evict_every(const std::string& flag, const std::string& text) {
+  const long long every = parse_integer(flag, text);
+  if (every < 1 || every > kMaxEvictEvery) refuse(flag, text, kEvictEveryRange);
+  return static_cast<int>(every);
+}
+
+float parse_evict_margin(const std::string& flag, const std::string& text) {
+  const double margin = parse_real(flag, text);
+  if (!(margin >= 0 && margin <= kMaxEvictMargin)) refuse(flag, text, kEvictMarginRange);
+  return static_cast<float>(margin);
+}
+
 double parse_real(const std::string& flag, const std::string& text) {
   const char* begin = text.c_str();
   char* end = nullptr;
@@ -83,6 +100,10 @@ void validate(const Params& p) {
   if (!(p.k >= 0)) refuse("-k (bulk modulus)", format_value(p.k), "k >= 0");
   if (!(p.mu >= 0)) refuse("-v (viscosity)", format_value(p.mu), "mu >= 0");
   if (!(p.skin >= 0 && p.skin <= 2)) refuse("--skin", format_value(p.skin), "0 <= skin <= 2 (fractions of h)");
+  if (p.evict_every < 1 || p.evict_every > kMaxEvictEvery)
+    refuse("--evict-every", format_value(p.evict_every), kEvictEveryRange);
+  if (!(p.evict_margin >= 0 && p.evict_margin <= kMaxEvictMargin))
+    refuse("--evict-margin", format_value(p.evict_margin), kEvictMarginRange);
   if (p.threads < 0) refuse("--threads", format_value(p.threads), "an integer >= 1");
   if (static_cast<double>(p.frames) * p.steps_per_frame > 1e12)
     refuse("-F x -f (total steps)", format_value(static_cast<double>(p.frames) * p.steps_per_frame),
@@ -156,6 +177,10 @@ CommandLine parse_command_line(int argc, const char* const* argv) {
        }},
       {nullptr, "--scene", true, [&](const std::string&, const std::string& v) { p.scene = parse_scene(v); }},
       {nullptr, "--skin", true, real_into(p.skin)},
+      {nullptr, "--evict-every", true,
+       [&](const std::string& flag, const std::string& v) { p.evict_every = parse_evict_every(flag, v); }},
+      {nullptr, "--evict-margin", true,
+       [&](const std::string& flag, const std::string& v) { p.evict_margin = parse_evict_margin(flag, v); }},
       {nullptr, "--threads", true,
        [&](const std::string& flag, const std::string& v) {
          int_into(p.threads)(flag, v);
@@ -264,6 +289,11 @@ std::string usage(const std::string& program) {
       << "      --skin S               neighbour-list rungs: lists hold pairs within (1 + S) h and are rebuilt\n"
       << "                             when a particle has moved S h / 2 since the last build (default " << d.skin
       << ")\n"
+      << "      --evict-every K        evict: re-grid every K steps, 1 <= K <= 100000 (default " << d.evict_every
+      << ")\n"
+      << "      --evict-margin M       evict: boxes of side >= (1 + M) h; a particle more than M h / 2 outside its\n"
+      << "                             box goes on the eviction list until the next re-grid; 0 <= M <= 2 (default "
+      << d.evict_margin << ")\n"
       << "      --threads N            OpenMP threads for parallel rungs (default: OMP_NUM_THREADS)\n"
       << "      --json                 print one JSON summary object as the last line of stdout\n"
       << "      --no-output            write no frames (for timing and Cachegrind)\n"

@@ -37,6 +37,14 @@ inline constexpr double kStarterSpacingRatio = 1.3;
 inline constexpr double kMinSpacingRatio = 1;
 inline constexpr double kMaxSpacingRatio = 4;
 
+/// Evict (variants/evict.hpp): re-grid every K steps, boxes of side >= h (1 + M). K = 10 and M = 0.2 are the
+/// report's idea at a first guess (not measured: make bench-evict sweeps both); the accepted ranges are
+/// 1 <= K <= kMaxEvictEvery and 0 <= M <= kMaxEvictMargin.
+inline constexpr int kDefaultEvictEvery = 10;
+inline constexpr int kMaxEvictEvery = 100000;
+inline constexpr float kDefaultEvictMargin = 0.2f;
+inline constexpr float kMaxEvictMargin = 2.0f;
+
 struct Params {
   std::string output = "run.out";  // -o
   int frames = 400;                // -F: frames written, frame 0 (the initial state) included
@@ -50,11 +58,13 @@ struct Params {
 
   Scene scene = Scene::dam;  // --scene
   float skin = 0.3f;         // --skin: neighbour-list skin as a fraction of h (list rungs; measured default)
-  int threads = 0;           // --threads; 0 = leave OMP_NUM_THREADS / the OpenMP default alone
-  std::string observables;   // --observables: per-frame CSV of observables ("" = none)
-  std::string final_state;   // --final-state: the last frame's particles as CSV ("" = none)
-  double perturb = 0;        // --perturb: initial positions moved by up to this many lattice spacings
-  unsigned seed = 1;         // --seed: of that perturbation (an ensemble is runs with different seeds)
+  int evict_every = kDefaultEvictEvery;      // --evict-every: Evict's re-grid period in steps
+  float evict_margin = kDefaultEvictMargin;  // --evict-margin: Evict's box margin as a fraction of h
+  int threads = 0;                           // --threads; 0 = leave OMP_NUM_THREADS / the OpenMP default alone
+  std::string observables;                   // --observables: per-frame CSV of observables ("" = none)
+  std::string final_state;                   // --final-state: the last frame's particles as CSV ("" = none)
+  double perturb = 0;                        // --perturb: initial positions moved by up to this many lattice spacings
+  unsigned seed = 1;                         // --seed: of that perturbation (an ensemble is runs with different seeds)
   double spacing_ratio = kStarterSpacingRatio;  // --spacing-ratio: h over the initial lattice spacing
   bool json = false;                            // --json: one JSON object as the last line of stdout
   bool write_output = true;                     // --no-output turns frame writing off (timing, Cachegrind)
@@ -116,5 +126,10 @@ long long parse_integer(const std::string& flag, const std::string& text);
 
 /// A --spacing-ratio value, parsed and range-checked the same way by every tool that takes one.
 double parse_spacing_ratio(const std::string& flag, const std::string& text);
+
+/// --evict-every and --evict-margin values, parsed and range-checked the same way by every tool that takes
+/// them (the rungs' command line and sph_bench).
+int parse_evict_every(const std::string& flag, const std::string& text);
+float parse_evict_margin(const std::string& flag, const std::string& text);
 
 }  // namespace sph

@@ -51,6 +51,11 @@ class Simulation {
   /// Neighbour-list rungs: list length, rebuilds and memory (common/verlet_skin.hpp); others report zeros.
   [[nodiscard]] virtual ListStats list_stats() const { return {}; }
 
+  /// Running totals of what a rung does beyond the common phases, since construction (load does not reset
+  /// them), as (name, total): Evict's re-grids and eviction-list lengths summed over force passes. sph_bench
+  /// records each one's growth over a timed window, per step, as the counter <name>_per_step.
+  [[nodiscard]] virtual std::vector<std::pair<std::string, double>> tallies() const { return {}; }
+
   /// More for --json, as object members without braces ("ranks":2,...): the MPI rung's decomposition and its
   /// traffic. Called once, at the end of a run, by every process (it may be collective).
   [[nodiscard]] virtual std::string extra_json() const { return {}; }

@@ -107,20 +107,33 @@ inline void grid_positions(const ParticleGrid<P>& g, std::vector<float>& xy) {
   }
 }
 
-/// Density then acceleration over the grid's particles.
-template <class Grid, class P, class Real>
-inline void struct_grid_forces(const Grid& grid, ParticleGrid<P>& g, const KernelConstants<Real>& K,
-                               PhaseStopwatch& watch) {
-  ContiguousBoxes<P> view(g);
+/// Density then acceleration over the grid's particles, the half-shell over the boxes of `view` (a Boxes
+/// view of g: ContiguousBoxes, or one that shows only part of each box); more_density() runs after the
+/// density half-shell and more_force(terms) after the force half-shell, for pairs the view does not show
+/// (Evict's eviction list), inside the same timed phases.
+template <class Grid, class P, class Boxes, class Real, class MoreDensity, class MoreForce>
+inline void grid_forces_with(const Grid& grid, ParticleGrid<P>& g, Boxes& view, const KernelConstants<Real>& K,
+                             PhaseStopwatch& watch, MoreDensity&& more_density, MoreForce&& more_force) {
   for (P& p : g.particles) p.rho = 0;
   density_all(grid, view, K);
+  more_density();
   watch.lap(Phase::density);
   for (P& p : g.particles) {
     p.ax = 0;
     p.ay = -K.gravity;
   }
   force_all(grid, view, K);
+  with_pair_terms(K.viscous, more_force);
   watch.lap(Phase::force);
+}
+
+/// Density then acceleration over the grid's particles.
+template <class Grid, class P, class Real>
+inline void struct_grid_forces(const Grid& grid, ParticleGrid<P>& g, const KernelConstants<Real>& K,
+                               PhaseStopwatch& watch) {
+  ContiguousBoxes<P> view(g);
+  grid_forces_with(
+      grid, g, view, K, watch, [] {}, [](auto) {});
 }
 
 }  // namespace sph

@@ -5,6 +5,7 @@ add_executable(sph_tests
   test_check.cpp
   test_cli.cpp
   test_compare.cpp
+  test_evict.cpp
   test_ladder.cpp
   test_lists.cpp
   test_mpi.cpp

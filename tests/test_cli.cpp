@@ -73,8 +73,8 @@ TEST(CommandLine, LongOptionsAndAttachedValues) {
 TEST(CommandLine, HelpListsEveryFlagAndExitsZero) {
   const CommandResult r = run_command(bin("sph-naive") + " --help");
   EXPECT_EQ(r.exit_status, 0);
-  for (const char* flag :
-       {"-o", "-F", "-f", "-t", "-s", "-d", "-k", "-v", "-g", "-h", "--scene", "--threads", "--json", "--no-output"}) {
+  for (const char* flag : {"-o", "-F", "-f", "-t", "-s", "-d", "-k", "-v", "-g", "-h", "--scene", "--threads", "--json",
+                           "--no-output", "--evict-every", "--evict-margin"}) {
     EXPECT_NE(r.output.find(std::string("  ") + flag), std::string::npos) << flag << " missing from --help";
   }
 }
@@ -127,7 +127,12 @@ INSTANTIATE_TEST_SUITE_P(
         BadInputCase{"--final-state /nonexistent-dir/f.csv", "--final-state '/nonexistent-dir/f.csv' cannot"},
         BadInputCase{"--final-state /", "'/' cannot be written: it is a directory"},
         BadInputCase{"--spacing-ratio 0.5", "1 <= R <= 4"}, BadInputCase{"--spacing-ratio 5", "1 <= R"},
-        BadInputCase{"--spacing-ratio nan", "finite"}));
+        BadInputCase{"--spacing-ratio nan", "finite"},
+        BadInputCase{"--evict-every 0", "--evict-every got '0'; accepted: an integer 1 <= K <= 100000"},
+        BadInputCase{"--evict-every 2.5", "--evict-every got '2.5'"},
+        BadInputCase{"--evict-every 100001", "1 <= K <= 100000"},
+        BadInputCase{"--evict-margin -0.1", "--evict-margin got '-0.1'; accepted: 0 <= M <= 2"},
+        BadInputCase{"--evict-margin 2.5", "0 <= M <= 2"}, BadInputCase{"--evict-margin nan", "finite"}));
 
 // --spacing-ratio 1.3 spelled out is the starter's run, byte for byte; another ratio is another run.
 TEST(CommandLine, TheStartersSpacingRatioSpelledOutIsTheDefaultRun) {

@@ -18,26 +18,23 @@ inline void fit_grid_to_particles(Grid& grid, std::size_t n, Position&& position
   if constexpr (requires { grid.fit(n, position); }) grid.fit(n, position);
 }
 
-/// Grid: GridGeometry (column-major boxes, the report's) or any type with its interface.
-template <class Real, class Grid = GridGeometry>
-class NoStateRung final : public Simulation<Real> {
+/// NoState's storage and everything about it that does not depend on when the particles are re-binned:
+/// two grids (the current one and the reshuffle target), the first build from a state, the leapfrog in
+/// place, the state check, the copies out. NoStateRung re-bins before every force pass; Evict
+/// (variants/evict.hpp) only every K steps.
+template <class Real, class Grid>
+class NoStateStorage : public Simulation<Real> {
+ protected:
   using P = Particle<Real>;
 
- public:
-  explicit NoStateRung(const RungConfig& config) : params_(config.params), grid_(config.params.h) {}
+  NoStateStorage(const RungConfig& config, Grid grid) : params_(config.params), grid_(std::move(grid)) {}
 
+ public:
   void load(const ParticleState<Real>& state) override {
     mass_ = state.mass;
     fit_grid_to_particles(grid_, state.n, [&](std::size_t i) { return std::pair{state.x[2 * i], state.x[2 * i + 1]}; });
     build_grid_ptrmath(grid_, state, current_, box_end_);  // the first and only grid built from a state
     stale_ = false;
-  }
-
-  void compute_forces(PhaseTimes& times) override {
-    PhaseStopwatch watch(times);
-    rebin_if_moved();
-    watch.lap(Phase::bin);
-    struct_grid_forces(grid_, current_, constants(), watch);
   }
 
   void integrate(bool first, double dt, PhaseTimes& times) override {
@@ -57,16 +54,9 @@ class NoStateRung final : public Simulation<Real> {
 
   void positions(std::vector<float>& xy) const override { grid_positions(current_, xy); }
 
-  [[nodiscard]] std::vector<std::pair<std::uint32_t, std::uint32_t>> interacting_pairs() override {
-    rebin_if_moved();
-    const Real h2 = static_cast<Real>(params_.h) * static_cast<Real>(params_.h);
-    return collect_pairs(grid_, ContiguousBoxes<P>(current_), h2);
-  }
-
- private:
+ protected:
   // Reads the current grid, writes the other in box order, swaps.
-  void rebin_if_moved() {
-    if (!stale_) return;
+  void rebin() {
     const P* particles = current_.particles.data();
     fit_grid_to_particles(grid_, current_.particles.size(), [&](std::size_t k) {
       return std::pair{particles[k].x, particles[k].y};
@@ -83,7 +73,35 @@ class NoStateRung final : public Simulation<Real> {
   Real mass_ = 1;
   ParticleGrid<P> current_, next_;
   std::vector<P*> box_end_;
-  bool stale_ = false;
+  bool stale_ = false;  // the particles have moved since the last binning
+};
+
+/// Grid: GridGeometry (column-major boxes, the report's) or any type with its interface.
+template <class Real, class Grid = GridGeometry>
+class NoStateRung final : public NoStateStorage<Real, Grid> {
+  using Base = NoStateStorage<Real, Grid>;
+  using typename Base::P;
+
+ public:
+  explicit NoStateRung(const RungConfig& config) : Base(config, Grid(config.params.h)) {}
+
+  void compute_forces(PhaseTimes& times) override {
+    PhaseStopwatch watch(times);
+    rebin_if_moved();
+    watch.lap(Phase::bin);
+    struct_grid_forces(this->grid_, this->current_, this->constants(), watch);
+  }
+
+  [[nodiscard]] std::vector<std::pair<std::uint32_t, std::uint32_t>> interacting_pairs() override {
+    rebin_if_moved();
+    const Real h2 = static_cast<Real>(this->params_.h) * static_cast<Real>(this->params_.h);
+    return collect_pairs(this->grid_, ContiguousBoxes<P>(this->current_), h2);
+  }
+
+ private:
+  void rebin_if_moved() {
+    if (this->stale_) this->rebin();
+  }
 };
 
 }  // namespace sph

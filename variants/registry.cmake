@@ -33,6 +33,7 @@ sph_rung(morton Morton serial nostate after-IX float,double naive "NoState with 
 sph_rung(parbin ParBin parallel loadbal after-VI float,double naive "LoadBal with the rebin (a parallel stable counting sort) and the state check in parallel too")
 sph_rung(workbal WorkBal parallel loadbal after-IX float,double naive "LoadBal with the column ranges balanced by their work in the half-shell traversal (candidate pairs), not by particle count")
 sph_rung(bbox BBox serial nostate after-IX float,double naive "NoState with the grid fitted to the particles' bounding box at every rebin (boxes of side h + epsilon)")
+sph_rung(evict Evict serial nostate after-IX float,double naive "NoState re-gridded only every K steps, boxes of side (1 + M) h; a particle beyond M h / 2 of its box goes on an eviction list every box checks")
 
 # Past the report: the neighbour-list family, toward this machine's limit (README "At the machine's limit").
 sph_rung(verlet Verlet serial nostate after float,double naive "NoState with CSR half neighbour lists within (1 + skin) h, rebuilt when a particle has moved skin h / 2")
