@@ -25,7 +25,7 @@ prepare = @mkdir -p $(OUT) $(FIG) && $(BUILD)/bin/sph-naive --list > $(OUT)/regi
 tables = tables in $(PAGES)
 
 .PHONY: all configure deps deps-plots test view movie plots sweep sweep-mpi headline spacing convergence bench accuracy validation stability bench-physics \
-        bench-bbox bench-skin bench-balance cachegrind cachegrind-all format clean help
+        bench-bbox bench-skin bench-balance bench-evict cachegrind cachegrind-all format clean help
 
 all: configure
 	cmake --build $(BUILD) -j $(JOBS)
@@ -284,6 +284,26 @@ bench-bbox: all
 	$(PYTHON) bench/ab_tables.py bbox $(OUT)/bbox_dam-mm.json $(OUT)/bbox_dam.json --csv $(OUT)/bbox.csv \
 	  --readme $(PAGES)
 	@echo "$@: $(tables), data in $(OUT)/bbox*.{json,csv}"
+
+## make bench-evict: Evict (the report's eviction queue) against NoState on the dam at EVICT_SIZES, for every re-grid
+##                  period K in EVICT_EVERY and box margin M in EVICT_MARGINS (one sph_bench run each, NoState
+##                  interleaved; larger K skipped once Evict is EVICT_SLOWEST x slower): OUT/evict_K*_M*.json,
+##                  OUT/evict.csv, FIG/evict.png, the evict table (EVICT_REPS, EVICT_WINDOW: a multiple of every K;
+##                  an estimate, not timed at full size: 15-20 minutes on 2 cores, each run warms its own dam)
+EVICT_SIZES   ?= 0.005,0.0025
+EVICT_EVERY   ?= 1,2,5,10,20,50
+EVICT_MARGINS ?= 0.1,0.3,0.5
+EVICT_REPS    ?= 5
+EVICT_WINDOW  ?= 100
+EVICT_SLOWEST ?= 4
+EVICT_WARM_S  ?= 0.1
+bench-evict: all deps-plots
+	$(prepare)
+	$(PYTHON) bench/evict.py $(BUILD) --sizes $(EVICT_SIZES) --every $(EVICT_EVERY) --margins $(EVICT_MARGINS) \
+	  --reps $(EVICT_REPS) --window $(EVICT_WINDOW) --slowest $(EVICT_SLOWEST) --warm-seconds $(EVICT_WARM_S) \
+	  --out $(OUT) --csv $(OUT)/evict.csv --readme $(PAGES)
+	$(PYTHON) plots/evict.py $(OUT)/evict.csv -o $(FIG)/evict.png
+	@echo "$@: $(tables), figure $(FIG)/evict.png, data in $(OUT)/evict*.{json,csv}"
 
 ## make cachegrind VARIANT=<rung> [H=0.01] [STEPS=10]: one rung under Cachegrind (report's Table I caches):
 ##                 OUT/cachegrind/<rung>-h<H>.{long.cg,annotate.txt}, a row appended to OUT/cachegrind/summary.csv

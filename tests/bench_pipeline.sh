@@ -123,4 +123,22 @@ grep -q "| 169 | 0.01 |" "$work/README.md" || { echo "no balance table"; exit 1;
 grep -q "^loadbal,169,2," "$work/balance_timed.csv" && grep -q "^workbal,169,2," "$work/balance_timed.csv" ||
   { echo "no timed LoadBal / WorkBal rows"; cat "$work/balance_timed.csv"; exit 1; }
 if "$build/bin/sph_balance" --threads=0 > /dev/null 2>&1; then echo "sph_balance --threads=0 accepted"; exit 1; fi
+# The eviction-queue study at a tiny size: one sph_bench run per (K, M), the CSV with Evict's tallies, the table
+# and the figure; then a run whose --slowest limit stops it after K = 1, so the larger K is a "not run" row.
+/usr/bin/python3 "$src/bench/evict.py" "$build" --sizes 0.1 --every 1,2 --margins 0.2 --reps 1 --window 2 \
+  --warm-seconds 0.01 --out "$work/evict" --csv "$work/evict.csv" --readme "$work/README.md" 2> /dev/null ||
+  { echo "bench/evict.py failed"; exit 1; }
+[ -s "$work/evict/evict_K1_M0.2.json" ] && [ -s "$work/evict/evict_K2_M0.2.json" ] || { echo "no evict JSON"; exit 1; }
+grep -q '"evict_every": "2"' "$work/evict/evict_K2_M0.2.json" || { echo "sph_bench did not take --evict-every"; exit 1; }
+# a window of 2 steps after an untimed load: K = 1 re-grids at the second step (0.5 per step), K = 2 not at all
+awk -F, 'NR > 1 && (($4 == 1 && $15 != 0.5) || ($4 == 2 && $15 != 0)) { exit 1 }' "$work/evict.csv" ||
+  { echo "re-grids per step: K = 1 must give 0.5, K = 2 0"; cat "$work/evict.csv"; exit 1; }
+grep -q "^0.1,[0-9]*,0.2,2," "$work/evict.csv" || { echo "no K = 2 row"; cat "$work/evict.csv"; exit 1; }
+grep -q "| 0.1 | [0-9]* | 0.2 | 2 |" "$work/README.md" || { echo "no evict table"; exit 1; }
+/usr/bin/python3 "$src/plots/evict.py" "$work/evict.csv" -o "$work/plots/evict.png" > /dev/null
+[ -s "$work/plots/evict.png" ] || { echo "missing evict.png"; exit 1; }
+/usr/bin/python3 "$src/bench/evict.py" "$build" --sizes 0.1 --every 1,2 --margins 0.2 --reps 1 --window 2 \
+  --warm-seconds 0.01 --slowest 1e-3 --out "$work/evict_stop" --csv "$work/evict_stop.csv" 2> /dev/null > "$work/stop.md"
+[ ! -e "$work/evict_stop/evict_K2_M0.2.json" ] && grep -q "| 2 | not run: at K = 1 Evict" "$work/stop.md" ||
+  { echo "--slowest did not stop the larger K"; cat "$work/stop.md"; exit 1; }
 echo "bench pipeline ok"
