@@ -81,9 +81,6 @@ def run(args):
     sizes = [float(s) for s in args.sizes.split(",")]
     every = sorted(int(k) for k in args.every.split(","))
     margins = [float(m) for m in args.margins.split(",")]
-    for k in every:
-        if args.window % k:
-            sys.exit(f"evict.py: error: --window {args.window} is not a multiple of K = {k}")
     os.makedirs(args.out, exist_ok=True)
     rows, paths = [], []
     for m in margins:
@@ -158,6 +155,21 @@ def main():
     ap.add_argument("--csv", required=True)
     add_pages_argument(ap)
     args = ap.parse_args()
+    if not args.table:  # refuse a bad study before any run (exit 2)
+        try:
+            every = [int(k) for k in args.every.split(",")]
+            margins = [float(m) for m in args.margins.split(",")]
+            sizes = [float(h) for h in args.sizes.split(",")]
+        except ValueError as e:
+            ap.error(f"--every, --margins and --sizes take comma-separated numbers ({e})")
+        if args.reps < 1 or args.window < 1 or not args.slowest > 0 or not sizes:
+            ap.error("--reps and --window must be >= 1, --slowest > 0")
+        for k in every:
+            if not 1 <= k <= args.window or args.window % k:
+                ap.error(f"--every got {k}: each K must be >= 1 and divide --window {args.window}")
+        for m in margins:
+            if not 0 <= m <= 2:
+                ap.error(f"--margins got {m:g}: accepted 0 <= M <= 2 (fractions of h)")
     if args.table:
         rows = [r for path in sorted(args.table) for r in rows_of(path)]
     elif args.build and args.out:

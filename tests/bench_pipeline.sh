@@ -141,4 +141,9 @@ grep -q "| 0.1 | [0-9]* | 0.2 | 2 |" "$work/README.md" || { echo "no evict table
   --warm-seconds 0.01 --slowest 1e-3 --out "$work/evict_stop" --csv "$work/evict_stop.csv" 2> /dev/null > "$work/stop.md"
 [ ! -e "$work/evict_stop/evict_K2_M0.2.json" ] && grep -q "| 2 | not run: at K = 1 Evict" "$work/stop.md" ||
   { echo "--slowest did not stop the larger K"; cat "$work/stop.md"; exit 1; }
+code=0
+/usr/bin/python3 "$src/bench/evict.py" "$build" --every 3 --window 100 --out "$work/evict_bad" --csv "$work/evict_bad.csv" \
+  > /dev/null 2>&1 || code=$?
+[ "$code" -eq 2 ] && [ ! -e "$work/evict_bad" ] && [ ! -e "$work/evict_bad.csv" ] ||
+  { echo "bench/evict.py: a K that does not divide the window must be refused (exit 2) before any run"; exit 1; }
 echo "bench pipeline ok"
