@@ -11,7 +11,7 @@
 //   build/bin/sph_bench [--sizes=0.05,0.02,0.01,0.005] [--rungs=naive,nostate] [--window=10]
 //                       [--max-threads=N] [--max-step-seconds=S] [--scene=dam] [--progress]
 //                       [--calibrate] [--pin-core=K|fastest] [--warm-rung=static] [--warm-seconds=0.1] [--skin=S]
-//                       [--box-scale=S] [--spacing-ratio=R] [--leaf-size=L]
+//                       [--box-scale=S] [--spacing-ratio=R] [--leaf-size=L] [--evict-every=K] [--evict-margin=M]
 //                       [Google Benchmark flags]
 // --scene: any scene of --help (default dam, the report's workload); e.g. dam-mm, a small fluid body,
 // for BBox against NoState.
@@ -20,7 +20,8 @@
 // --warm-rung / --warm-seconds: the warm-up (the large sweep warms with SimdPar for 0.02 s); --skin: the list
 // rungs' skin (Params::skin); --box-scale: the binned rungs' box side over their search radius
 // (Params::box_scale; the warm-up runs at 1, so every scale times the same state); --spacing-ratio: h over the initial
-// lattice spacing (more neighbours per kernel); --leaf-size: the KdTree rung's leaf capacity (Params::leaf_size).
+// lattice spacing (more neighbours per kernel); --leaf-size: the KdTree rung's leaf capacity (Params::leaf_size);
+// --evict-every / --evict-margin: Evict's re-grid period and box margin (Params::evict_every, evict_margin).
 // --fault=RUNG: a test hook; RUNG is built with h 1% too large, so its gate must stop the run (exit 3).
 // --max-step-seconds: a point whose validation step took longer is skipped (with its measured step
 // time as the reason), never extrapolated: how the sweep keeps Naive to the sizes it can afford.
@@ -159,16 +160,12 @@ float& list_skin() {
   return skin;
 }
 
-/// --box-scale: the binned rungs' box side over their search radius (Params::box_scale; 1, the report's).
-float& box_scale() {
-  static float scale = Params{}.box_scale;
-  return scale;
-}
-
-/// --leaf-size: the most particles in a KdTree leaf.
-int& leaf_size() {
-  static int size = Params{}.leaf_size;
-  return size;
+/// The rung options of this run, for every point: --box-scale (the binned rungs' box side over their search
+/// radius), --leaf-size (KdTree's leaf capacity), --evict-every / --evict-margin (Evict's re-grid period and
+/// box margin). Only those fields are read.
+Params& rung_options() {
+  static Params options;
+  return options;
 }
 
 /// --spacing-ratio: h over the initial lattice spacing of the workload (the starter's 1.3 by default).
@@ -228,7 +225,9 @@ const Workload& workload(float h) {
     slot->params = workload_params(h);
     slot->params.scene = workload_scene();
     slot->params.skin = list_skin();
-    slot->params.leaf_size = leaf_size();
+    slot->params.leaf_size = rung_options().leaf_size;
+    slot->params.evict_every = rung_options().evict_every;
+    slot->params.evict_margin = rung_options().evict_margin;
     slot->params.spacing_ratio = workload_spacing_ratio();
 #pragma omp parallel
     pin_to(-1);  // the warm-up runs on every core, whatever the last point was pinned to
@@ -250,7 +249,7 @@ const Workload& workload(float h) {
     warm->store(slot->start);
     // After the warm-up, so that every --box-scale times the same state (the warm rung's sums depend on
     // its boxes).
-    slot->params.box_scale = box_scale();
+    slot->params.box_scale = rung_options().box_scale;
     count_neighbours(*slot);
   }
   return *slot;
@@ -404,6 +403,7 @@ void run_window(benchmark::State& bench, const RungEntry& entry, float h, int th
 
   PhaseTimes phases;
   const ListStats before = sim->list_stats();
+  const std::vector<std::pair<std::string, double>> tallies_before = sim->tallies();
   for (auto _ : bench) {
     bench.PauseTiming();
     sim->load(w.start);
@@ -450,6 +450,10 @@ void run_window(benchmark::State& bench, const RungEntry& entry, float h, int th
     bench.counters["bytes_per_particle"] = static_cast<double>(after.bytes) / static_cast<double>(w.start.n);
     bench.counters["list_bytes_per_particle"] = static_cast<double>(after.list_bytes) / static_cast<double>(w.start.n);
   }
+  // The rung's own tallies (Simulation::tallies: Evict's re-grids and eviction-list lengths), per timed step.
+  const std::vector<std::pair<std::string, double>> tallies_after = sim->tallies();
+  for (std::size_t t = 0; t < tallies_after.size() && t < tallies_before.size(); ++t)
+    bench.counters[tallies_after[t].first + "_per_step"] = (tallies_after[t].second - tallies_before[t].second) / steps;
   if (errors.baseline_acceleration >= 0) bench.counters["naive_f64_acceleration_error"] = errors.baseline_acceleration;
   bench.counters["density_error"] = errors.density;
   bench.counters["acceleration_error"] = errors.acceleration;
@@ -494,12 +498,14 @@ Options parse_options(int& argc, char** argv) {
       } else if (arg.rfind("--skin=", 0) == 0) {
         list_skin() = static_cast<float>(parse_real("--skin", value("--skin=")));
       } else if (arg.rfind("--box-scale=", 0) == 0) {
-        box_scale() = static_cast<float>(parse_real("--box-scale", value("--box-scale=")));
-        Params check;
-        check.box_scale = box_scale();
-        validate(check);  // the run's own range check, so sph_bench refuses what the rungs would
+        rung_options().box_scale = static_cast<float>(parse_real("--box-scale", value("--box-scale=")));
+        validate(rung_options());  // the run's own range check, so sph_bench refuses what the rungs would
       } else if (arg.rfind("--leaf-size=", 0) == 0) {
-        leaf_size() = parse_leaf_size("--leaf-size", value("--leaf-size="));
+        rung_options().leaf_size = parse_leaf_size("--leaf-size", value("--leaf-size="));
+      } else if (arg.rfind("--evict-every=", 0) == 0) {
+        rung_options().evict_every = parse_evict_every("--evict-every", value("--evict-every="));
+      } else if (arg.rfind("--evict-margin=", 0) == 0) {
+        rung_options().evict_margin = parse_evict_margin("--evict-margin", value("--evict-margin="));
       } else if (arg.rfind("--spacing-ratio=", 0) == 0) {
         workload_spacing_ratio() = parse_spacing_ratio("--spacing-ratio", value("--spacing-ratio="));
       } else if (arg.rfind("--warm-seconds=", 0) == 0) {
@@ -598,8 +604,10 @@ int main(int argc, char** argv) {
   add_provenance_context(processors);
   benchmark::AddCustomContext("simd_target", simd_target_name());
   benchmark::AddCustomContext("skin", std::to_string(list_skin()));
-  benchmark::AddCustomContext("box_scale", std::to_string(box_scale()));
-  benchmark::AddCustomContext("leaf_size", std::to_string(leaf_size()));
+  benchmark::AddCustomContext("box_scale", std::to_string(rung_options().box_scale));
+  benchmark::AddCustomContext("leaf_size", std::to_string(rung_options().leaf_size));
+  benchmark::AddCustomContext("evict_every", std::to_string(rung_options().evict_every));
+  benchmark::AddCustomContext("evict_margin", std::to_string(rung_options().evict_margin));
   benchmark::AddCustomContext("spacing_ratio", std::to_string(workload_spacing_ratio()));
   benchmark::AddCustomContext("workload",
                               std::string(scene_name(options.scene)) + ", dt = 1e-4 * min(1, h / 1e-2), warmed " +

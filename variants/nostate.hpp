@@ -50,14 +50,18 @@ void store_in_partition_order(const Grid& partition, ParticleGrid<P>& to, Fetch&
   for (std::size_t k = 0; k < order.size(); ++k) to.ids[k] = fetch(order[k], to.particles[k]);
 }
 
-/// Grid: GridGeometry (column-major boxes, the report's) or any type with its interface.
-template <class Real, class Grid = GridGeometry>
-class NoStateRung final : public Simulation<Real> {
+/// NoState's storage and everything about it that does not depend on when the particles are re-binned:
+/// two grids (the current one and the reshuffle target), the first build from a state, the leapfrog in
+/// place, the state check, the copies out. NoStateRung re-bins before every force pass; Evict
+/// (variants/evict.hpp) only every K steps.
+template <class Real, class Grid>
+class NoStateStorage : public Simulation<Real> {
+ protected:
   using P = Particle<Real>;
 
- public:
-  explicit NoStateRung(const RungConfig& config) : params_(config.params), grid_(make_partition<Grid>(config.params)) {}
+  NoStateStorage(const RungConfig& config, Grid grid) : params_(config.params), grid_(std::move(grid)) {}
 
+ public:
   void load(const ParticleState<Real>& state) override {
     mass_ = state.mass;
     auto position = [&](std::size_t i) { return std::pair{state.x[2 * i], state.x[2 * i + 1]}; };
@@ -72,13 +76,6 @@ class NoStateRung final : public Simulation<Real> {
       build_grid_ptrmath(grid_, state, current_, box_end_);  // the first and only grid built from a state
     }
     stale_ = false;
-  }
-
-  void compute_forces(PhaseTimes& times) override {
-    PhaseStopwatch watch(times);
-    rebin_if_moved();
-    watch.lap(Phase::bin);
-    struct_grid_forces(grid_, current_, constants(), watch);
   }
 
   void integrate(bool first, double dt, PhaseTimes& times) override {
@@ -98,21 +95,9 @@ class NoStateRung final : public Simulation<Real> {
 
   void positions(std::vector<float>& xy) const override { grid_positions(current_, xy); }
 
-  [[nodiscard]] std::vector<std::pair<std::uint32_t, std::uint32_t>> interacting_pairs() override {
-    rebin_if_moved();
-    const Real h2 = static_cast<Real>(params_.h) * static_cast<Real>(params_.h);
-    return collect_pairs(grid_, ContiguousBoxes<P>(current_), h2);
-  }
-
-  [[nodiscard]] double candidate_pairs() override {
-    rebin_if_moved();
-    return count_candidate_pairs(grid_, ContiguousBoxes<P>(current_));
-  }
-
- private:
+ protected:
   // Reads the current grid, writes the other in box order, swaps.
-  void rebin_if_moved() {
-    if (!stale_) return;
+  void rebin() {
     const P* particles = current_.particles.data();
     auto position = [&](std::size_t k) { return std::pair{particles[k].x, particles[k].y}; };
     if constexpr (BuiltPartition<Grid>) {
@@ -136,7 +121,40 @@ class NoStateRung final : public Simulation<Real> {
   Real mass_ = 1;
   ParticleGrid<P> current_, next_;
   std::vector<P*> box_end_;
-  bool stale_ = false;
+  bool stale_ = false;  // the particles have moved since the last binning
+};
+
+/// Grid: GridGeometry (column-major boxes, the report's) or any type with its interface.
+template <class Real, class Grid = GridGeometry>
+class NoStateRung final : public NoStateStorage<Real, Grid> {
+  using Base = NoStateStorage<Real, Grid>;
+  using typename Base::P;
+
+ public:
+  explicit NoStateRung(const RungConfig& config) : Base(config, make_partition<Grid>(config.params)) {}
+
+  void compute_forces(PhaseTimes& times) override {
+    PhaseStopwatch watch(times);
+    rebin_if_moved();
+    watch.lap(Phase::bin);
+    struct_grid_forces(this->grid_, this->current_, this->constants(), watch);
+  }
+
+  [[nodiscard]] std::vector<std::pair<std::uint32_t, std::uint32_t>> interacting_pairs() override {
+    rebin_if_moved();
+    const Real h2 = static_cast<Real>(this->params_.h) * static_cast<Real>(this->params_.h);
+    return collect_pairs(this->grid_, ContiguousBoxes<P>(this->current_), h2);
+  }
+
+  [[nodiscard]] double candidate_pairs() override {
+    rebin_if_moved();
+    return count_candidate_pairs(this->grid_, ContiguousBoxes<P>(this->current_));
+  }
+
+ private:
+  void rebin_if_moved() {
+    if (this->stale_) this->rebin();
+  }
 };
 
 }  // namespace sph
