@@ -85,6 +85,8 @@ plots: deps-plots
 	  -o $(TO)/cachegrind.png)
 	$(call draw,$(FROM)/convergence.csv,plots/convergence.py $(FROM)/convergence.csv -o $(TO)/convergence.png)
 	$(call draw,$(FROM)/mpi.csv,plots/mpi.py $(FROM)/mpi.csv -o $(TO)/mpi.png)
+	$(call draw,$(FROM)/boxsize.csv,plots/boxsize.py $(FROM)/boxsize.csv -o $(TO)/boxsize.png)
+	$(call draw,$(FROM)/evict.csv,plots/evict.py $(FROM)/evict.csv -o $(TO)/evict.png)
 	@echo "$@: figures in $(TO)/ from $(FROM)/"
 
 ## make sweep: validate then time every rung x size x threads: OUT/sweep.{json,csv}, OUT/registry.tsv, the ladder
@@ -145,7 +147,7 @@ endif
 ## make headline [CHECK=1]: the front page's ladder table (README.md) from the curated results, one figure per
 ##               rung from the first of HEADLINE_RUNS that has it (make sweep CURATE=1 runs it; CHECK=1 only
 ##               checks that README.md agrees, as the test suite does)
-HEADLINE_RUNS ?= results/sweep.csv results/sweep_0578e61.csv results/limit.csv results/sweep_657c0e6.csv
+HEADLINE_RUNS ?= results/sweep.csv results/sweep_0578e61.csv results/limit.csv results/sweep_657c0e6.csv results/sweep_80ae805.csv
 headline:
 	$(PYTHON) bench/headline.py --registry results/registry.tsv --runs $(HEADLINE_RUNS) --readme README.md \
 	  $(if $(strip $(CHECK)),--check)

@@ -23,8 +23,11 @@ from readme_table import add_pages_argument, splice
 
 
 def medians(path):
-    with open(path) as f:
-        data = json.load(f)
+    try:
+        with open(path) as f:
+            data = json.load(f)
+    except (OSError, json.JSONDecodeError) as e:
+        sys.exit(f"ab_tables: error: {path} is not a readable Google Benchmark JSON ({e})")
     out = {}
     for b in data["benchmarks"]:
         if b.get("aggregate_name") == "median" and not b.get("error_occurred"):

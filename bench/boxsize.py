@@ -17,6 +17,9 @@ from ab_tables import medians, provenance
 from readme_table import add_pages_argument, splice
 
 
+NOISE = 1.03  # a gain below 3% is inside this shared machine's spread between runs (docs/ladder.md)
+
+
 def die(message):
     sys.exit(f"boxsize: error: {message}")
 
@@ -83,8 +86,9 @@ def table(ctx, rows, scales):
         out.append(f"| `{key[0]}` | {key[1]:,} | {base['ms_per_step']:.3f} | " + " | ".join(cells) +
                    f" | {best['box_scale']:g} | {grows} |")
         gain = base["ms_per_step"] / best["ms_per_step"]
+        near = gain < NOISE  # the best by less than this machine's run-to-run spread: no better than s = 1
         best_lines.append(f"`{key[0]}` at n = {key[1]:,}: s = {best['box_scale']:g}"
-                          + ("" if best is base else f" ({gain:.2f}x over s = 1)"))
+                          + ("" if best is base else f" ({gain:.3f}x over s = 1{', within the noise' if near else ''})"))
     out.append("")
     out.append(f"ms/step at each box side s (in units of the search radius) over ms/step at s = 1, the best in bold; "
                f"medians of {ctx.get('repetitions', 'the')} interleaved repetitions, one thread pinned to the faster "

@@ -34,8 +34,11 @@ NAME = re.compile(r"^(?P<rung>[a-z0-9_]+)/h:(?P<h>[0-9.e-]+)/threads:1(?:/real_t
 
 def points(path):
     """{(rung, h): benchmark entry} from one sph_bench JSON: the medians, or the single repetition."""
-    with open(path) as f:
-        data = json.load(f)
+    try:
+        with open(path) as f:
+            data = json.load(f)
+    except (OSError, json.JSONDecodeError) as e:
+        sys.exit(f"evict: error: {path} is not a readable sph_bench JSON ({e}); rerun make bench-evict")
     medians, singles = {}, {}
     for b in data.get("benchmarks", []):
         m = NAME.match(b.get("run_name", b["name"]))

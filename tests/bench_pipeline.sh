@@ -152,6 +152,10 @@ printf 'nostate,%s,0.07,1000,5,0.5,0.02,0.001,1,test,abc\nhilbert,%s,0.07,1000,5
 grep -q '| `hilbert` | .* | 0.50 |$' "$work/README.md" || { echo "curves: no LL ratio for hilbert"; sed -n '/curves-table/,$p' "$work/README.md"; exit 1; }
 grep -q '| `morton` | .* | - | - | - | - |$' "$work/README.md" || { echo "curves: morton without Cachegrind not '-'"; exit 1; }
 if /usr/bin/python3 "$src/bench/curves.py" "$work/missing.json" 2> "$work/err.txt"; then echo "curves: a missing JSON accepted"; exit 1; fi
+head -c 300 "$work/curves.json" > "$work/truncated.json"  # a run cut off mid-write: one line, no traceback
+if /usr/bin/python3 "$src/bench/curves.py" "$work/truncated.json" 2> "$work/err.txt"; then echo "curves: a truncated JSON accepted"; exit 1; fi
+grep -q "is not a readable Google Benchmark JSON" "$work/err.txt" && ! grep -q Traceback "$work/err.txt" ||
+  { echo "curves: no clear message for a truncated JSON"; cat "$work/err.txt"; exit 1; }
 # The box-size study: two scales; the list rung's column names its list build; a run without s = 1 is refused.
 for s in 1 2; do
   "$build/bin/sph_bench" --sizes=0.07 --rungs=nostate,simd --box-scale=$s --window=4 --warm-seconds=0.001 \
