@@ -318,7 +318,7 @@ bench-curves: all
 
 ## make bench-boxsize: the report's box-size sweep: boxes of side s x the search radius (--box-scale; h for NoState and
 ##                   Hilbert, R for SIMD's list build) at BOX_SCALES, BOX_SIZES: OUT/boxsize_*.json, OUT/boxsize.csv,
-##                   the boxsize table, FIG/boxsize.png (about 5 minutes)
+##                   the boxsize table, FIG/boxsize.png (about 2 minutes on this VM)
 BOX_RUNGS  ?= nostate,hilbert,simd
 BOX_SIZES  ?= 0.005,0.0025
 BOX_SCALES ?= 1 1.25 1.5 2 2.5 3
