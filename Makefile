@@ -294,7 +294,7 @@ bench-bbox: all
 ##                   OUT/curves_cachegrind/summary.csv (bench-curves puts it in the curves table)
 ## make bench-curves: the same three rungs timed at 67,600 .. 1.08e6 particles (CURVE_SIZES), the curves table
 ##                   with the Cachegrind counts beside the times: OUT/curves.{json,csv}
-CURVE_RUNGS    ?= nostate,morton,hilbert
+CURVE_RUNGS    ?= nostate,morton,hilbert,hilbertwalk
 CURVE_CG_SIZES ?= 0.0025 0.00125 0.000625
 CURVE_CG_STEPS ?= 2
 CURVE_SIZES    ?= 0.0025,0.00125,0.000625

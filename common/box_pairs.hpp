@@ -38,23 +38,28 @@ inline void for_each_higher_neighbour(const Grid& grid, int c, int r, Visit&& vi
   }
 }
 
+/// The half-shell of one box (c, r): self(b, i) once per particle, pair(b, i, b, j) for i < j, and
+/// pair(b, i, q, j) with each higher neighbour q. Any order of visiting the boxes meets every pair once.
+template <class Grid, class Boxes, class Self, class Pair>
+inline void visit_box(const Grid& grid, const Boxes& boxes, int c, int r, Self&& self, Pair&& pair) {
+  const std::size_t b = grid.box_index(c, r);
+  const std::size_t nb = boxes.count(b);
+  for (std::size_t i = 0; i < nb; ++i) {
+    self(b, i);
+    for (std::size_t j = i + 1; j < nb; ++j) pair(b, i, b, j);
+  }
+  for_each_higher_neighbour(grid, c, r, [&](std::size_t q) {
+    const std::size_t nq = boxes.count(q);
+    for (std::size_t i = 0; i < nb; ++i)
+      for (std::size_t j = 0; j < nq; ++j) pair(b, i, q, j);
+  });
+}
+
 /// The half-shell traversal of one column: self(b, i) once per particle, pair(b, i, q, j) once per
 /// candidate pair (same box or a higher neighbour).
 template <class Grid, class Boxes, class Self, class Pair>
 inline void visit_column(const Grid& grid, const Boxes& boxes, int c, Self&& self, Pair&& pair) {
-  for (int r = 0; r < grid.rows(); ++r) {
-    const std::size_t b = grid.box_index(c, r);
-    const std::size_t nb = boxes.count(b);
-    for (std::size_t i = 0; i < nb; ++i) {
-      self(b, i);
-      for (std::size_t j = i + 1; j < nb; ++j) pair(b, i, b, j);
-    }
-    for_each_higher_neighbour(grid, c, r, [&](std::size_t q) {
-      const std::size_t nq = boxes.count(q);
-      for (std::size_t i = 0; i < nb; ++i)
-        for (std::size_t j = 0; j < nq; ++j) pair(b, i, q, j);
-    });
-  }
+  for (int r = 0; r < grid.rows(); ++r) visit_box(grid, boxes, c, r, self, pair);
 }
 
 /// One candidate pair's density term, added to both particles when they are within h. pi is the

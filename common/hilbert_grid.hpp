@@ -1,11 +1,13 @@
 // GridGeometry's boxes numbered by their rank along a Hilbert curve: the box numbering of the Hilbert rung
-// (variants/hilbert.cpp).
+// (variants/hilbert.cpp), and with the traversal along the curve too, HilbertWalk's (variants/hilbertwalk.cpp).
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
+#include "box_pairs.hpp"
 #include "curve.hpp"
 #include "grid.hpp"
 
@@ -28,6 +30,25 @@ class HilbertGeometry : public RenumberedGrid {
 
  private:
   std::vector<std::uint32_t> rank_;
+};
+
+/// HilbertGeometry whose pair passes visit the boxes in curve order (rank 0, 1, ...), each with its half-shell
+/// (common/box_pairs.hpp, visit_box), instead of column by column: the serial passes (visit_all) call
+/// visit_pairs. The candidate pairs are the same; only the order in which boxes are met changes.
+class HilbertWalkGeometry : public HilbertGeometry {
+ public:
+  explicit HilbertWalkGeometry(float h) : HilbertGeometry(h), cells_(boxes()) {
+    for (int c = 0; c < columns(); ++c)
+      for (int r = 0; r < rows(); ++r) cells_[box_index(c, r)] = {c, r};
+  }
+
+  template <class Boxes, class Self, class Pair>
+  void visit_pairs(const Boxes& boxes, Self&& self, Pair&& pair) const {
+    for (const auto& [c, r] : cells_) visit_box(*this, boxes, c, r, self, pair);
+  }
+
+ private:
+  std::vector<std::pair<int, int>> cells_;  // rank -> (column, row)
 };
 
 }  // namespace sph

@@ -92,6 +92,31 @@ TEST(Curve, HilbertGeometryIsDenseWhereMortonPads) {
   EXPECT_EQ(*seen.rbegin(), hilbert.boxes() - 1);
 }
 
+// The traversal order (HilbertWalk): the serial passes meet the boxes in rank order along the curve; the same
+// passes over Hilbert's geometry go column by column (the control that the order check can fail).
+struct OnePerBox {
+  [[nodiscard]] std::size_t count(std::size_t) const { return 1; }
+};
+
+template <class Geometry>
+std::vector<std::size_t> boxes_in_visit_order(const Geometry& grid) {
+  std::vector<std::size_t> order;
+  visit_all(
+      grid, OnePerBox{}, [&](std::size_t b, std::size_t) { order.push_back(b); },
+      [](std::size_t, std::size_t, std::size_t, std::size_t) {});
+  return order;
+}
+
+TEST(Curve, HilbertWalkVisitsTheBoxesAlongTheCurve) {
+  const HilbertWalkGeometry walk(0.05f);
+  const std::vector<std::size_t> order = boxes_in_visit_order(walk);
+  ASSERT_EQ(order.size(), walk.boxes());
+  for (std::size_t k = 0; k < order.size(); ++k) ASSERT_EQ(order[k], k);
+  const std::vector<std::size_t> columns = boxes_in_visit_order(HilbertGeometry(0.05f));
+  ASSERT_EQ(columns.size(), walk.boxes());
+  EXPECT_FALSE(std::is_sorted(columns.begin(), columns.end()));
+}
+
 // ---- --box-scale -----------------------------------------------------------------------------------
 
 TEST(BoxScale, TheCommandLineRefusesScalesOutsideOneToFour) {

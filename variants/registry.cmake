@@ -31,6 +31,7 @@ sph_rung(loadbal LoadBal parallel padpart VIII-B float,double naive "contiguous 
 # After the report (section IX, future work).
 sph_rung(morton Morton serial nostate after-IX float,double naive "NoState with boxes numbered along a Z-order (Morton) curve instead of column-major")
 sph_rung(hilbert Hilbert serial morton after-IX float,double naive "Morton with the boxes stored at their rank along a Hilbert curve (dense, from a table) instead of the Z-order interleave")
+sph_rung(hilbertwalk HilbertWalk serial hilbert after-IX float,double naive "Hilbert with the pair loops visiting the boxes in curve order too, not column by column")
 sph_rung(parbin ParBin parallel loadbal after-VI float,double naive "LoadBal with the rebin (a parallel stable counting sort) and the state check in parallel too")
 sph_rung(workbal WorkBal parallel loadbal after-IX float,double naive "LoadBal with the column ranges balanced by their work in the half-shell traversal (candidate pairs), not by particle count")
 sph_rung(bbox BBox serial nostate after-IX float,double naive "NoState with the grid fitted to the particles' bounding box at every rebin (boxes of side h + epsilon)")
