@@ -147,7 +147,7 @@ endif
 ## make headline [CHECK=1]: the front page's ladder table (README.md) from the curated results, one figure per
 ##               rung from the first of HEADLINE_RUNS that has it (make sweep CURATE=1 runs it; CHECK=1 only
 ##               checks that README.md agrees, as the test suite does)
-HEADLINE_RUNS ?= results/sweep.csv results/sweep_0578e61.csv results/limit.csv results/sweep_657c0e6.csv results/sweep_80ae805.csv
+HEADLINE_RUNS ?= results/sweep.csv results/sweep_0578e61.csv results/limit.csv results/sweep_657c0e6.csv results/sweep_80ae805.csv results/sweep_e8fdada.csv
 headline:
 	$(PYTHON) bench/headline.py --registry results/registry.tsv --runs $(HEADLINE_RUNS) --readme README.md \
 	  $(if $(strip $(CHECK)),--check)

@@ -67,7 +67,7 @@ def collect(json_path, cg_path):
         row["speedup_over_nostate"] = base["ms_per_step"] / row["ms_per_step"] if base else float("nan")
         row["ll_misses_over_nostate"] = (row["ll_misses_per_particle_step"] / base["ll_misses_per_particle_step"]
                                          if base and base["ll_misses_per_particle_step"] else float("nan"))
-    order = {"nostate": 0, "morton": 1, "hilbert": 2}
+    order = {"nostate": 0, "morton": 1, "hilbert": 2, "hilbertwalk": 3}
     rows.sort(key=lambda r: (r["n"], order.get(r["rung"], 9), r["rung"]))
     return ctx, rows, cg
 

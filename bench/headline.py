@@ -4,6 +4,7 @@ rate at one particle count, read from the curated results (never typed by hand).
 
     bench/headline.py --registry results/registry.tsv --n 16900 \
         --runs results/sweep.csv results/sweep_0578e61.csv results/limit.csv results/sweep_657c0e6.csv results/sweep_80ae805.csv \
+        results/sweep_e8fdada.csv \
         --readme README.md [--check]
 
 --runs lists result CSVs in order of preference: a rung's figure comes from the first that has a median row
