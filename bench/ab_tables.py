@@ -145,9 +145,12 @@ def kdtree(args):
     finish(args, rows, lines, "kdtree", "KdTree against NoState and BBox (make bench-kdtree)")
 
 
-def finish(args, rows, lines, name, heading):
+def finish(args, rows, lines, name, heading, by=None):
+    """rows to args.csv (if given), the table `lines` into args.readme's pages (else to stdout); by: the script
+    named in the splice's messages (default this one)."""
+    by = by or f"bench/ab_tables.py {name}"
     if not rows:
-        sys.exit("ab_tables: error: nothing to tabulate")
+        sys.exit(f"{by}: error: nothing to tabulate")
     if args.csv:
         with open(args.csv, "w", newline="") as f:
             w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
@@ -156,7 +159,7 @@ def finish(args, rows, lines, name, heading):
         print(f"wrote {args.csv}")
     text = "\n".join(lines)
     if args.readme:
-        splice(args.readme, name, text, heading, f"bench/ab_tables.py {name}")
+        splice(args.readme, name, text, heading, by)
     else:
         print(text)
 

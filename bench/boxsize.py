@@ -10,11 +10,10 @@ per particle for the grid rungs) and the `boxsize` table: ms/step at each S rela
 rung and size, and a generated "In this run" line.
 """
 import argparse
-import csv
 import sys
 
-from ab_tables import medians, provenance
-from readme_table import add_pages_argument, splice
+from ab_tables import finish, medians, provenance
+from readme_table import add_pages_argument
 
 
 NOISE = 1.03  # a gain below 3% is inside this shared machine's spread between runs (docs/ladder.md)
@@ -106,18 +105,7 @@ def main():
     add_pages_argument(ap)
     args = ap.parse_args()
     ctx, rows, scales = collect(args.json)
-    if args.csv:
-        with open(args.csv, "w", newline="") as f:
-            w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
-            w.writeheader()
-            w.writerows(rows)
-        print(f"wrote {args.csv}")
-    text = "\n".join(table(ctx, rows, scales))
-    if args.readme:
-        splice(args.readme, "boxsize", text, "Box size (make bench-boxsize)", "bench/boxsize.py")
-    else:
-        print(text)
-
+    finish(args, rows, table(ctx, rows, scales), "boxsize", "Box size (make bench-boxsize)", "bench/boxsize.py")
 
 if __name__ == "__main__":
     main()

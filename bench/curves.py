@@ -15,8 +15,8 @@ import csv
 import os
 import sys
 
-from ab_tables import medians, provenance
-from readme_table import add_pages_argument, splice
+from ab_tables import finish, medians, provenance
+from readme_table import add_pages_argument
 
 BYTES_PER_PARTICLE = 36  # the grid rungs' particle_t (common/particle.hpp): NoState keeps two grids of them
 
@@ -123,18 +123,8 @@ def main():
     if args.cachegrind and not cg:
         print(f"curves: no Cachegrind rows in {args.cachegrind} (run make cachegrind-curves); the table shows '-'",
               file=sys.stderr)
-    if args.csv:
-        with open(args.csv, "w", newline="") as f:
-            w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
-            w.writeheader()
-            w.writerows(rows)
-        print(f"wrote {args.csv}")
-    text = "\n".join(lines_for(ctx, rows, cg, args.cachegrind))
-    if args.readme:
-        splice(args.readme, "curves", text, "Curves past the caches (make bench-curves)", "bench/curves.py")
-    else:
-        print(text)
-
+    finish(args, rows, lines_for(ctx, rows, cg, args.cachegrind), "curves", "Curves past the caches (make bench-curves)",
+           "bench/curves.py")
 
 if __name__ == "__main__":
     main()
