@@ -180,6 +180,8 @@ find_package(benchmark REQUIRED)
 add_executable(sph_bench bench/bench_ladder.cpp)
 target_link_libraries(sph_bench PRIVATE sph_all_rungs sph_core benchmark::benchmark)
 add_executable(sph_probe bench/probe.cpp)
+target_include_directories(sph_probe PRIVATE ${CMAKE_SOURCE_DIR})
+target_link_libraries(sph_probe PRIVATE hwy::hwy)
 # sph_balance: the imbalance LoadBal's and WorkBal's column ranges would have at 2-64 threads (bench/balance.cpp).
 add_executable(sph_balance bench/balance.cpp)
 target_link_libraries(sph_balance PRIVATE sph_all_rungs sph_core)

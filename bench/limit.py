@@ -49,15 +49,22 @@ def efficiency(par, one, capacity):
     return par["particle_steps_per_s"] / one["particle_steps_per_s"] / capacity
 
 
-def bytes_per_particle_step(listed_slots):
-    """Memory a SIMD-rung step streams per particle if nothing stays in cache: density reads x, y, the list
-    column and its length and writes rho (16 + 4 P bytes); force reads x, y, vx, vy, rho, the list and writes
-    ax, ay (32 + 4 P); integrate-and-check reads nine streams and the build positions and writes six (68).
-    P: padded list slots per particle."""
-    return 16 + 32 + 68 + 8 * listed_slots
+def bytes_per_particle_step(slots):
+    """Memory a SIMD-rung step streams per particle if nothing stays in cache: the neighbour records are
+    refreshed (reads x, y, vx, vy, writes the 16-byte record: 32 bytes); density reads x, y, the list column and
+    its length and writes rho (16 + 4 P bytes); force reads x, y, vx, vy, rho, the list and writes ax, ay
+    (32 + 4 P); integrate-and-check reads nine streams and the build positions and writes six (68).
+    P: list slots per particle, padding included."""
+    return 32 + 16 + 32 + 68 + 8 * slots
 
 
-def findings(points, rungs, sizes, one_thread, capacity, bandwidth):
+def list_slots(b):
+    """Slots per particle the pair kernels walk: the measured count where the benchmark reports it, else the
+    listed entries with sliced ELLPACK's padding estimated at 15%."""
+    return b.get("slots_per_particle", 1.15 * b.get("listed_per_particle", 0))
+
+
+def findings(points, rungs, sizes, one_thread, capacity, bandwidth, record_ns=None):
     """The targets of the limit study, each stated against this run's numbers (generated with the table, so
     a rerun cannot leave a sentence contradicting it)."""
     out = ["Against the targets, in this run:"]
@@ -121,15 +128,18 @@ def findings(points, rungs, sizes, one_thread, capacity, bandwidth):
         total = sum(b.get("s_per_step_" + p, 0) for p in PHASES)
         split = ", ".join(f"{p} {100 * b.get('s_per_step_' + p, 0) / total:.0f}%" for p in PHASES
                           if b.get("s_per_step_" + p, 0) > 1e-3 * total)
-        slots = b.get("listed_per_particle", 0)
-        roof = bandwidth / bytes_per_particle_step(1.15 * slots)
+        slots = list_slots(b)
+        roof = bandwidth / bytes_per_particle_step(slots)
         pct = 100 * b["particle_steps_per_s"] / roof
-        bound = ("far below it, so memory bandwidth is not what bounds it: the pair kernels' instruction "
-                 "throughput is (gathers, one per neighbour field and lane)" if pct < 50 else
+        pair_ns = 1e9 * (b.get("s_per_step_density", 0) + b.get("s_per_step_force", 0)) / b["n"] / slots
+        fetch = (f", against {2 * record_ns:.2f} ns for the slot's two record loads alone (sph_probe)"
+                 if record_ns else "")
+        bound = (f"far below it, so memory bandwidth is not what bounds it: the pair kernels' instructions are "
+                 f"({pair_ns:.2f} ns per list slot in density and force together{fetch})" if pct < 50 else
                  "close to it: memory bandwidth bounds it")
         out.append(f"- SIMD at n = {sizes[-1]:,}: phase split {split} (the check runs inside integrate); "
                    f"{pct:.0f}% of the memory roof ({roof / 1e6:.0f} M/s = {bandwidth / 1e9:.1f} GB/s over "
-                   f"{bytes_per_particle_step(1.15 * slots):.0f} B per particle-step), {bound}.")
+                   f"{bytes_per_particle_step(slots):.0f} B per particle-step at {slots:.1f} slots), {bound}.")
         if "bytes_per_particle" in b:
             lists = b.get("list_bytes_per_particle", 0)
             out.append(f"- Memory at n = {sizes[-1]:,}: {b['bytes_per_particle'] - lists:.0f} bytes per particle "
@@ -159,8 +169,9 @@ def main():
     capacity = sum(rates) / max(rates) if one_core in ("fastest", "any") else sum(rates) / rates[int(one_core)]
     bandwidth = max(p["triad_GBps"] for p in probes) * 1e9
     # the figure's roof: the SIMD layout's bytes per particle-step at its longest padded lists
-    slots = [b["listed_per_particle"] for (r, t, n), b in points.items() if r == "simd" and "listed_per_particle" in b]
-    roof_bytes = bytes_per_particle_step(1.15 * max(slots)) if slots else None
+    slots = [list_slots(b) for (r, t, n), b in points.items() if r == "simd" and "listed_per_particle" in b]
+    roof_bytes = bytes_per_particle_step(max(slots)) if slots else None
+    record_ns = min((p["load_ns_per_record"] for p in probes if "load_ns_per_record" in p), default=None)
 
     rungs = []
     for r, _, _ in points:
@@ -175,7 +186,7 @@ def main():
     prov = {k: ctx.get(k, "") for k in ("git_commit", "compiler", "flags", "host_name", "cpu_model", "date")}
     cols = ["rung", "n", "threads", "ns_per_particle_step", "M_particle_steps_per_s", "x_nostate",
             "pct_of_capacity", "neighbours_per_particle", "grid_candidates_per_particle"] + [f"{p}_ms_per_step" for p in PHASES] + [
-            "listed_per_particle", "rebuilds_per_step", "bytes_per_particle", "list_bytes_per_particle", "density_error",
+            "listed_per_particle", "slots_per_particle", "rebuilds_per_step", "bytes_per_particle", "list_bytes_per_particle", "density_error",
             "acceleration_error", "naive_f64_acceleration_error", "core_rate", "capacity_rate", "core_rates_before", "core_rates_after", "one_thread_core", "simd_target", "triad_GBps", "roof_bytes_per_particle_step",
             "roof_M_particle_steps_per_s"] + list(prov)
     rows = []
@@ -195,7 +206,7 @@ def main():
             row["pct_of_capacity"] = f"{100 * efficiency(b, one_thread[(r, n)], capacity):.0f}"
         for p in PHASES:
             row[f"{p}_ms_per_step"] = f"{1e3 * b.get('s_per_step_' + p, 0):.4f}"
-        for k in ("listed_per_particle", "rebuilds_per_step", "bytes_per_particle", "list_bytes_per_particle",
+        for k in ("listed_per_particle", "slots_per_particle", "rebuilds_per_step", "bytes_per_particle", "list_bytes_per_particle",
                   "density_error", "acceleration_error", "naive_f64_acceleration_error", "neighbours_per_particle",
                   "grid_candidates_per_particle", "core_rate", "capacity_rate"):
             if k in b:
@@ -256,7 +267,7 @@ def main():
         f"{ctx.get('simd_target', '?')}, commit `{ctx.get('git_commit', '?')}`, {ctx.get('date', '')}; "
         f"workload: {ctx.get('workload', '')}.")
     lines.append("")
-    lines.extend(findings(points, rungs, sizes, one_thread, capacity, bandwidth))
+    lines.extend(findings(points, rungs, sizes, one_thread, capacity, bandwidth, record_ns))
     if skipped:
         lines.append("")
         lines.append("Skipped: " + "; ".join(f"{k}: {v}" for k, v in skipped.items()))

@@ -1,9 +1,22 @@
 // The machine's memory bandwidth, for plots/limit.png: a STREAM-style triad a[i] = b[i] + s c[i] over float
 // arrays far larger than the caches (3 x 128 MiB), one thread, pinned to the core given (default 0), best
-// of 7 passes; and a copy pass. Prints one JSON object. Bytes counted as the arrays read and written
-// (the write-allocate read of a is not counted, as STREAM does not).
+// of 7 passes; and a copy pass. Bytes counted as the arrays read and written (the write-allocate read of a is
+// not counted, as STREAM does not).
+//
+// Then what the SIMD rungs' pair kernels pay to fetch a neighbour's fields (common/simd_kernels.cpp), on an
+// array that fits the core's caches (16,900 records of 16 bytes, the neighbours of each lane within 128 slots of
+// it, as a sorted list's are): ns per float fetched by the vector gather instruction (Highway's GatherIndex,
+// this machine's best target), and ns per 16-byte record fetched by one vector load. Best of 7 passes each.
+// Prints one JSON object.
 //
 //   build/bin/sph_probe [--core=K]
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "bench/probe.cpp"
+#include "hwy/foreach_target.h"  // IWYU pragma: keep
+// clang-format off: foreach_target.h must come before highway.h
+#include "hwy/highway.h"
+// clang-format on
+
 #include <sched.h>
 
 #include <algorithm>
@@ -12,6 +25,63 @@
 #include <cstring>
 #include <string>
 #include <vector>
+
+HWY_BEFORE_NAMESPACE();
+namespace probe {
+namespace HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+// Sum of data[index[k]] over k, a vector of lanes per gather.
+float GatherSum(const float* HWY_RESTRICT data, const std::int32_t* HWY_RESTRICT index, std::size_t count) {
+  const hn::ScalableTag<float> d;
+  const hn::RebindToSigned<decltype(d)> di;
+  auto sum = hn::Zero(d);
+  for (std::size_t k = 0; k + hn::Lanes(d) <= count; k += hn::Lanes(d))
+    sum = hn::Add(sum, hn::GatherIndex(d, data, hn::LoadU(di, index + k)));
+  return hn::GetLane(hn::SumOfLanes(d, sum));
+}
+
+// Sum of the 16-byte records records[4 index[k] ..] over k, one 128-bit load each.
+float RecordSum(const float* HWY_RESTRICT records, const std::int32_t* HWY_RESTRICT index, std::size_t count) {
+#if HWY_TARGET == HWY_SCALAR  // no 128-bit vectors: four scalar loads
+  float sum = 0;
+  for (std::size_t k = 0; k < count; ++k)
+    for (std::size_t f = 0; f < 4; ++f) sum += records[4 * static_cast<std::size_t>(index[k]) + f];
+  return sum;
+#else
+  const hn::FixedTag<float, 4> d;
+  auto at = [&](std::size_t k) { return hn::LoadU(d, records + 4 * static_cast<std::size_t>(index[k])); };
+  auto s0 = hn::Zero(d), s1 = s0, s2 = s0, s3 = s0;  // four chains: the loads, not the adds' latency, bound it
+  for (std::size_t k = 0; k + 4 <= count; k += 4)
+    s0 = hn::Add(s0, at(k)), s1 = hn::Add(s1, at(k + 1)), s2 = hn::Add(s2, at(k + 2)), s3 = hn::Add(s3, at(k + 3));
+  return hn::GetLane(hn::SumOfLanes(d, hn::Add(hn::Add(s0, s1), hn::Add(s2, s3))));
+#endif
+}
+
+const char* TargetName() { return hwy::TargetName(HWY_TARGET); }
+
+}  // namespace HWY_NAMESPACE
+}  // namespace probe
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace probe {
+HWY_EXPORT(GatherSum);
+HWY_EXPORT(RecordSum);
+HWY_EXPORT(TargetName);
+
+// Best of 7 passes of f(), in ns per fetched item.
+template <class F>
+double best_ns(std::size_t items, F&& f) {
+  double best = 1e30;
+  for (int pass = 0; pass < 7; ++pass) {
+    const auto t0 = std::chrono::steady_clock::now();
+    f();
+    best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
+  return best * 1e9 / static_cast<double>(items);
+}
+}  // namespace probe
 
 int main(int argc, char** argv) {
   int core = 0;
@@ -43,7 +113,30 @@ int main(int argc, char** argv) {
   }
   double check = 0;
   for (std::size_t i = 0; i < n; i += 4096) check += a[i] + c[i];
-  std::printf("{\"core\": %d, \"triad_GBps\": %.2f, \"copy_GBps\": %.2f, \"checksum\": %.1f}\n", core,
-              3.0 * n * sizeof(float) / best_triad / 1e9, 2.0 * n * sizeof(float) / best_copy / 1e9, check);
+
+  const std::size_t particles = 16900, fetches = std::size_t{1} << 20, rounds = 16;
+  std::vector<float> records(4 * particles + 64, 1.0f);
+  std::vector<std::int32_t> index(fetches);
+  std::uint32_t state = 1;  // a fixed linear congruential sequence: the same indices on every run
+  for (std::size_t k = 0; k < fetches; ++k) {
+    state = state * 1664525u + 1013904223u;
+    const std::size_t near = (k / 16) % particles;  // lanes of one group, neighbours within 128 slots
+    index[k] = static_cast<std::int32_t>((near + (state >> 25)) % particles);
+  }
+  float sink = 0;
+  const double gather_ns = probe::best_ns(rounds * fetches, [&] {
+    for (std::size_t r = 0; r < rounds; ++r)
+      sink += HWY_DYNAMIC_DISPATCH(probe::GatherSum)(records.data(), index.data(), fetches);
+  });
+  const double record_ns = probe::best_ns(rounds * fetches, [&] {
+    for (std::size_t r = 0; r < rounds; ++r)
+      sink += HWY_DYNAMIC_DISPATCH(probe::RecordSum)(records.data(), index.data(), fetches);
+  });
+  std::printf(
+      "{\"core\": %d, \"triad_GBps\": %.2f, \"copy_GBps\": %.2f, \"simd_target\": \"%s\", "
+      "\"gather_ns_per_float\": %.3f, \"load_ns_per_record\": %.3f, \"checksum\": %.1f}\n",
+      core, 3.0 * n * sizeof(float) / best_triad / 1e9, 2.0 * n * sizeof(float) / best_copy / 1e9,
+      HWY_DYNAMIC_DISPATCH(probe::TargetName)(), gather_ns, record_ns, check + (sink > 0 ? 0.0 : 1.0));
   return 0;
 }
+#endif  // HWY_ONCE

@@ -18,31 +18,54 @@ namespace sph {
 namespace HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
-// Two fields of the lanes' neighbours j, gathered as one 64-bit pair each from an array that interleaves them
-// (x0 y0 x1 y1 ...), then split into two vectors: half as many gathered elements as two 32-bit gathers,
-// and a gather's cost on this CPU grows with its elements.
+// The lanes' neighbours' (x, y, vx, vy), from the records that hold them together (PairStreams::records, 16 bytes
+// a particle), without gather instructions: one 16-byte load per lane, then a 4 x 4 transpose inside each 128-bit
+// block. On this machine a vector gather costs about 0.37 ns per float fetched, a 16-byte load about 0.22 ns per
+// whole record (build/bin/sph_probe, results/limit_probe.json); the force pass fetched five floats per pair by
+// gathers, and went from 166 to 100 us per step at 16,900 particles with records (results/limit.csv).
+// Block b of vector q holds the record of lane 4 b + q, so the transpose leaves every field in lane order.
+#if HWY_TARGET != HWY_SCALAR
 template <class D>
-HWY_INLINE void GatherPairs(D d, const float* HWY_RESTRICT interleaved, hn::Vec<hn::RebindToSigned<D>> j,
-                            hn::Vec<D>& first, hn::Vec<D>& second) {
-#if HWY_TARGET == HWY_SCALAR
-  // One lane: two 32-bit loads.
-  const auto twice = hn::Add(j, j);
-  first = hn::GatherIndex(d, interleaved, twice);
-  second = hn::GatherIndex(d, interleaved + 1, twice);
-#else
+HWY_INLINE hn::Vec<D> RecordBlocks(D d, const float* HWY_RESTRICT records, const std::int32_t* HWY_RESTRICT j,
+                                   std::size_t q) {
+  if constexpr (hn::MaxLanes(d) == 4) {
+    return hn::LoadU(d, records + 4 * static_cast<std::size_t>(j[q]));
+  } else {
+    const hn::Half<D> half;
+    constexpr std::size_t upper_lanes = hn::MaxLanes(d) / 2;  // the upper half's blocks hold lanes from here
+    return hn::Combine(d, RecordBlocks(half, records, j + upper_lanes, q), RecordBlocks(half, records, j, q));
+  }
+}
+#endif
+
+template <class D>
+HWY_INLINE void LoadRecords(D d, const float* HWY_RESTRICT records, const std::int32_t* HWY_RESTRICT j, hn::Vec<D>& x,
+                            hn::Vec<D>& y, hn::Vec<D>& vx, hn::Vec<D>& vy) {
+#if HWY_TARGET == HWY_SCALAR  // one lane: four loads
   const hn::RebindToSigned<D> di;
-  const hn::Half<decltype(di)> half;
-  const hn::Rebind<std::int64_t, decltype(half)> d64;
-  const auto* base = reinterpret_cast<const std::int64_t*>(interleaved);
-  const auto lower = hn::BitCast(d, hn::GatherIndex(d64, base, hn::PromoteTo(d64, hn::LowerHalf(half, j))));
-  const auto upper = hn::BitCast(d, hn::GatherIndex(d64, base, hn::PromoteTo(d64, hn::UpperHalf(half, j))));
-  first = hn::ConcatEven(d, upper, lower);
-  second = hn::ConcatOdd(d, upper, lower);
+  const auto base = hn::ShiftLeft<2>(hn::LoadU(di, j));
+  x = hn::GatherIndex(d, records, base);
+  y = hn::GatherIndex(d, records + 1, base);
+  vx = hn::GatherIndex(d, records + 2, base);
+  vy = hn::GatherIndex(d, records + 3, base);
+#else
+  const hn::Repartition<double, D> dd;
+  const auto a = RecordBlocks(d, records, j, 0), b = RecordBlocks(d, records, j, 1);
+  const auto c = RecordBlocks(d, records, j, 2), e = RecordBlocks(d, records, j, 3);
+  // Per block: (x_a x_b y_a y_b), (x_c x_d y_c y_d), then the 64-bit halves paired across them.
+  const auto ab_low = hn::BitCast(dd, hn::InterleaveLower(d, a, b)),
+             cd_low = hn::BitCast(dd, hn::InterleaveLower(d, c, e));
+  const auto ab_high = hn::BitCast(dd, hn::InterleaveUpper(d, a, b)),
+             cd_high = hn::BitCast(dd, hn::InterleaveUpper(d, c, e));
+  x = hn::BitCast(d, hn::InterleaveLower(dd, ab_low, cd_low));
+  y = hn::BitCast(d, hn::InterleaveUpper(dd, ab_low, cd_low));
+  vx = hn::BitCast(d, hn::InterleaveLower(dd, ab_high, cd_high));
+  vy = hn::BitCast(d, hn::InterleaveUpper(dd, ab_high, cd_high));
 #endif
 }
 
 void DensityGroups(const SellLists& lists, const float* HWY_RESTRICT x, const float* HWY_RESTRICT y,
-                   const float* HWY_RESTRICT xy, float* HWY_RESTRICT rho, std::size_t g0, std::size_t g1,
+                   const float* HWY_RESTRICT records, float* HWY_RESTRICT rho, std::size_t g0, std::size_t g1,
                    const SimdConstants& K) {
   const hn::ScalableTag<float> d;
   const hn::RebindToSigned<decltype(d)> di;
@@ -61,10 +84,10 @@ void DensityGroups(const SellLists& lists, const float* HWY_RESTRICT x, const fl
       const auto length = hn::LoadU(di, lists.length.data() + i);
       auto sum = zero;
       for (std::size_t k = 0; k < width; ++k) {
-        const auto j = hn::LoadU(di, column + k * kSimdGroup + lane);
+        const std::int32_t* j = column + k * kSimdGroup + lane;
         const auto listed = hn::RebindMask(d, hn::Lt(hn::Set(di, static_cast<std::int32_t>(k)), length));
-        hn::Vec<decltype(d)> xj, yj;
-        GatherPairs(d, xy, j, xj, yj);
+        hn::Vec<decltype(d)> xj, yj, vxj, vyj;  // the velocities are loaded with the positions, and unused here
+        LoadRecords(d, records, j, xj, yj, vxj, vyj);
         const auto dx = hn::Sub(xi, xj);
         const auto dy = hn::Sub(yi, yj);
         const auto z = hn::Sub(h2, hn::MulAdd(dx, dx, hn::Mul(dy, dy)));
@@ -78,9 +101,9 @@ void DensityGroups(const SellLists& lists, const float* HWY_RESTRICT x, const fl
 
 template <bool Viscous>
 void ForceGroupsT(const SellLists& lists, const float* HWY_RESTRICT x, const float* HWY_RESTRICT y,
-                  const float* HWY_RESTRICT vx, const float* HWY_RESTRICT vy, const float* HWY_RESTRICT xy,
-                  const float* HWY_RESTRICT vxy, const float* HWY_RESTRICT rho, float* HWY_RESTRICT ax,
-                  float* HWY_RESTRICT ay, std::size_t g0, std::size_t g1, const SimdConstants& K) {
+                  const float* HWY_RESTRICT vx, const float* HWY_RESTRICT vy, const float* HWY_RESTRICT records,
+                  const float* HWY_RESTRICT rho, float* HWY_RESTRICT ax, float* HWY_RESTRICT ay, std::size_t g0,
+                  std::size_t g1, const SimdConstants& K) {
   const hn::ScalableTag<float> d;
   const hn::RebindToSigned<decltype(d)> di;
   const std::size_t lanes = hn::Lanes(d);
@@ -110,15 +133,18 @@ void ForceGroupsT(const SellLists& lists, const float* HWY_RESTRICT x, const flo
       const auto length = hn::LoadU(di, lists.length.data() + i);
       auto fx = zero, fy = zero;
       for (std::size_t k = 0; k < width; ++k) {
-        const auto j = hn::LoadU(di, column + k * kSimdGroup + lane);
+        const std::int32_t* j_at = column + k * kSimdGroup + lane;
         const auto listed = hn::RebindMask(d, hn::Lt(hn::Set(di, static_cast<std::int32_t>(k)), length));
-        hn::Vec<decltype(d)> xj, yj;
-        GatherPairs(d, xy, j, xj, yj);
+        hn::Vec<decltype(d)> xj, yj, vxj, vyj;
+        LoadRecords(d, records, j_at, xj, yj, vxj, vyj);
         const auto dx = hn::Sub(xi, xj);
         const auto dy = hn::Sub(yi, yj);
         const auto r2 = hn::MulAdd(dx, dx, hn::Mul(dy, dy));
         const auto inside = hn::And(listed, hn::Lt(r2, h2));
-        const auto rhoj = hn::GatherIndex(d, rho, j);
+        // rho_j by scalar loads through a buffer: cheaper here than a gather (see LoadRecords).
+        alignas(64) float rho_buffer[hn::MaxLanes(d)];
+        for (std::size_t l = 0; l < lanes; ++l) rho_buffer[l] = rho[j_at[l]];
+        const auto rhoj = hn::Load(d, rho_buffer);
         // 1 / r from the reciprocal square-root estimate and one Newton step (no square root, no division);
         // defined as 0 at r = 0, where the pressure term is zero (kernels.hpp) and q = 0.
         const auto estimate = hn::ApproximateReciprocalSqrt(r2);
@@ -136,8 +162,6 @@ void ForceGroupsT(const SellLists& lists, const float* HWY_RESTRICT x, const flo
         const auto wp = hn::IfThenElseZero(inside, hn::Mul(hn::Mul(pressure, u), hn::Mul(h, inv_r)));  // u / q
         if constexpr (Viscous) {
           const auto wv = hn::IfThenElseZero(inside, hn::Mul(w0, cv));
-          hn::Vec<decltype(d)> vxj, vyj;
-          GatherPairs(d, vxy, j, vxj, vyj);
           const auto dvx = hn::Sub(vxi, vxj);
           const auto dvy = hn::Sub(vyi, vyj);
           fx = hn::Add(fx, hn::MulAdd(wp, dx, hn::Mul(wv, dvx)));
@@ -154,13 +178,65 @@ void ForceGroupsT(const SellLists& lists, const float* HWY_RESTRICT x, const flo
 }
 
 void ForceGroups(const SellLists& lists, const float* HWY_RESTRICT x, const float* HWY_RESTRICT y,
-                 const float* HWY_RESTRICT vx, const float* HWY_RESTRICT vy, const float* HWY_RESTRICT xy,
-                 const float* HWY_RESTRICT vxy, const float* HWY_RESTRICT rho, float* HWY_RESTRICT ax,
-                 float* HWY_RESTRICT ay, std::size_t g0, std::size_t g1, const SimdConstants& K) {
+                 const float* HWY_RESTRICT vx, const float* HWY_RESTRICT vy, const float* HWY_RESTRICT records,
+                 const float* HWY_RESTRICT rho, float* HWY_RESTRICT ax, float* HWY_RESTRICT ay, std::size_t g0,
+                 std::size_t g1, const SimdConstants& K) {
   if (K.viscous)
-    ForceGroupsT<true>(lists, x, y, vx, vy, xy, vxy, rho, ax, ay, g0, g1, K);
+    ForceGroupsT<true>(lists, x, y, vx, vy, records, rho, ax, ay, g0, g1, K);
   else
-    ForceGroupsT<false>(lists, x, y, vx, vy, xy, vxy, rho, ax, ay, g0, g1, K);
+    ForceGroupsT<false>(lists, x, y, vx, vy, records, rho, ax, ay, g0, g1, K);
+}
+
+std::size_t SelectNear(const CandidateRanges& c, const float* HWY_RESTRICT x, const float* HWY_RESTRICT y,
+                       std::size_t size, std::size_t begin, std::size_t end, float r2_value, float* HWY_RESTRICT cx,
+                       float* HWY_RESTRICT cy, std::uint32_t* HWY_RESTRICT slot, std::uint32_t* HWY_RESTRICT out,
+                       std::size_t used, std::uint32_t* HWY_RESTRICT local_start, std::int32_t* HWY_RESTRICT length) {
+  const hn::ScalableTag<float> d;
+  const hn::RebindToUnsigned<decltype(d)> du;
+  const std::size_t lanes = hn::Lanes(d);
+  // The copy: a whole vector per range (a box holds a few particles; the lanes past the range are overwritten by
+  // the next range or the padding), element by element only near the streams' end.
+  std::size_t m = 0;
+  for (int k = 0; k < c.boxes; ++k) {
+    const std::uint32_t first = c.range[k][0], last = c.range[k][1];
+    for (std::uint32_t t = first; t < last; t += static_cast<std::uint32_t>(lanes)) {
+      const std::size_t at = m + (t - first);
+      if (t + lanes <= size) {
+        hn::StoreU(hn::LoadU(d, x + t), d, cx + at);
+        hn::StoreU(hn::LoadU(d, y + t), d, cy + at);
+        hn::StoreU(hn::Iota(du, t), du, slot + at);
+      } else {
+        for (std::uint32_t u = t; u < last; ++u) cx[at + u - t] = x[u], cy[at + u - t] = y[u], slot[at + u - t] = u;
+      }
+    }
+    m += last - first;
+  }
+  // Padding to whole vectors, far outside the domain: no test keeps it.
+  const auto far = hn::Set(d, 1e6f);
+  hn::StoreU(far, d, cx + m);
+  hn::StoreU(far, d, cy + m);
+  hn::StoreU(hn::Zero(du), du, slot + m);
+  const std::size_t count = (m + lanes - 1) / lanes * lanes;
+  const auto r2 = hn::Set(d, r2_value);
+  for (std::size_t s = begin; s < end; ++s) {
+    local_start[s] = static_cast<std::uint32_t>(used);
+    const auto xs = hn::Set(d, x[s]), ys = hn::Set(d, y[s]);
+    const auto self = hn::Set(du, static_cast<std::uint32_t>(s));
+    for (std::size_t k = 0; k < count; k += lanes) {
+      const auto dx = hn::Sub(xs, hn::LoadU(d, cx + k));
+      const auto dy = hn::Sub(ys, hn::LoadU(d, cy + k));
+      const auto candidate = hn::LoadU(du, slot + k);
+      // Mul, Mul, Add: no fused multiply-add, so each test rounds as the scalar build's does.
+      const auto near =
+          hn::And(hn::RebindMask(du, hn::Lt(hn::Add(hn::Mul(dx, dx), hn::Mul(dy, dy)), r2)), hn::Ne(candidate, self));
+      // Compress in a register and store the whole vector (the memory form of compress is slow on some CPUs);
+      // only the first CountTrue entries count, the rest are overwritten next.
+      hn::StoreU(hn::Compress(candidate, near), du, out + used);
+      used += hn::CountTrue(du, near);
+    }
+    length[s] = static_cast<std::int32_t>(used - local_start[s]);
+  }
+  return used;
 }
 
 // One particle as common/integrate.hpp integrates it, for the tail of a range and for checking lanes.
@@ -269,6 +345,7 @@ HWY_EXPORT(DensityGroups);
 HWY_EXPORT(ForceGroups);
 HWY_EXPORT(TargetName);
 HWY_EXPORT(Integrate);
+HWY_EXPORT(SelectNear);
 
 IntegrateResult simd_integrate(const SoaStreams& s, std::size_t begin, std::size_t end, bool first, double dt,
                                bool walls, const FilterLimits& filter) {
@@ -277,12 +354,18 @@ IntegrateResult simd_integrate(const SoaStreams& s, std::size_t begin, std::size
 
 void simd_density(const SellLists& lists, const PairStreams& s, float* rho, std::size_t g0, std::size_t g1,
                   const SimdConstants& K) {
-  HWY_DYNAMIC_DISPATCH(DensityGroups)(lists, s.x, s.y, s.xy, rho, g0, g1, K);
+  HWY_DYNAMIC_DISPATCH(DensityGroups)(lists, s.x, s.y, s.records, rho, g0, g1, K);
 }
 
 void simd_forces(const SellLists& lists, const PairStreams& s, const float* rho, float* ax, float* ay, std::size_t g0,
                  std::size_t g1, const SimdConstants& K) {
-  HWY_DYNAMIC_DISPATCH(ForceGroups)(lists, s.x, s.y, s.vx, s.vy, s.xy, s.vxy, rho, ax, ay, g0, g1, K);
+  HWY_DYNAMIC_DISPATCH(ForceGroups)(lists, s.x, s.y, s.vx, s.vy, s.records, rho, ax, ay, g0, g1, K);
+}
+
+std::size_t simd_select_near(const CandidateRanges& c, const float* x, const float* y, std::size_t size,
+                             std::size_t begin, std::size_t end, float r2, float* cx, float* cy, std::uint32_t* slot,
+                             std::uint32_t* out, std::size_t used, std::uint32_t* local_start, std::int32_t* length) {
+  return HWY_DYNAMIC_DISPATCH(SelectNear)(c, x, y, size, begin, end, r2, cx, cy, slot, out, used, local_start, length);
 }
 
 const char* simd_target_name() { return HWY_DYNAMIC_DISPATCH(TargetName)(); }

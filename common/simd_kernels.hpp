@@ -4,10 +4,12 @@
 //
 // Lists: sliced ELLPACK. Particles are taken in groups of kSimdGroup consecutive (sorted) particles; group g
 // stores its lists column by column, entry k of lane l at index[start[g] + k * kSimdGroup + l], as wide as
-// its longest list. A vector of lanes then loads its k-th neighbours with one contiguous load and gathers
-// their fields. Shorter lists are padded with the particle's own index and masked by length. Sorting along
-// a space-filling curve keeps a group's list lengths close, so the padding is small (measured by the rung's
-// list_stats: listed entries against padded slots).
+// its longest list. A vector of lanes then loads its k-th neighbours' indices with one contiguous load and
+// each neighbour's (x, y, vx, vy) with one 16-byte load of its record, transposed into lanes (no gather
+// instructions: on this machine they cost more per float than a load costs per record). Shorter lists are
+// padded with the particle's own index and masked by length. Sorting along a space-filling curve keeps a
+// group's list lengths close, so the padding is small (the benchmark's slots_per_particle against
+// listed_per_particle). The list build tests a box's candidates a vector at a time too (simd_select_near).
 //
 // Arithmetic (not the starter's; validated by the f64 gate, common/validate.hpp):
 //   density: rho_i = C sum_j (h2 - r2)^3 + self, with C applied once to the sum;
@@ -55,12 +57,19 @@ struct SimdConstants {
 };
 
 /// What the pair kernels read of the particles: the SoA streams (for the lanes' own particles) and the same
-/// positions and velocities interleaved in pairs (x0 y0 x1 y1 ..., vx0 vy0 ...), from which a neighbour's two
-/// fields are gathered as one 64-bit element.
+/// positions and velocities as one 16-byte record per particle (x0 y0 vx0 vy0 x1 ...), from which a neighbour's
+/// four fields come with one load.
 struct PairStreams {
   const float *x, *y, *vx, *vy;
-  const float *xy, *vxy;
+  const float* records;
 };
+
+/// records[4 i ..] = (x, y, vx, vy) of particles [begin, end): PairStreams::records from the SoA streams.
+inline void fill_records(const float* x, const float* y, const float* vx, const float* vy, std::size_t begin,
+                         std::size_t end, float* records) {
+  for (std::size_t i = begin; i < end; ++i)
+    records[4 * i] = x[i], records[4 * i + 1] = y[i], records[4 * i + 2] = vx[i], records[4 * i + 3] = vy[i];
+}
 
 /// rho of groups [g0, g1).
 void simd_density(const SellLists& lists, const PairStreams& s, float* rho, std::size_t g0, std::size_t g1,
@@ -69,6 +78,25 @@ void simd_density(const SellLists& lists, const PairStreams& s, float* rho, std:
 /// ax, ay of groups [g0, g1) (gravity included): pressure, and viscosity when K.viscous.
 void simd_forces(const SellLists& lists, const PairStreams& s, const float* rho, float* ax, float* ay, std::size_t g0,
                  std::size_t g1, const SimdConstants& K);
+
+/// The candidates that one box's particles share in the list build: the slots of its (up to) 9 neighbour boxes
+/// as ranges [begin, end), in the build's fixed order (ranges that touch are merged: the same slots in the same
+/// order).
+struct CandidateRanges {
+  std::uint32_t range[9][2];
+  int boxes = 0;
+  std::size_t candidates = 0;  // slots in all of them
+};
+
+/// SIMD's list build for one box's particles [begin, end) (at x[s], y[s]; `size` is the streams' padded length):
+/// copies the candidates into the contiguous scratch streams cx, cy, slot (room for candidates + 2 kSimdGroup
+/// entries), then for each particle in order appends to out, from entry `used`, the candidate slots other than s
+/// closer than sqrt(r2) (the test dx * dx + dy * dy < r2 in float, unfused: the scalar build's bits, so the same
+/// lists), in candidate order, recording local_start[s] and length[s]. Returns the new end; may write up to
+/// kSimdGroup entries past it (out must have that room).
+std::size_t simd_select_near(const CandidateRanges& c, const float* x, const float* y, std::size_t size,
+                             std::size_t begin, std::size_t end, float r2, float* cx, float* cy, std::uint32_t* slot,
+                             std::uint32_t* out, std::size_t used, std::uint32_t* local_start, std::int32_t* length);
 
 /// The streams the integrate-and-check pass works on (SoA, one entry per particle).
 struct SoaStreams {

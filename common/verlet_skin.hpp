@@ -41,6 +41,7 @@ struct SkinRule {
 /// What a neighbour-list rung reports of its traversal (the benchmark records it per point).
 struct ListStats {
   std::size_t listed = 0;      // entries in the lists now (a half list holds each pair once, a full list twice)
+  std::size_t slots = 0;       // entries the pair kernels walk: listed, plus sliced ELLPACK's padding (0: not reported)
   long long rebuilds = 0;      // list builds since construction (load included)
   long long force_passes = 0;  // compute_forces calls since construction
   std::size_t bytes = 0;       // the rung's memory for particles, sort buffers and lists

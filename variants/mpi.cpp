@@ -112,17 +112,14 @@ class SlabRung final : public Simulation<float> {
     const KernelConstants<float> K(mass_, params_);
     const SimdConstants S = simd_constants(K);
     const std::size_t local = padded_ + ghosts_, groups = padded_ / kSimdGroup;
-    xy_.resize(2 * local);
-    vxy_.resize(2 * local);
-    const PairStreams streams{x_.data(), y_.data(), vx_.data(), vy_.data(), xy_.data(), vxy_.data()};
+    records_.resize(4 * local);
+    const PairStreams streams{x_.data(), y_.data(), vx_.data(), vy_.data(), records_.data()};
 #pragma omp parallel
     {
 #pragma omp for schedule(static)
-      for (std::size_t i = 0; i < local; ++i) {
-        xy_[2 * i] = x_[i], xy_[2 * i + 1] = y_[i];
-        vxy_[2 * i] = vx_[i], vxy_[2 * i + 1] = vy_[i];
-      }
-      // Chunks of groups handed out dynamically: each lane's sum is its own, so chunking changes no bit.
+      for (std::size_t i = 0; i < local; ++i)
+        fill_records(x_.data(), y_.data(), vx_.data(), vy_.data(), i, i + 1, records_.data());
+        // Chunks of groups handed out dynamically: each lane's sum is its own, so chunking changes no bit.
 #pragma omp for schedule(dynamic, 1)
       for (std::size_t c = 0; c < groups; c += kGroupsPerChunk)
         simd_density(lists_, streams, rho_.data(), c, std::min(groups, c + kGroupsPerChunk), S);
@@ -218,7 +215,7 @@ class SlabRung final : public Simulation<float> {
     ListStats stats = stats_;
     stats.listed = real_entries_;
     std::size_t bytes = 0;
-    for (const std::vector<float>* f : {&x_, &y_, &vx_, &vy_, &vxh_, &vyh_, &ax_, &ay_, &rho_, &x0_, &y0_, &xy_, &vxy_})
+    for (const std::vector<float>* f : {&x_, &y_, &vx_, &vy_, &vxh_, &vyh_, &ax_, &ay_, &rho_, &x0_, &y0_, &records_})
       bytes += f->capacity() * sizeof(float);
     bytes += (ids_.capacity() + box_start_.capacity() + members_.capacity()) * sizeof(std::uint32_t);
     stats.list_bytes =
@@ -560,7 +557,7 @@ class SlabRung final : public Simulation<float> {
   ChunkedRuns runs_;
   SellLists lists_;
   std::size_t real_entries_ = 0;
-  std::vector<float> xy_, vxy_;  // positions and velocities interleaved for the kernels' pair gathers
+  std::vector<float> records_;  // (x, y, vx, vy) per local particle, the kernels' neighbour records
   double largest_displacement2_ = 0;
   bool checked_ = false;
   std::optional<CheckFailure> failure_;

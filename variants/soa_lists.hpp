@@ -221,11 +221,68 @@ struct ChunkedRuns {
   std::vector<std::int32_t> length;                 // per (padded) particle: its run's length
   std::size_t chunk = 1;
 
+  /// The scalar test (SoA, Gather): each candidate in turn.
   template <bool Threaded, class Keep>
   void collect(const ListBuildInput& in, std::size_t chunk_size, Keep&& keep) {
-    const std::size_t n = in.particles.n;
     const float* x = in.particles.x.data();
     const float* y = in.particles.y.data();
+    walk_boxes<Threaded>(
+        in, chunk_size,
+        [&](const CandidateRanges& c, std::size_t s, std::size_t box_end, std::uint32_t* out, std::size_t used) {
+          for (; s < box_end; ++s) {
+            // Branch-free compaction: every candidate is written, the end advances only if it
+            // is kept (about half are, in no predictable pattern).
+            local_start[s] = static_cast<std::uint32_t>(used);
+            const float xs = x[s], ys = y[s];
+            for (int k = 0; k < c.boxes; ++k) {
+              for (std::uint32_t t = c.range[k][0]; t < c.range[k][1]; ++t) {
+                const float dx = xs - x[t], dy = ys - y[t];
+                out[used] = t;
+                used += static_cast<std::size_t>((dx * dx + dy * dy < in.r2_list) & keep(s, t));
+              }
+            }
+            length[s] = static_cast<std::int32_t>(used - local_start[s]);
+          }
+          return used;
+        });
+  }
+
+  /// Full lists (every other slot closer than R) with the vector test (SIMD's build): the same lists, in the
+  /// same order, as collect() with keep = t != s. The short slot ranges of a box's candidates are copied once
+  /// per box into one contiguous padded stream, which each of the box's particles then tests a vector at a
+  /// time (common/simd_kernels.hpp, simd_select_near): no short inner loops, whose exits the scalar build
+  /// mispredicts several times a particle.
+  template <bool Threaded>
+  void collect_full_vectorised(const ListBuildInput& in, std::size_t chunk_size) {
+    const float* x = in.particles.x.data();
+    const float* y = in.particles.y.data();
+    walk_boxes<Threaded>(
+        in, chunk_size,
+        [&](const CandidateRanges& c, std::size_t s, std::size_t box_end, std::uint32_t* out, std::size_t used) {
+          thread_local std::vector<float> cx, cy;
+          thread_local std::vector<std::uint32_t> slot;
+          const std::size_t room = c.candidates + 2 * kSimdGroup;
+          if (cx.size() < room) cx.resize(2 * room), cy.resize(2 * room), slot.resize(2 * room);
+          return simd_select_near(c, x, y, in.particles.padded(), s, box_end, in.r2_list, cx.data(), cy.data(),
+                                  slot.data(), out, used, local_start.data(), length.data());
+        });
+  }
+
+  [[nodiscard]] const std::uint32_t* run(std::size_t s) const { return buffers[s / chunk].data() + local_start[s]; }
+  [[nodiscard]] std::uint32_t* run(std::size_t s) { return buffers[s / chunk].data() + local_start[s]; }
+  [[nodiscard]] std::size_t bytes() const {
+    std::size_t total = (local_start.capacity() + length.capacity()) * 4;
+    for (const auto& b : buffers) total += b.capacity() * 4;
+    return total;
+  }
+
+ private:
+  // The scaffolding both tests share: the chunks (dynamic when Threaded), each chunk's buffer, and per box of
+  // consecutive slots its candidate ranges; per_box(ranges, first slot, end slot, buffer, used) appends the
+  // box's runs and returns the new end of the buffer's used part.
+  template <bool Threaded, class PerBox>
+  void walk_boxes(const ListBuildInput& in, std::size_t chunk_size, PerBox&& per_box) {
+    const std::size_t n = in.particles.n;
     chunk = chunk_size;
     buffers.resize((n + chunk - 1) / chunk);
     local_start.resize(n);
@@ -239,42 +296,23 @@ struct ChunkedRuns {
         // The particles of one box are consecutive (sorted by box) and share their 3 x 3 candidate boxes:
         // look the boxes up once per box, not once per particle. The lookups (rank, then box start, then
         // the candidates' positions) are a chain of dependent loads, which is what a rebuild waits on.
-        std::uint32_t ranges[9][2];
-        int boxes = 0;
-        std::size_t candidates = 0;
+        CandidateRanges c;
         for_each_candidate_box(in, s, [&](std::uint32_t b) {
-          ranges[boxes][0] = in.box_start[b];
-          ranges[boxes][1] = in.box_start[b + 1];
-          candidates += ranges[boxes][1] - ranges[boxes][0];
-          ++boxes;
+          const std::uint32_t first = in.box_start[b], last = in.box_start[b + 1];
+          c.candidates += last - first;
+          if (c.boxes > 0 && c.range[c.boxes - 1][1] == first)  // next along the curve: one range
+            c.range[c.boxes - 1][1] = last;
+          else
+            c.range[c.boxes][0] = first, c.range[c.boxes][1] = last, ++c.boxes;
         });
         std::size_t box_end = s + 1;
         while (box_end < hi && in.column[box_end] == in.column[s] && in.row[box_end] == in.row[s]) ++box_end;
-        if (buffer.size() < used + candidates * (box_end - s)) buffer.resize(2 * (used + candidates * (box_end - s)));
-        std::uint32_t* out = buffer.data();
-        for (; s < box_end; ++s) {
-          // Branch-free compaction: every candidate is written, the end advances only if it is kept (about
-          // half are, in no predictable pattern).
-          local_start[s] = static_cast<std::uint32_t>(used);
-          const float xs = x[s], ys = y[s];
-          for (int k = 0; k < boxes; ++k) {
-            for (std::uint32_t t = ranges[k][0]; t < ranges[k][1]; ++t) {
-              const float dx = xs - x[t], dy = ys - y[t];
-              out[used] = t;
-              used += static_cast<std::size_t>((dx * dx + dy * dy < in.r2_list) & keep(s, t));
-            }
-          }
-          length[s] = static_cast<std::int32_t>(used - local_start[s]);
-        }
+        const std::size_t needed = used + c.candidates * (box_end - s) + kSimdGroup;  // + a vector store's overrun
+        if (buffer.size() < needed) buffer.resize(2 * needed);
+        used = per_box(c, s, box_end, buffer.data(), used);
+        s = box_end;
       }
     });
-  }
-  [[nodiscard]] const std::uint32_t* run(std::size_t s) const { return buffers[s / chunk].data() + local_start[s]; }
-  [[nodiscard]] std::uint32_t* run(std::size_t s) { return buffers[s / chunk].data() + local_start[s]; }
-  [[nodiscard]] std::size_t bytes() const {
-    std::size_t total = (local_start.capacity() + length.capacity()) * 4;
-    for (const auto& b : buffers) total += b.capacity() * 4;
-    return total;
   }
 };
 
@@ -448,6 +486,7 @@ class SoaListRung final : public Simulation<float> {
   [[nodiscard]] ListStats list_stats() const override {
     ListStats stats = stats_;
     stats.listed = traversal_.listed();
+    stats.slots = traversal_.slots();
     std::size_t bytes = 0;
     for (const std::vector<float>* f :
          {&current_.x, &current_.y, &current_.vx, &current_.vy, &current_.vxh, &current_.vyh, &current_.ax,
@@ -567,6 +606,7 @@ struct CsrLists {
       for (std::uint32_t k = offsets[s]; k < offsets[s + 1]; ++k) visit(s, neighbours[k]);
   }
   [[nodiscard]] std::size_t listed() const { return neighbours.size(); }
+  [[nodiscard]] std::size_t slots() const { return neighbours.size(); }
   [[nodiscard]] std::size_t bytes() const { return (offsets.capacity() + neighbours.capacity()) * 4 + runs.bytes(); }
 };
 
@@ -745,14 +785,14 @@ struct SellTraversalT {
   static constexpr bool kSimdIntegrate = true;  // the integrate-and-check pass in Highway too
   ChunkedRuns runs;
   SellLists lists;
-  std::vector<float> xy, vxy;  // positions and velocities interleaved, refreshed every step (PairStreams)
+  std::vector<float> records;  // (x, y, vx, vy) per particle, refreshed every step (PairStreams)
   std::size_t real_entries = 0;
 
   template <class ThreadedTag>
   void build(const ListBuildInput& in, std::size_t chunk, ThreadedTag) {
     constexpr bool threaded = ThreadedTag::value;
     const std::size_t n = in.particles.n, padded = in.particles.padded();
-    runs.collect<threaded>(in, chunk, [](std::size_t s, std::uint32_t t) { return t != s; });
+    runs.collect_full_vectorised<threaded>(in, chunk);
     if constexpr (ByIdentity) sort_runs_by_identity<threaded>(runs, in.particles.ids.data(), n, chunk);
     real_entries = lay_out_sell<threaded>(runs, n, padded, chunk, lists);
   }
@@ -762,18 +802,14 @@ struct SellTraversalT {
               ThreadedTag) {
     constexpr bool threaded = ThreadedTag::value;
     const SimdConstants S = simd_constants(K);
-    xy.resize(2 * p.padded());
-    vxy.resize(2 * p.padded());
-    const PairStreams streams{p.x.data(), p.y.data(), p.vx.data(), p.vy.data(), xy.data(), vxy.data()};
+    records.resize(4 * p.padded());
+    const PairStreams streams{p.x.data(), p.y.data(), p.vx.data(), p.vy.data(), records.data()};
 #pragma omp parallel if (threaded) num_threads(share.threads())
     {
       for_my_share(share, [&](std::size_t lo, std::size_t hi) {
-        for (std::size_t i = lo; i < hi; ++i) {
-          xy[2 * i] = p.x[i], xy[2 * i + 1] = p.y[i];
-          vxy[2 * i] = p.vx[i], vxy[2 * i + 1] = p.vy[i];
-        }
+        fill_records(p.x.data(), p.y.data(), p.vx.data(), p.vy.data(), lo, hi, records.data());
       });
-#pragma omp barrier  // the neighbours' interleaved copies are read across ranges
+#pragma omp barrier  // the neighbours' records are read across ranges
       for_my_share(share, [&](std::size_t lo, std::size_t hi) {
         simd_density(lists, streams, p.rho.data(), lo / kSimdGroup, hi / kSimdGroup, S);
       });
@@ -798,10 +834,9 @@ struct SellTraversalT {
       }
   }
   [[nodiscard]] std::size_t listed() const { return real_entries; }
+  [[nodiscard]] std::size_t slots() const { return lists.index.size(); }  // padded columns included
   [[nodiscard]] std::size_t bytes() const {
-    return (lists.index.capacity() + lists.length.capacity() + lists.start.capacity() + xy.capacity() +
-            vxy.capacity()) *
-               4 +
+    return (lists.index.capacity() + lists.length.capacity() + lists.start.capacity() + records.capacity()) * 4 +
            runs.bytes();
   }
 };
