@@ -492,7 +492,8 @@ class SoaListRung final : public Simulation<float> {
          {&current_.x, &current_.y, &current_.vx, &current_.vy, &current_.vxh, &current_.vyh, &current_.ax,
           &current_.ay, &current_.rho, &current_.x0, &current_.y0, &scratch_})
       bytes += f->capacity() * sizeof(float);
-    bytes += (current_.ids.capacity() + scratch_ids_.capacity() + box_start_.capacity() + slot_of_.capacity()) *
+    bytes += (current_.ids.capacity() + scratch_ids_.capacity() + box_start_.capacity() + slot_of_.capacity() +
+              box_counts_.capacity()) *
              sizeof(std::uint32_t);
     bytes += (column_.capacity() + row_.capacity() + scratch_boxes_.capacity()) * sizeof(std::int32_t) + boxes_.bytes();
     stats.list_bytes = traversal_.bytes();
@@ -518,7 +519,8 @@ class SoaListRung final : public Simulation<float> {
     if (p.ids[i] < first_bad) first_bad = p.ids[i], failure = std::move(exact);
   }
 
-  // Stable counting sort of the slots by box rank, every field permuted, then the Traversal's lists.
+  // Stable counting sort of the slots by box rank, every field permuted, then the Traversal's lists. SimdPar's
+  // sort runs on its threads too (per-thread histograms), with the slots of the serial sort.
   void rebuild(PhaseStopwatch& watch) {
     SoaParticles& p = current_;
     const std::size_t n = p.n;
@@ -526,27 +528,50 @@ class SoaListRung final : public Simulation<float> {
     column_.resize(n);
     row_.resize(n);
     slot_of_.resize(n);
-#pragma omp parallel if (Threaded)
-    for_chunks<Threaded>(n, chunk(), [&](std::size_t lo, std::size_t hi) {
+    // Stable counting sort by box rank. Each thread counts a contiguous range of slots into its own histogram,
+    // then takes, in every box, the places after those of the threads before it: the slots of a serial stable
+    // sort, at any thread count.
+    const int threads = Threaded ? omp_get_max_threads() : 1;
+    std::vector<std::uint32_t>& rank = scratch_ids_;  // each slot's box rank (scratch until the permutation)
+    rank.resize(n);
+    box_counts_.assign(static_cast<std::size_t>(threads) * boxes, 0);
+    box_start_.resize(boxes + 1);
+#pragma omp parallel if (Threaded) num_threads(threads)
+    {
+      const auto t = static_cast<std::size_t>(Threaded ? omp_get_thread_num() : 0);
+      const std::size_t lo = n * t / static_cast<std::size_t>(threads);
+      const std::size_t hi = n * (t + 1) / static_cast<std::size_t>(threads);
+      std::uint32_t* count = box_counts_.data() + t * boxes;
       for (std::size_t s = lo; s < hi; ++s) {
         column_[s] = boxes_.column_of(p.x[s]);
         row_[s] = boxes_.column_of(p.y[s]);
+        rank[s] = boxes_.rank(column_[s], row_[s]);
+        ++count[rank[s]];
       }
-    });
-    box_start_.assign(boxes + 1, 0);
-    for (std::size_t s = 0; s < n; ++s) ++box_start_[boxes_.rank(column_[s], row_[s]) + 1];
-    for (std::size_t b = 0; b < boxes; ++b) box_start_[b + 1] += box_start_[b];
-    {
-      std::vector<std::uint32_t>& next = scratch_ids_;  // each box's next free slot
-      next.assign(box_start_.begin(), box_start_.end() - 1);
-      for (std::size_t s = 0; s < n; ++s) slot_of_[s] = next[boxes_.rank(column_[s], row_[s])]++;
+#pragma omp barrier
+#pragma omp single
+      {
+        std::uint32_t running = 0;  // each (box, thread)'s first slot, boxes in rank order, threads in order
+        for (std::size_t b = 0; b < boxes; ++b) {
+          box_start_[b] = running;
+          for (std::size_t u = 0; u < static_cast<std::size_t>(threads); ++u)
+            running += std::exchange(box_counts_[u * boxes + b], running);
+        }
+        box_start_[boxes] = running;
+      }
+      for (std::size_t s = lo; s < hi; ++s) slot_of_[s] = count[rank[s]]++;
     }
     permute(p.ids, scratch_ids_);
     for (std::vector<float>* field : p.fields()) permute(*field, scratch_);
     permute(column_, scratch_boxes_);
     permute(row_, scratch_boxes_);
-    std::copy(p.x.begin(), p.x.begin() + static_cast<std::ptrdiff_t>(n), p.x0.begin());
-    std::copy(p.y.begin(), p.y.begin() + static_cast<std::ptrdiff_t>(n), p.y0.begin());
+#pragma omp parallel if (Threaded)
+    for_chunks<Threaded>(n, chunk(), [&](std::size_t lo, std::size_t hi) {
+      std::copy(p.x.begin() + static_cast<std::ptrdiff_t>(lo), p.x.begin() + static_cast<std::ptrdiff_t>(hi),
+                p.x0.begin() + static_cast<std::ptrdiff_t>(lo));
+      std::copy(p.y.begin() + static_cast<std::ptrdiff_t>(lo), p.y.begin() + static_cast<std::ptrdiff_t>(hi),
+                p.y0.begin() + static_cast<std::ptrdiff_t>(lo));
+    });
     watch.lap(Phase::bin);
     const float r2_list = static_cast<float>(skin_.list_radius * skin_.list_radius);
     traversal_.build(ListBuildInput{p, boxes_, box_start_, column_, row_, r2_list}, chunk(),
@@ -579,6 +604,7 @@ class SoaListRung final : public Simulation<float> {
   AdaptivePartition share_;
   std::vector<float> scratch_;
   std::vector<std::uint32_t> scratch_ids_, box_start_, slot_of_;
+  std::vector<std::uint32_t> box_counts_;   // the sort's per-thread histograms (threads x boxes)
   std::vector<std::int32_t> column_, row_;  // each slot's box at the last build
   std::vector<std::int32_t> scratch_boxes_;
   double largest_displacement2_ = 0;
