@@ -305,6 +305,9 @@ IntegrateResult Integrate(const SoaStreams& s, std::size_t begin, std::size_t en
     const auto moved = hn::Add(hn::Mul(dx, dx), hn::Mul(dy, dy));
     largest = hn::IfThenElse(hn::Gt(moved, largest), moved, largest);
     const auto vx = hn::LoadU(df, s.vx + i), vy = hn::LoadU(df, s.vy + i);
+    // The next force pass's neighbour records, written here while the fields are in registers (one pass over
+    // the particles fewer than refreshing them before the density pass).
+    if (s.records != nullptr) hn::StoreInterleaved4(x, y, vx, vy, df, s.records + 4 * i);
     auto ok = hn::And(hn::And(hn::Ge(x, lo), hn::Le(x, hi)), hn::And(hn::Ge(y, lo), hn::Le(y, hi)));
     ok = hn::And(ok, hn::Le(hn::Add(hn::Mul(vx, vx), hn::Mul(vy, vy)), speed2));
     ok = hn::And(
@@ -323,6 +326,7 @@ IntegrateResult Integrate(const SoaStreams& s, std::size_t begin, std::size_t en
     result.largest_displacement2 = std::max(result.largest_displacement2, lane_max[k]);
   for (; i < end; ++i) {  // the tail, one particle at a time
     integrate_one(s, i, first, dt, walls);
+    if (s.records != nullptr) fill_records(s.x, s.y, s.vx, s.vy, i, i + 1, s.records);
     const float dx = s.x[i] - s.x0[i], dy = s.y[i] - s.y0[i];
     const float moved = dx * dx + dy * dy;
     result.largest_displacement2 = moved > result.largest_displacement2 ? moved : result.largest_displacement2;

@@ -102,7 +102,8 @@ std::size_t simd_select_near(const CandidateRanges& c, const float* x, const flo
 struct SoaStreams {
   float *x, *y, *vx, *vy, *vxh, *vyh;
   const float *ax, *ay, *rho;
-  const float *x0, *y0;  // positions at the last list build
+  const float *x0, *y0;      // positions at the last list build
+  float* records = nullptr;  // when set: PairStreams::records of the particles passed, written from the results
 };
 
 /// The state check's fast filter: inside [lo, hi]^2, speed^2 at most

@@ -388,8 +388,9 @@ class SoaListRung final : public Simulation<float> {
           float chunk_largest = 0;
           bool any_flagged = false;
           if constexpr (Traversal::kSimdIntegrate) {
-            const SoaStreams streams{p.x.data(),  p.y.data(),  p.vx.data(),  p.vy.data(), p.vxh.data(), p.vyh.data(),
-                                     p.ax.data(), p.ay.data(), p.rho.data(), p.x0.data(), p.y0.data()};
+            const SoaStreams streams{p.x.data(),   p.y.data(),   p.vx.data(), p.vy.data(),
+                                     p.vxh.data(), p.vyh.data(), p.ax.data(), p.ay.data(),
+                                     p.rho.data(), p.x0.data(),  p.y0.data(), traversal_.records_to_write(p)};
             const IntegrateResult r = simd_integrate(streams, lo, hi, first, dt, decltype(walls)::value, filter);
             chunk_largest = r.largest_displacement2;
             any_flagged = r.flagged;
@@ -811,7 +812,8 @@ struct SellTraversalT {
   static constexpr bool kSimdIntegrate = true;  // the integrate-and-check pass in Highway too
   ChunkedRuns runs;
   SellLists lists;
-  std::vector<float> records;  // (x, y, vx, vy) per particle, refreshed every step (PairStreams)
+  std::vector<float> records;    // (x, y, vx, vy) per particle (PairStreams)
+  bool records_current = false;  // written by the last integrate pass (else refreshed before the density pass)
   std::size_t real_entries = 0;
 
   template <class ThreadedTag>
@@ -819,6 +821,7 @@ struct SellTraversalT {
     constexpr bool threaded = ThreadedTag::value;
     const std::size_t n = in.particles.n, padded = in.particles.padded();
     runs.collect_full_vectorised<threaded>(in, chunk);
+    records_current = false;  // the particles were permuted
     if constexpr (ByIdentity) sort_runs_by_identity<threaded>(runs, in.particles.ids.data(), n, chunk);
     real_entries = lay_out_sell<threaded>(runs, n, padded, chunk, lists);
   }
@@ -830,12 +833,16 @@ struct SellTraversalT {
     const SimdConstants S = simd_constants(K);
     records.resize(4 * p.padded());
     const PairStreams streams{p.x.data(), p.y.data(), p.vx.data(), p.vy.data(), records.data()};
+    const bool refresh = !records_current;
+    records_current = false;  // until the next integrate pass writes them
 #pragma omp parallel if (threaded) num_threads(share.threads())
     {
-      for_my_share(share, [&](std::size_t lo, std::size_t hi) {
-        fill_records(p.x.data(), p.y.data(), p.vx.data(), p.vy.data(), lo, hi, records.data());
-      });
+      if (refresh) {
+        for_my_share(share, [&](std::size_t lo, std::size_t hi) {
+          fill_records(p.x.data(), p.y.data(), p.vx.data(), p.vy.data(), lo, hi, records.data());
+        });
 #pragma omp barrier  // the neighbours' records are read across ranges
+      }
       for_my_share(share, [&](std::size_t lo, std::size_t hi) {
         simd_density(lists, streams, p.rho.data(), lo / kSimdGroup, hi / kSimdGroup, S);
       });
@@ -847,6 +854,13 @@ struct SellTraversalT {
       });
     }
     watch.lap(Phase::force);
+  }
+
+  /// Where the integrate pass writes the next force pass's records (SoaStreams::records): they are then current.
+  float* records_to_write(const SoaParticles& p) {
+    records.resize(4 * p.padded());
+    records_current = true;
+    return records.data();
   }
 
   template <class Visit>
