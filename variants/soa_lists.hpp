@@ -89,7 +89,7 @@ template <bool Threaded, class Body>
 inline void for_chunks(std::size_t n, std::size_t chunk, Body&& body) {
   const std::size_t chunks = (n + chunk - 1) / chunk;
   if constexpr (Threaded) {
-#pragma omp for schedule(dynamic, 1)
+#pragma omp for schedule(static)
     for (std::size_t c = 0; c < chunks; ++c) body(c * chunk, std::min(n, (c + 1) * chunk));
   } else {
     for (std::size_t c = 0; c < chunks; ++c) body(c * chunk, std::min(n, (c + 1) * chunk));
@@ -529,38 +529,56 @@ class SoaListRung final : public Simulation<float> {
     column_.resize(n);
     row_.resize(n);
     slot_of_.resize(n);
-    // Stable counting sort by box rank. Each thread counts a contiguous range of slots into its own histogram,
-    // then takes, in every box, the places after those of the threads before it: the slots of a serial stable
-    // sort, at any thread count.
+    // Stable counting sort by box rank, on the threads: each counts a contiguous range of slots, into
+    // counts[box * threads + thread], then takes, in every box, the places after those of the threads before it:
+    // the slots of a serial stable sort, at any thread count. The slots are still sorted from the last build, so
+    // a thread's particles lie in a contiguous range of boxes: it zeroes, sums and numbers that range itself
+    // (first touch and reuse on its own core; this VM's cores share no cache).
     const int threads = Threaded ? omp_get_max_threads() : 1;
+    const auto team = static_cast<std::size_t>(threads);
     std::vector<std::uint32_t>& rank = scratch_ids_;  // each slot's box rank (scratch until the permutation)
     rank.resize(n);
-    box_counts_.assign(static_cast<std::size_t>(threads) * boxes, 0);
+    box_counts_.resize(team * boxes);
     box_start_.resize(boxes + 1);
+    block_.assign(team + 1, 0);
+    block_total_.assign(team, 0);
 #pragma omp parallel if (Threaded) num_threads(threads)
     {
       const auto t = static_cast<std::size_t>(Threaded ? omp_get_thread_num() : 0);
-      const std::size_t lo = n * t / static_cast<std::size_t>(threads);
-      const std::size_t hi = n * (t + 1) / static_cast<std::size_t>(threads);
-      std::uint32_t* count = box_counts_.data() + t * boxes;
+      const std::size_t lo = n * t / team, hi = n * (t + 1) / team;
       for (std::size_t s = lo; s < hi; ++s) {
         column_[s] = boxes_.column_of(p.x[s]);
         row_[s] = boxes_.column_of(p.y[s]);
         rank[s] = boxes_.rank(column_[s], row_[s]);
-        ++count[rank[s]];
       }
 #pragma omp barrier
 #pragma omp single
       {
-        std::uint32_t running = 0;  // each (box, thread)'s first slot, boxes in rank order, threads in order
-        for (std::size_t b = 0; b < boxes; ++b) {
-          box_start_[b] = running;
-          for (std::size_t u = 0; u < static_cast<std::size_t>(threads); ++u)
-            running += std::exchange(box_counts_[u * boxes + b], running);
-        }
-        box_start_[boxes] = running;
+        // Thread t's boxes: from its first particle's box (kept increasing) to the next thread's.
+        for (std::size_t u = 1; u < team; ++u)
+          block_[u] =
+              std::max(block_[u - 1], n * u / team < n ? rank[n * u / team] : static_cast<std::uint32_t>(boxes));
+        block_[team] = static_cast<std::uint32_t>(boxes);
       }
-      for (std::size_t s = lo; s < hi; ++s) slot_of_[s] = count[rank[s]]++;
+      const std::size_t b_lo = block_[t], b_hi = block_[t + 1];
+      std::fill(box_counts_.begin() + static_cast<std::ptrdiff_t>(b_lo * team),
+                box_counts_.begin() + static_cast<std::ptrdiff_t>(b_hi * team), 0u);
+#pragma omp barrier
+      for (std::size_t s = lo; s < hi; ++s) ++box_counts_[rank[s] * team + t];
+#pragma omp barrier
+      std::uint32_t total = 0;
+      for (std::size_t e = b_lo * team; e < b_hi * team; ++e) total += box_counts_[e];
+      block_total_[t] = total;
+#pragma omp barrier
+      std::uint32_t running = 0;  // each (box, thread)'s first slot: boxes in rank order, threads in order
+      for (std::size_t u = 0; u < t; ++u) running += block_total_[u];
+      for (std::size_t b = b_lo; b < b_hi; ++b) {
+        box_start_[b] = running;
+        for (std::size_t u = 0; u < team; ++u) running += std::exchange(box_counts_[b * team + u], running);
+      }
+      if (t + 1 == team) box_start_[boxes] = running;
+#pragma omp barrier
+      for (std::size_t s = lo; s < hi; ++s) slot_of_[s] = box_counts_[rank[s] * team + t]++;
     }
     permute(p.ids, scratch_ids_);
     for (std::vector<float>* field : p.fields()) permute(*field, scratch_);
@@ -605,8 +623,9 @@ class SoaListRung final : public Simulation<float> {
   AdaptivePartition share_;
   std::vector<float> scratch_;
   std::vector<std::uint32_t> scratch_ids_, box_start_, slot_of_;
-  std::vector<std::uint32_t> box_counts_;   // the sort's per-thread histograms (threads x boxes)
-  std::vector<std::int32_t> column_, row_;  // each slot's box at the last build
+  std::vector<std::uint32_t> box_counts_;           // the sort's histograms: box x thread
+  std::vector<std::uint32_t> block_, block_total_;  // the sort's box range per thread, and its count
+  std::vector<std::int32_t> column_, row_;          // each slot's box at the last build
   std::vector<std::int32_t> scratch_boxes_;
   double largest_displacement2_ = 0;
   bool checked_ = false;
