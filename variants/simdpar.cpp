@@ -1,12 +1,13 @@
 // SimdPar (after the report): SIMD on every core.
 //
-// Delta against SIMD: each pass (density, force, the integrate-and-check sweep, and the rebuild's sort,
-// permutation and list build) is an OpenMP loop over chunks of particles handed out dynamically, so that a
-// core that delivers less (this VM's two cores differ, and which is slower changes: results/limit_cores.json) takes
-// fewer chunks and neither waits for the other at the barrier; a static split of equal halves would be capped by the
-// slower core. With full lists every chunk writes only its own particles: no colouring, no atomics, and the same bits
-// at 1, 2, 3 or 4 threads (tests/test_parallel.cpp). The sort's counting pass and prefix sums remain serial (O(n +
-// boxes), once per rebuild).
+// Delta against SIMD: every pass runs on the threads of one team. The step's passes (density, force, the
+// integrate-and-check sweep) give each thread one contiguous range, resized before each force pass in proportion
+// to the rate each thread measured, so that a core that delivers less (this VM's two cores differ, and which is
+// slower changes: results/limit_cores.json) gets less and neither waits for the other at the barrier; a fixed split
+// of equal halves would be capped by the slower core. The rebuild (the counting sort with per-thread histograms,
+// the permutation, the list build) runs on static blocks, each core rebuilding what it last wrote. With full lists
+// every thread writes only its own particles: no colouring, no atomics, and the same bits at 1, 2, 3 or 4 threads
+// (tests/test_parallel.cpp).
 //
 // Expect: close to the machine's capacity (the sum of the cores' one-thread rates) at n >= 67,600; below
 // it at 16,900, where a step is a few hundred microseconds and the barriers' cost shows.

@@ -18,10 +18,13 @@
 // filter flags is checked exactly by common/check.hpp's check_particle, so the outcome is that of the
 // shared check. The check phase therefore costs nothing of its own: its time is inside integrate.
 //
-// Threads (Threaded = true): every pass is an OpenMP loop over chunks of particles handed out dynamically,
-// so a core that runs slower (this VM's cores differ, and which is slower changes: results/limit_cores.json) takes
-// fewer chunks instead of holding the other at the barrier. A pass writes only its own particles, so there are no races
-// and no colouring; chunk boundaries do not change any result.
+// Threads (Threaded = true): the step's passes (density, force, integrate-and-check) give each thread one
+// contiguous range of particles, resized before each force pass in proportion to the rate each thread measured
+// (AdaptivePartition below), so a core that runs slower (this VM's cores differ, and which is slower changes:
+// results/limit_cores.json) gets less instead of holding the other at the barrier. The rebuild's passes (sort,
+// permutation, list build) split the particles into static blocks of chunks, so that each core mostly rebuilds
+// what it last wrote. A pass writes only its own particles, so there are no races and no colouring; ranges and
+// chunk boundaries do not change any result.
 #pragma once
 
 #include <omp.h>
@@ -83,8 +86,9 @@ struct SoaParticles {
   }
 };
 
-/// Runs body(begin, end) over [0, n) in chunks: on the threads of the enclosing parallel region, handed out
-/// dynamically, when Threaded; else in order on the calling thread.
+/// Runs body(begin, end) over [0, n) in chunks: on the threads of the enclosing parallel region, each thread one
+/// contiguous block of chunks (static: the cores share no cache, so a thread should rebuild the particles it last
+/// wrote), when Threaded; else in order on the calling thread.
 template <bool Threaded, class Body>
 inline void for_chunks(std::size_t n, std::size_t chunk, Body&& body) {
   const std::size_t chunks = (n + chunk - 1) / chunk;
