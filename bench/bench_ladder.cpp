@@ -444,7 +444,8 @@ void run_window(benchmark::State& bench, const RungEntry& entry, float h, int th
   const ListStats after = sim->list_stats();
   if (after.force_passes > before.force_passes) {
     const double passes = static_cast<double>(after.force_passes - before.force_passes);
-    const double loads = static_cast<double>(bench.iterations());
+    // Builds not made by the rung's own skin rule: each iteration's load() and the candidate count's above.
+    const double loads = static_cast<double>(bench.iterations()) + 1;
     bench.counters["listed_per_particle"] = static_cast<double>(after.listed) / static_cast<double>(w.start.n);
     if (after.slots > 0)
       bench.counters["slots_per_particle"] = static_cast<double>(after.slots) / static_cast<double>(w.start.n);

@@ -10,6 +10,7 @@ add_executable(sph_tests
   test_evict.cpp
   test_ladder.cpp
   test_lists.cpp
+  test_list_build.cpp
   test_mpi.cpp
   test_parallel.cpp
   test_physics.cpp

@@ -1,0 +1,123 @@
+// SIMD's list build (ChunkedRuns::collect_full_vectorised, common/simd_kernels.cpp's simd_select_near) against
+// the scalar build (ChunkedRuns::collect with keep = t != s, Gather's): every particle's run must hold the same
+// slots in the same order, since the SIMD rungs' sums run in list order and their bits are claimed unchanged.
+// The states push the vector build's edges: crowded boxes whose candidate ranges span several vectors, ranges
+// ending within a vector of the streams' end (the element-by-element copy), coincident particles, pairs at
+// exactly the list radius, and a single particle.
+#include <gtest/gtest.h>
+
+#include <random>
+#include <vector>
+
+#include "variants/soa_lists.hpp"
+
+namespace sph::test {
+namespace {
+
+struct BuildFixture {
+  SoaParticles particles;
+  MortonRanks boxes;
+  std::vector<std::uint32_t> box_start;
+  std::vector<std::int32_t> column, row;
+  float r2;
+
+  // Sorts the positions by box rank (as SoaListRung::rebuild does) and keeps what a Traversal is given.
+  BuildFixture(const std::vector<float>& xs, const std::vector<float>& ys, float radius)
+      : boxes(radius), r2(radius * radius) {
+    const std::size_t n = xs.size();
+    std::vector<std::size_t> order(n);
+    for (std::size_t i = 0; i < n; ++i) order[i] = i;
+    auto rank_of = [&](std::size_t i) { return boxes.rank(boxes.column_of(xs[i]), boxes.column_of(ys[i])); };
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return rank_of(a) < rank_of(b); });
+    particles.resize(n, 1000.0f);
+    column.resize(n), row.resize(n);
+    box_start.assign(boxes.boxes() + 1, 0);
+    for (std::size_t s = 0; s < n; ++s) {
+      particles.x[s] = xs[order[s]], particles.y[s] = ys[order[s]];
+      column[s] = boxes.column_of(particles.x[s]), row[s] = boxes.column_of(particles.y[s]);
+      ++box_start[boxes.rank(column[s], row[s]) + 1];
+    }
+    for (std::size_t b = 0; b < boxes.boxes(); ++b) box_start[b + 1] += box_start[b];
+  }
+  [[nodiscard]] ListBuildInput input() const { return {particles, boxes, box_start, column, row, r2}; }
+};
+
+// Both builds on the same sorted state: the runs must be equal, entry by entry.
+void expect_same_runs(const BuildFixture& f, const char* what) {
+  ChunkedRuns scalar, vectorised;
+  const std::size_t chunk = 16 * kSimdGroup;
+  scalar.collect<false>(f.input(), chunk, [](std::size_t s, std::uint32_t t) { return t != s; });
+  vectorised.collect_full_vectorised<false>(f.input(), chunk);
+  std::size_t entries = 0;
+  for (std::size_t s = 0; s < f.particles.n; ++s) {
+    ASSERT_EQ(scalar.length[s], vectorised.length[s]) << what << ": slot " << s;
+    for (std::int32_t k = 0; k < scalar.length[s]; ++k)
+      ASSERT_EQ(scalar.run(s)[k], vectorised.run(s)[k]) << what << ": slot " << s << ", entry " << k;
+    entries += static_cast<std::size_t>(scalar.length[s]);
+  }
+  if (f.particles.n > 1) {
+    EXPECT_GT(entries, 0u) << what << ": a state with no pairs tests nothing";
+  }
+  // The threaded build hands the same chunks to the threads: the same runs again.
+  ChunkedRuns threaded;
+  threaded.collect_full_vectorised<true>(f.input(), chunk);
+  for (std::size_t s = 0; s < f.particles.n; ++s) {
+    ASSERT_EQ(threaded.length[s], vectorised.length[s]) << what << ": slot " << s;
+    for (std::int32_t k = 0; k < threaded.length[s]; ++k) ASSERT_EQ(threaded.run(s)[k], vectorised.run(s)[k]);
+  }
+}
+
+TEST(ListBuild, VectorisedBuildGivesTheScalarBuildsListsInOrder) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+  const float radius = 0.013f;
+  {  // random, and crowded: about 34 particles a box, candidate ranges of several vectors
+    std::vector<float> x, y;
+    for (int i = 0; i < 3000; ++i) x.push_back(0.15f * unit(rng)), y.push_back(0.1f * unit(rng));
+    expect_same_runs(BuildFixture(x, y, radius), "crowded random");
+  }
+  {  // a lattice at spacing radius / 1.3, the starter's, with pairs at exactly the list radius
+    std::vector<float> x, y;
+    for (int i = 0; i < 40; ++i)
+      for (int j = 0; j < 40; ++j)
+        x.push_back(0.1f + radius * static_cast<float>(i)), y.push_back(0.1f + radius * static_cast<float>(j));
+    expect_same_runs(BuildFixture(x, y, radius), "lattice at the radius");
+  }
+  {  // coincident particles, many in one box, and the last slots near the streams' end
+    std::vector<float> x(37, 0.5f), y(37, 0.5f);
+    x.push_back(0.505f), y.push_back(0.5f);
+    expect_same_runs(BuildFixture(x, y, radius), "coincident");
+  }
+  {  // 32 particles (whole groups), the last two alone in the last box along the curve: their range starts
+     // within a vector of the streams' end, so it is copied element by element
+    std::vector<float> x, y;
+    for (int i = 0; i < 30; ++i) x.push_back(0.2f + 0.02f * unit(rng)), y.push_back(0.2f + 0.02f * unit(rng));
+    x.push_back(0.99f), y.push_back(0.99f);
+    x.push_back(0.985f), y.push_back(0.99f);
+    expect_same_runs(BuildFixture(x, y, radius), "last box at the streams' end");
+  }
+  {  // one particle: no candidates but itself
+    expect_same_runs(BuildFixture({0.5f}, {0.5f}, radius), "single");
+  }
+}
+
+// The check itself: a build that drops one kept candidate (here: the scalar build with a narrower radius) must be
+// told apart.
+TEST(ListBuild, EquivalenceCheckRejectsADifferentBuild) {
+  std::vector<float> x, y;
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+  for (int i = 0; i < 500; ++i) x.push_back(0.2f * unit(rng)), y.push_back(0.2f * unit(rng));
+  BuildFixture f(x, y, 0.02f);
+  ChunkedRuns wide, narrow;
+  wide.collect_full_vectorised<false>(f.input(), 16 * kSimdGroup);
+  ListBuildInput smaller = f.input();
+  smaller.r2_list = 0.9f * f.r2;
+  narrow.collect<false>(smaller, 16 * kSimdGroup, [](std::size_t s, std::uint32_t t) { return t != s; });
+  bool differs = false;
+  for (std::size_t s = 0; s < f.particles.n && !differs; ++s) differs = wide.length[s] != narrow.length[s];
+  EXPECT_TRUE(differs);
+}
+
+}  // namespace
+}  // namespace sph::test
