@@ -11,8 +11,10 @@
 //
 // Expect: close to the machine's capacity (the sum of the cores' one-thread rates) at n >= 67,600; below
 // it at 16,900, where a step is a few hundred microseconds and the barriers' cost shows.
-// Measured (results/limit.csv at 3b09b9a): on 2 threads 78% of the machine's capacity at 16,900, 92% / 104% / 91%
-// at 67,600 / 270,400 / 1.08e6 (capacity measured next to each timing; 104% is that measurement's noise).
+// Measured (results/limit.csv at 9e951f9): on 2 threads 97% of the machine's capacity at 16,900, 76% / 76% / 88%
+// at 67,600 / 270,400 / 1.08e6 (capacity measured next to each timing, on a machine whose cores went from 6.8-7.5
+// to 11.9-12.1 M/s during the run: results/limit_cores.json); side by side with 8b7a341's code,
+// results/limit_ab/ (docs/limit.md).
 
 #include "variants/soa_lists.hpp"
 
