@@ -22,7 +22,8 @@ namespace hn = hwy::HWY_NAMESPACE;
 // a particle), without gather instructions: one 16-byte load per lane, then a 4 x 4 transpose inside each 128-bit
 // block. On this machine a vector gather costs about 0.37 ns per float fetched, a 16-byte load about 0.22 ns per
 // whole record (build/bin/sph_probe, results/limit_probe.json); the force pass fetched five floats per pair by
-// gathers, and went from 166 to 100 us per step at 16,900 particles with records (results/limit.csv).
+// gathers, and went from 175 to 91 us per step at 16,900 particles with records and rho_j by scalar loads
+// (results/limit_ab/, docs/limit.md).
 // Block b of vector q holds the record of lane 4 b + q, so the transpose leaves every field in lane order.
 #if HWY_TARGET != HWY_SCALAR
 template <class D>
@@ -141,7 +142,7 @@ void ForceGroupsT(const SellLists& lists, const float* HWY_RESTRICT x, const flo
         const auto dy = hn::Sub(yi, yj);
         const auto r2 = hn::MulAdd(dx, dx, hn::Mul(dy, dy));
         const auto inside = hn::And(listed, hn::Lt(r2, h2));
-        // rho_j by scalar loads through a buffer: cheaper here than a gather (see LoadRecords).
+        // rho_j by scalar loads through a buffer: cheaper here than a gather (see LoadRecords; development runs).
         alignas(64) float rho_buffer[hn::MaxLanes(d)];
         for (std::size_t l = 0; l < lanes; ++l) rho_buffer[l] = rho[j_at[l]];
         const auto rhoj = hn::Load(d, rho_buffer);
