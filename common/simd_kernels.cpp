@@ -20,8 +20,8 @@ namespace hn = hwy::HWY_NAMESPACE;
 
 // The lanes' neighbours' (x, y, vx, vy), from the records that hold them together (PairStreams::records, 16 bytes
 // a particle), without gather instructions: one 16-byte load per lane, then a 4 x 4 transpose inside each 128-bit
-// block. On this machine a vector gather costs about 0.37 ns per float fetched, a 16-byte load about 0.22 ns per
-// whole record (build/bin/sph_probe, results/limit_probe.json); the force pass fetched five floats per pair by
+// block. On this machine a vector gather costs 0.41 ns per float fetched, a 16-byte load 0.31-0.33 ns per whole
+// record of four (build/bin/sph_probe, results/limit_probe.json); the force pass fetched five floats per pair by
 // gathers, and went from 175 to 91 us per step at 16,900 particles with records and rho_j by scalar loads
 // (results/limit_ab/, docs/limit.md).
 // Block b of vector q holds the record of lane 4 b + q, so the transpose leaves every field in lane order.
