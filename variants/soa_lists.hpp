@@ -383,6 +383,9 @@ class SoaListRung final : public Simulation<float> {
     std::size_t first_bad = std::numeric_limits<std::size_t>::max();
     std::optional<CheckFailure> failure;
     share_.prepare(p.padded(), Threaded ? omp_get_max_threads() : 1);
+    // The SIMD traversals' records for the next force pass, written by this pass (taken once, before the threads).
+    float* records = nullptr;
+    if constexpr (Traversal::kSimdIntegrate) records = traversal_.records_to_write(p);
     with_walls(params_.physics().walls, [&](auto walls) {
 #pragma omp parallel if (Threaded) num_threads(share_.threads()) reduction(max : largest)
       {
@@ -392,9 +395,8 @@ class SoaListRung final : public Simulation<float> {
           float chunk_largest = 0;
           bool any_flagged = false;
           if constexpr (Traversal::kSimdIntegrate) {
-            const SoaStreams streams{p.x.data(),   p.y.data(),   p.vx.data(), p.vy.data(),
-                                     p.vxh.data(), p.vyh.data(), p.ax.data(), p.ay.data(),
-                                     p.rho.data(), p.x0.data(),  p.y0.data(), traversal_.records_to_write(p)};
+            const SoaStreams streams{p.x.data(),  p.y.data(),  p.vx.data(),  p.vy.data(), p.vxh.data(), p.vyh.data(),
+                                     p.ax.data(), p.ay.data(), p.rho.data(), p.x0.data(), p.y0.data(),  records};
             const IntegrateResult r = simd_integrate(streams, lo, hi, first, dt, decltype(walls)::value, filter);
             chunk_largest = r.largest_displacement2;
             any_flagged = r.flagged;
