@@ -117,9 +117,10 @@ class SlabRung final : public Simulation<float> {
 #pragma omp parallel
     {
 #pragma omp for schedule(static)
-      for (std::size_t i = 0; i < local; ++i)
-        fill_records(x_.data(), y_.data(), vx_.data(), vy_.data(), i, i + 1, records_.data());
-        // Chunks of groups handed out dynamically: each lane's sum is its own, so chunking changes no bit.
+      for (std::size_t b = 0; b < local; b += kSimdGroup) {
+        fill_records(x_.data(), y_.data(), vx_.data(), vy_.data(), b, std::min(local, b + kSimdGroup), records_.data());
+      }
+      // Chunks of groups handed out dynamically: each lane's sum is its own, so chunking changes no bit.
 #pragma omp for schedule(dynamic, 1)
       for (std::size_t c = 0; c < groups; c += kGroupsPerChunk)
         simd_density(lists_, streams, rho_.data(), c, std::min(groups, c + kGroupsPerChunk), S);

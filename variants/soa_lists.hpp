@@ -281,8 +281,8 @@ struct ChunkedRuns {
   }
 
  private:
-  // The scaffolding both tests share: the chunks (dynamic when Threaded), each chunk's buffer, and per box of
-  // consecutive slots its candidate ranges; per_box(ranges, first slot, end slot, buffer, used) appends the
+  // The scaffolding both tests share: the chunks (static blocks per thread when Threaded), each chunk's buffer, and per
+  // box of consecutive slots its candidate ranges; per_box(ranges, first slot, end slot, buffer, used) appends the
   // box's runs and returns the new end of the buffer's used part.
   template <bool Threaded, class PerBox>
   void walk_boxes(const ListBuildInput& in, std::size_t chunk_size, PerBox&& per_box) {
