@@ -6,16 +6,21 @@
                        [--readme PAGE ...]
     bench/ab_tables.py kdtree results/kdtree_dam.json results/kdtree_dam-mm.json results/kdtree_leaf_8.json ...
                        [--csv results/kdtree.csv] [--readme PAGE ...]
+    bench/ab_tables.py rounds BEFORE_1.json BEFORE_2.json ... --after AFTER_1.json AFTER_2.json ... --name NAME
+                       [--csv FILE] [--readme PAGE ...]
 
 physics: the force pass with and without the viscosity term, the integration with and without walls
 (bench/bench_physics.cpp). bbox: BBox against NoState per scene and size (sph_bench --scene=...). kdtree: every
 rung of each file against NoState measured in the same file, per scene, leaf size (sph_bench --leaf-size) and size,
-with the phase split and the rung's own candidate pairs per particle.
+with the phase split and the rung's own candidate pairs per particle. rounds: two builds of sph_bench run in
+interleaved rounds (before 1, after 1, before 2, ...): per rung, size and thread count, the median over the rounds
+of each round's median rate and phase times, before against after (table NAME).
 Medians of the repetitions; ratios are of medians measured in the same run.
 """
 import argparse
 import csv
 import json
+import statistics
 import sys
 
 from readme_table import add_pages_argument, splice
@@ -145,6 +150,47 @@ def kdtree(args):
     finish(args, rows, lines, "kdtree", "KdTree against NoState and BBox (make bench-kdtree)")
 
 
+def rounds(args):
+    if not args.after or not args.name:
+        sys.exit("ab_tables.py rounds: error: give the before files, then --after with the after files, and --name")
+    phases = ["lists", "density", "force", "integrate", "bin"]
+
+    def collect(paths):
+        per_point = {}
+        ctx = None
+        for path in paths:
+            ctx, med = medians(path)
+            for b in med.values():
+                key = (b["run_name"].split("/")[0], int(b["n"]), int(b["threads"]))
+                per_point.setdefault(key, []).append(
+                    [b["particle_steps_per_s"] / 1e6] + [b.get(f"s_per_step_{p}", 0.0) * 1e6 for p in phases])
+        return ctx, {k: [statistics.median(col) for col in zip(*v)] + [len(v)] for k, v in per_point.items()}
+
+    _, before = collect(args.json)
+    ctx, after = collect(args.after)
+    keys = sorted(set(before) & set(after), key=lambda k: (k[2], k[0], k[1]))
+    if not keys:
+        sys.exit("ab_tables.py rounds: error: the before and after files share no rung, size and thread count")
+    rows = []
+    lines = ["| n, rung, threads | M/s before | M/s after | ratio | " + " | ".join(phases) + " |",
+             "|---|---|---|---|" + "---|" * len(phases)]
+    for key in keys:
+        b, a = before[key], after[key]
+        rung, n, threads = key
+        row = {"rung": rung, "n": n, "threads": threads, "rounds": min(b[-1], a[-1]), "M_per_s_before": b[0],
+               "M_per_s_after": a[0], "ratio": a[0] / b[0]}
+        for i, p in enumerate(phases, start=1):
+            row[f"{p}_us_before"], row[f"{p}_us_after"] = b[i], a[i]
+        rows.append(row)
+        lines.append(f"| {n:,}, {rung}, {threads} | {b[0]:.1f} | {a[0]:.1f} | x{a[0] / b[0]:.2f} | " +
+                     " | ".join(f"{b[i]:.0f} -> {a[i]:.0f}" for i in range(1, len(phases) + 1)) + " |")
+    lines.append("")
+    lines.append(f"Medians over {rows[0]['rounds']} interleaved rounds of each round's median, microseconds per step "
+                 f"for the phases; {provenance(ctx)} (the after files' context; the commit is the checkout's at run "
+                 "time, not the binary's).")
+    finish(args, rows, lines, args.name, f"before against after ({args.name})")
+
+
 def finish(args, rows, lines, name, heading, by=None):
     """rows to args.csv (if given), the table `lines` into args.readme's pages (else to stdout); by: the script
     named in the splice's messages (default this one)."""
@@ -166,12 +212,14 @@ def finish(args, rows, lines, name, heading, by=None):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("what", choices=["physics", "bbox", "kdtree"])
+    ap.add_argument("what", choices=["physics", "bbox", "kdtree", "rounds"])
     ap.add_argument("json", nargs="+")
+    ap.add_argument("--after", nargs="+", help="rounds: the after files, in the order they ran")
+    ap.add_argument("--name", help="rounds: the table's name (its markers in the page)")
     ap.add_argument("--csv")
     add_pages_argument(ap)
     args = ap.parse_args()
-    {"physics": physics, "bbox": bbox, "kdtree": kdtree}[args.what](args)
+    {"physics": physics, "bbox": bbox, "kdtree": kdtree, "rounds": rounds}[args.what](args)
 
 
 if __name__ == "__main__":

@@ -18,7 +18,7 @@ namespace sph {
 namespace HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
-// The lanes' neighbours' (x, y, vx, vy), from the records that hold them together (PairStreams::records, 16 bytes
+// The lanes' neighbours' (x, y, vx, vy), from the records that hold them together (records, 16 bytes
 // a particle), without gather instructions: one 16-byte load per lane, then a 4 x 4 transpose inside each 128-bit
 // block. On this machine a vector gather costs 0.41 ns per float fetched, a 16-byte load 0.31-0.33 ns per whole
 // record of four (build/bin/sph_probe, results/limit_probe.json); the force pass fetched five floats per pair by
@@ -26,11 +26,11 @@ namespace hn = hwy::HWY_NAMESPACE;
 // (results/limit_ab/, docs/limit.md).
 // Block b of vector q holds the record of lane 4 b + q, so the transpose leaves every field in lane order.
 #if HWY_TARGET != HWY_SCALAR
-template <class D>
-HWY_INLINE hn::Vec<D> RecordBlocks(D d, const float* HWY_RESTRICT records, const std::int32_t* HWY_RESTRICT j,
-                                   std::size_t q) {
+// j: the lanes' entries of one column, slots or offsets from `records` (SellLists' wide or narrow stream).
+template <class D, class Index>
+HWY_INLINE hn::Vec<D> RecordBlocks(D d, const float* HWY_RESTRICT records, const Index* HWY_RESTRICT j, std::size_t q) {
   if constexpr (hn::MaxLanes(d) == 4) {
-    return hn::LoadU(d, records + 4 * static_cast<std::size_t>(j[q]));
+    return hn::LoadU(d, records + 4 * static_cast<std::ptrdiff_t>(j[q]));
   } else {
     const hn::Half<D> half;
     constexpr std::size_t upper_lanes = hn::MaxLanes(d) / 2;  // the upper half's blocks hold lanes from here
@@ -39,12 +39,17 @@ HWY_INLINE hn::Vec<D> RecordBlocks(D d, const float* HWY_RESTRICT records, const
 }
 #endif
 
-template <class D>
-HWY_INLINE void LoadRecords(D d, const float* HWY_RESTRICT records, const std::int32_t* HWY_RESTRICT j, hn::Vec<D>& x,
+template <class D, class Index>
+HWY_INLINE void LoadRecords(D d, const float* HWY_RESTRICT records, const Index* HWY_RESTRICT j, hn::Vec<D>& x,
                             hn::Vec<D>& y, hn::Vec<D>& vx, hn::Vec<D>& vy) {
 #if HWY_TARGET == HWY_SCALAR  // one lane: four loads
   const hn::RebindToSigned<D> di;
-  const auto base = hn::ShiftLeft<2>(hn::LoadU(di, j));
+  hn::Vec<decltype(di)> entry;
+  if constexpr (sizeof(Index) == sizeof(std::int32_t))
+    entry = hn::LoadU(di, j);
+  else
+    entry = hn::PromoteTo(di, hn::LoadU(hn::Rebind<Index, decltype(di)>(), j));
+  const auto base = hn::ShiftLeft<2>(entry);
   x = hn::GatherIndex(d, records, base);
   y = hn::GatherIndex(d, records + 1, base);
   vx = hn::GatherIndex(d, records + 2, base);
@@ -65,9 +70,31 @@ HWY_INLINE void LoadRecords(D d, const float* HWY_RESTRICT records, const std::i
 #endif
 }
 
-void DensityGroups(const SellLists& lists, const float* HWY_RESTRICT x, const float* HWY_RESTRICT y,
-                   const float* HWY_RESTRICT records, float* HWY_RESTRICT rho, std::size_t g0, std::size_t g1,
-                   const SimdConstants& K) {
+// Where group g's entries count from: a narrow group's from its first slot, a wide group's from 0.
+template <class Index>
+HWY_INLINE std::size_t EntryBase(std::size_t g) {
+  return sizeof(Index) == sizeof(std::int16_t) ? g * kSimdGroup : 0;
+}
+
+// Calls run(stream, ga, gb) for each maximal run [ga, gb) of groups in [g0, g1) stored in one stream (narrow or
+// wide), so that a kernel's constants are set up once per run, not once per group.
+template <class Run>
+HWY_INLINE void ForEachRun(const SellLists& lists, std::size_t g0, std::size_t g1, const Run& run) {
+  for (std::size_t ga = g0; ga < g1;) {
+    std::size_t gb = ga + 1;
+    while (gb < g1 && lists.group[gb].wide == lists.group[ga].wide) ++gb;
+    if (lists.group[ga].wide)
+      run(lists.wide.data(), ga, gb);
+    else
+      run(lists.narrow.data(), ga, gb);
+    ga = gb;
+  }
+}
+
+// Densities of groups [g0, g1), all in `stream`.
+template <class Index>
+HWY_INLINE void DensityRun(const SellLists& lists, const Index* HWY_RESTRICT stream, const float* HWY_RESTRICT records,
+                           float* HWY_RESTRICT rho, std::size_t g0, std::size_t g1, const SimdConstants& K) {
   const hn::ScalableTag<float> d;
   const hn::RebindToSigned<decltype(d)> di;
   const std::size_t lanes = hn::Lanes(d);
@@ -76,19 +103,20 @@ void DensityGroups(const SellLists& lists, const float* HWY_RESTRICT x, const fl
   const auto self = hn::Set(d, K.self_density);
   const auto zero = hn::Zero(d);
   for (std::size_t g = g0; g < g1; ++g) {
-    const std::int32_t* column = lists.index.data() + lists.start[g];
-    const std::size_t width = lists.width(g);
+    const Index* column = stream + lists.group[g].start;
+    const std::size_t width = lists.group[g].width;
+    const float* neighbours = records + 4 * EntryBase<Index>(g);
     for (std::size_t lane = 0; lane < kSimdGroup; lane += lanes) {
       const std::size_t i = g * kSimdGroup + lane;
-      const auto xi = hn::LoadU(d, x + i);
-      const auto yi = hn::LoadU(d, y + i);
+      hn::Vec<decltype(d)> xi, yi, vxi, vyi;  // the lanes' own records: contiguous, and soon read as neighbours'
+      hn::LoadInterleaved4(d, records + 4 * i, xi, yi, vxi, vyi);
       const auto length = hn::LoadU(di, lists.length.data() + i);
       auto sum = zero;
       for (std::size_t k = 0; k < width; ++k) {
-        const std::int32_t* j = column + k * kSimdGroup + lane;
+        const Index* j = column + k * kSimdGroup + lane;
         const auto listed = hn::RebindMask(d, hn::Lt(hn::Set(di, static_cast<std::int32_t>(k)), length));
         hn::Vec<decltype(d)> xj, yj, vxj, vyj;  // the velocities are loaded with the positions, and unused here
-        LoadRecords(d, records, j, xj, yj, vxj, vyj);
+        LoadRecords(d, neighbours, j, xj, yj, vxj, vyj);
         const auto dx = hn::Sub(xi, xj);
         const auto dy = hn::Sub(yi, yj);
         const auto z = hn::Sub(h2, hn::MulAdd(dx, dx, hn::Mul(dy, dy)));
@@ -100,11 +128,43 @@ void DensityGroups(const SellLists& lists, const float* HWY_RESTRICT x, const fl
   }
 }
 
-template <bool Viscous>
-void ForceGroupsT(const SellLists& lists, const float* HWY_RESTRICT x, const float* HWY_RESTRICT y,
-                  const float* HWY_RESTRICT vx, const float* HWY_RESTRICT vy, const float* HWY_RESTRICT records,
-                  const float* HWY_RESTRICT rho, float* HWY_RESTRICT ax, float* HWY_RESTRICT ay, std::size_t g0,
-                  std::size_t g1, const SimdConstants& K) {
+// values[j[l]] into lane l, without a gather or a store-and-reload: each value broadcast from memory (a plain load)
+// and the lanes picked by a tree of blends on the lane number's bits, highest first (lane_bit[b]: lanes whose bit
+// b is set). A buffer filled by scalar stores and reloaded as a vector stalls on store forwarding when the compiler
+// keeps it in memory, which it did or did not depending on the code around it.
+template <int Bit, std::size_t Lane = 0, class D, class Index>
+HWY_INLINE hn::Vec<D> LoadScalars(D d, const float* HWY_RESTRICT values, const Index* HWY_RESTRICT j,
+                                  const hn::Mask<D>* lane_bit) {
+  if constexpr (Bit < 0) {
+    return hn::Set(d, values[j[Lane]]);
+  } else {
+    return hn::IfThenElse(lane_bit[Bit], LoadScalars<Bit - 1, Lane | (std::size_t{1} << Bit)>(d, values, j, lane_bit),
+                          LoadScalars<Bit - 1, Lane>(d, values, j, lane_bit));
+  }
+}
+template <class D, class Index>
+HWY_INLINE hn::Vec<D> LoadScalars(D d, const float* HWY_RESTRICT values, const Index* HWY_RESTRICT j,
+                                  const hn::Mask<D>* lane_bit) {
+  constexpr int top_bit = hn::MaxLanes(d) >= 16  ? 3
+                          : hn::MaxLanes(d) >= 8 ? 2
+                          : hn::MaxLanes(d) >= 4 ? 1
+                          : hn::MaxLanes(d) >= 2 ? 0
+                                                 : -1;
+  return LoadScalars<top_bit>(d, values, j, lane_bit);
+}
+
+void DensityGroups(const SellLists& lists, const float* HWY_RESTRICT records, float* HWY_RESTRICT rho, std::size_t g0,
+                   std::size_t g1, const SimdConstants& K) {
+  ForEachRun(lists, g0, g1, [&](const auto* stream, std::size_t ga, std::size_t gb) HWY_ATTR {
+    DensityRun(lists, stream, records, rho, ga, gb, K);
+  });
+}
+
+// Accelerations of groups [g0, g1), all in `stream`.
+template <bool Viscous, class Index>
+HWY_INLINE void ForceRun(const SellLists& lists, const Index* HWY_RESTRICT stream, const float* HWY_RESTRICT records,
+                         const float* HWY_RESTRICT rho, float* HWY_RESTRICT ax, float* HWY_RESTRICT ay, std::size_t g0,
+                         std::size_t g1, const SimdConstants& K) {
   const hn::ScalableTag<float> d;
   const hn::RebindToSigned<decltype(d)> di;
   const std::size_t lanes = hn::Lanes(d);
@@ -121,31 +181,32 @@ void ForceGroupsT(const SellLists& lists, const float* HWY_RESTRICT x, const flo
   const auto rho2 = hn::Set(d, K.twice_rest_density);
   const auto gravity = hn::Set(d, -K.gravity);
   const auto zero = hn::Zero(d);
+  hn::Mask<decltype(d)> lane_bit[4];
+  for (int b = 0; b < 4; ++b)
+    lane_bit[b] = hn::RebindMask(d, hn::Ne(hn::And(hn::Iota(di, 0), hn::Set(di, 1 << b)), hn::Zero(di)));
   for (std::size_t g = g0; g < g1; ++g) {
-    const std::int32_t* column = lists.index.data() + lists.start[g];
-    const std::size_t width = lists.width(g);
+    const Index* column = stream + lists.group[g].start;
+    const std::size_t width = lists.group[g].width;
+    const float* neighbours = records + 4 * EntryBase<Index>(g);
+    const float* neighbours_rho = rho + EntryBase<Index>(g);
     for (std::size_t lane = 0; lane < kSimdGroup; lane += lanes) {
       const std::size_t i = g * kSimdGroup + lane;
-      const auto xi = hn::LoadU(d, x + i);
-      const auto yi = hn::LoadU(d, y + i);
-      const auto vxi = hn::LoadU(d, vx + i);
-      const auto vyi = hn::LoadU(d, vy + i);
+      hn::Vec<decltype(d)> xi, yi, vxi, vyi;
+      hn::LoadInterleaved4(d, records + 4 * i, xi, yi, vxi, vyi);
       const auto rhoi = hn::LoadU(d, rho + i);
       const auto length = hn::LoadU(di, lists.length.data() + i);
       auto fx = zero, fy = zero;
       for (std::size_t k = 0; k < width; ++k) {
-        const std::int32_t* j_at = column + k * kSimdGroup + lane;
+        const Index* j_at = column + k * kSimdGroup + lane;
         const auto listed = hn::RebindMask(d, hn::Lt(hn::Set(di, static_cast<std::int32_t>(k)), length));
         hn::Vec<decltype(d)> xj, yj, vxj, vyj;
-        LoadRecords(d, records, j_at, xj, yj, vxj, vyj);
+        LoadRecords(d, neighbours, j_at, xj, yj, vxj, vyj);
         const auto dx = hn::Sub(xi, xj);
         const auto dy = hn::Sub(yi, yj);
         const auto r2 = hn::MulAdd(dx, dx, hn::Mul(dy, dy));
         const auto inside = hn::And(listed, hn::Lt(r2, h2));
-        // rho_j by scalar loads through a buffer: cheaper here than a gather (see LoadRecords; development runs).
-        alignas(64) float rho_buffer[hn::MaxLanes(d)];
-        for (std::size_t l = 0; l < lanes; ++l) rho_buffer[l] = rho[j_at[l]];
-        const auto rhoj = hn::Load(d, rho_buffer);
+        // rho_j by broadcast loads and blends (LoadScalars): cheaper here than a gather (development runs).
+        const auto rhoj = LoadScalars(d, neighbours_rho, j_at, lane_bit);
         // 1 / r from the reciprocal square-root estimate and one Newton step (no square root, no division);
         // defined as 0 at r = 0, where the pressure term is zero (kernels.hpp) and q = 0.
         const auto estimate = hn::ApproximateReciprocalSqrt(r2);
@@ -178,14 +239,22 @@ void ForceGroupsT(const SellLists& lists, const float* HWY_RESTRICT x, const flo
   }
 }
 
-void ForceGroups(const SellLists& lists, const float* HWY_RESTRICT x, const float* HWY_RESTRICT y,
-                 const float* HWY_RESTRICT vx, const float* HWY_RESTRICT vy, const float* HWY_RESTRICT records,
-                 const float* HWY_RESTRICT rho, float* HWY_RESTRICT ax, float* HWY_RESTRICT ay, std::size_t g0,
-                 std::size_t g1, const SimdConstants& K) {
+template <bool Viscous>
+void ForceGroupsT(const SellLists& lists, const float* HWY_RESTRICT records, const float* HWY_RESTRICT rho,
+                  float* HWY_RESTRICT ax, float* HWY_RESTRICT ay, std::size_t g0, std::size_t g1,
+                  const SimdConstants& K) {
+  ForEachRun(lists, g0, g1, [&](const auto* stream, std::size_t ga, std::size_t gb) HWY_ATTR {
+    ForceRun<Viscous>(lists, stream, records, rho, ax, ay, ga, gb, K);
+  });
+}
+
+void ForceGroups(const SellLists& lists, const float* HWY_RESTRICT records, const float* HWY_RESTRICT rho,
+                 float* HWY_RESTRICT ax, float* HWY_RESTRICT ay, std::size_t g0, std::size_t g1,
+                 const SimdConstants& K) {
   if (K.viscous)
-    ForceGroupsT<true>(lists, x, y, vx, vy, records, rho, ax, ay, g0, g1, K);
+    ForceGroupsT<true>(lists, records, rho, ax, ay, g0, g1, K);
   else
-    ForceGroupsT<false>(lists, x, y, vx, vy, records, rho, ax, ay, g0, g1, K);
+    ForceGroupsT<false>(lists, records, rho, ax, ay, g0, g1, K);
 }
 
 std::size_t SelectNear(const CandidateRanges& c, const float* HWY_RESTRICT x, const float* HWY_RESTRICT y,
@@ -357,14 +426,14 @@ IntegrateResult simd_integrate(const SoaStreams& s, std::size_t begin, std::size
   return HWY_DYNAMIC_DISPATCH(Integrate)(s, begin, end, first, dt, walls, filter);
 }
 
-void simd_density(const SellLists& lists, const PairStreams& s, float* rho, std::size_t g0, std::size_t g1,
+void simd_density(const SellLists& lists, const float* records, float* rho, std::size_t g0, std::size_t g1,
                   const SimdConstants& K) {
-  HWY_DYNAMIC_DISPATCH(DensityGroups)(lists, s.x, s.y, s.records, rho, g0, g1, K);
+  HWY_DYNAMIC_DISPATCH(DensityGroups)(lists, records, rho, g0, g1, K);
 }
 
-void simd_forces(const SellLists& lists, const PairStreams& s, const float* rho, float* ax, float* ay, std::size_t g0,
+void simd_forces(const SellLists& lists, const float* records, const float* rho, float* ax, float* ay, std::size_t g0,
                  std::size_t g1, const SimdConstants& K) {
-  HWY_DYNAMIC_DISPATCH(ForceGroups)(lists, s.x, s.y, s.vx, s.vy, s.records, rho, ax, ay, g0, g1, K);
+  HWY_DYNAMIC_DISPATCH(ForceGroups)(lists, records, rho, ax, ay, g0, g1, K);
 }
 
 std::size_t simd_select_near(const CandidateRanges& c, const float* x, const float* y, std::size_t size,

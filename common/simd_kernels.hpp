@@ -3,13 +3,14 @@
 // CPU supports is chosen at run time, so the binary runs on any x86-64 and needs no -march flag.
 //
 // Lists: sliced ELLPACK. Particles are taken in groups of kSimdGroup consecutive (sorted) particles; group g
-// stores its lists column by column, entry k of lane l at index[start[g] + k * kSimdGroup + l], as wide as
-// its longest list. A vector of lanes then loads its k-th neighbours' indices with one contiguous load and
-// each neighbour's (x, y, vx, vy) with one 16-byte load of its record, transposed into lanes (no gather
-// instructions: on this machine they cost more per float than a load costs per record). Shorter lists are
-// padded with the particle's own index and masked by length. Sorting along a space-filling curve keeps a
-// group's list lengths close, so the padding is small (the benchmark's slots_per_particle against
-// listed_per_particle). The list build tests a box's candidates a vector at a time too (simd_select_near).
+// stores its lists column by column, entry k of lane l at start + k * kSimdGroup + l of its stream, as wide as
+// its longest list; entries are 16-bit offsets from the group's first slot where they fit, else 32-bit slots
+// (SellLists). Each lane reads its k-th neighbour's index with one scalar load and the neighbour's (x, y, vx, vy)
+// with one 16-byte load of its record, transposed into lanes (no gather instructions: on this machine they cost
+// more per float than a load costs per record). Shorter lists are padded with the particle's own slot and masked
+// by length. Sorting along a space-filling curve keeps a group's list lengths close, so the padding is small (the
+// benchmark's slots_per_particle against listed_per_particle), and its neighbours near along the curve, so most
+// groups are narrow. The list build tests a box's candidates a vector at a time too (simd_select_near).
 //
 // Arithmetic (not the starter's; validated by the f64 gate, common/validate.hpp):
 //   density: rho_i = C sum_j (h2 - r2)^3 + self, with C applied once to the sum;
@@ -34,12 +35,37 @@ namespace sph {
 
 inline constexpr std::size_t kSimdGroup = 16;  // a multiple of every target's float lane count
 
+/// A neighbour may sit this many slots from its group's first slot and still be stored narrow (16 bits).
+inline constexpr std::int32_t kNarrowReach = 32767;
+
+/// Each group's columns lie in one of two streams. Narrow, the usual case: an entry is the neighbour's slot minus
+/// the group's first slot, in 16 bits, half the bytes of the index stream that the pair passes read twice a step.
+/// Wide: the slot itself in 32 bits, for a group with a neighbour farther than the reach along the curve (where a
+/// Z-order curve jumps between its quadrants, and the MPI rung's ghosts).
 struct SellLists {
-  std::vector<std::int32_t> index;   // the groups' padded columns of neighbour indices
-  std::vector<std::uint32_t> start;  // groups + 1: where each group's columns begin in index
+  struct Group {
+    std::uint32_t start = 0;  // where its columns begin in its stream
+    std::uint32_t width = 0;  // its longest list: columns of kSimdGroup entries
+    bool wide = false;
+  };
+  std::vector<std::int16_t> narrow;  // the narrow groups' columns: offsets from the group's first slot (room for all)
+  std::vector<std::int32_t> wide;    // the wide groups' columns: slots
+  std::vector<Group> group;
   std::vector<std::int32_t> length;  // one per (padded) particle: its real list length
-  [[nodiscard]] std::size_t groups() const { return start.empty() ? 0 : start.size() - 1; }
-  [[nodiscard]] std::size_t width(std::size_t g) const { return (start[g + 1] - start[g]) / kSimdGroup; }
+  std::size_t padded_slots = 0;      // all groups' columns: entries and padding
+  [[nodiscard]] std::size_t groups() const { return group.size(); }
+  [[nodiscard]] std::size_t width(std::size_t g) const { return group[g].width; }
+  [[nodiscard]] std::size_t slots() const { return padded_slots; }
+  /// The slot of entry k of lane l's list in group g.
+  [[nodiscard]] std::size_t neighbour(std::size_t g, std::size_t l, std::size_t k) const {
+    const std::size_t at = group[g].start + k * kSimdGroup + l;
+    return group[g].wide ? static_cast<std::size_t>(wide[at])
+                         : static_cast<std::size_t>(static_cast<std::ptrdiff_t>(g * kSimdGroup) + narrow[at]);
+  }
+  [[nodiscard]] std::size_t bytes() const {
+    return narrow.capacity() * sizeof(std::int16_t) + wide.capacity() * sizeof(std::int32_t) +
+           group.capacity() * sizeof(Group) + length.capacity() * sizeof(std::int32_t);
+  }
 };
 
 /// The constants of the SIMD kernels (in float, from KernelConstants<float>).
@@ -56,15 +82,12 @@ struct SimdConstants {
   bool viscous = true;
 };
 
-/// What the pair kernels read of the particles: the SoA streams (for the lanes' own particles) and the same
-/// positions and velocities as one 16-byte record per particle (x0 y0 vx0 vy0 x1 ...), from which a neighbour's
-/// four fields come with one load.
-struct PairStreams {
-  const float *x, *y, *vx, *vy;
-  const float* records;
-};
-
-/// records[4 i ..] = (x, y, vx, vy) of particles [begin, end): PairStreams::records from the SoA streams.
+/// The pair kernels read the particles' positions and velocities as one 16-byte record per particle (x0 y0 vx0 vy0
+/// x1 ...), from which a neighbour's four fields come with one load, and the lanes' own with one interleaved load of
+/// the group's records (not from the SoA streams: the group's records are read as neighbours' anyway, so the own
+/// fields cost no memory traffic of their own). The padded slots' records must be there too.
+///
+/// records[4 i ..] = (x, y, vx, vy) of particles [begin, end), from the SoA streams.
 inline void fill_records(const float* x, const float* y, const float* vx, const float* vy, std::size_t begin,
                          std::size_t end, float* records) {
   for (std::size_t i = begin; i < end; ++i)
@@ -72,11 +95,11 @@ inline void fill_records(const float* x, const float* y, const float* vx, const 
 }
 
 /// rho of groups [g0, g1).
-void simd_density(const SellLists& lists, const PairStreams& s, float* rho, std::size_t g0, std::size_t g1,
+void simd_density(const SellLists& lists, const float* records, float* rho, std::size_t g0, std::size_t g1,
                   const SimdConstants& K);
 
 /// ax, ay of groups [g0, g1) (gravity included): pressure, and viscosity when K.viscous.
-void simd_forces(const SellLists& lists, const PairStreams& s, const float* rho, float* ax, float* ay, std::size_t g0,
+void simd_forces(const SellLists& lists, const float* records, const float* rho, float* ax, float* ay, std::size_t g0,
                  std::size_t g1, const SimdConstants& K);
 
 /// The candidates that one box's particles share in the list build: the slots of its (up to) 9 neighbour boxes
@@ -103,7 +126,7 @@ struct SoaStreams {
   float *x, *y, *vx, *vy, *vxh, *vyh;
   const float *ax, *ay, *rho;
   const float *x0, *y0;      // positions at the last list build
-  float* records = nullptr;  // when set: PairStreams::records of the particles passed, written from the results
+  float* records = nullptr;  // when set: the pair kernels' records of the particles passed, written from the results
 };
 
 /// The state check's fast filter: inside [lo, hi]^2, speed^2 at most

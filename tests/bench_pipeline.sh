@@ -105,6 +105,17 @@ grep -q '| dam-mm | 4 | 0.07 | [0-9]* | `kdtree` |' "$work/README.md" && grep -q
 awk -F, 'NR > 1 && $2 == 1 && $5 == "kdtree" { kd = $11 } NR > 1 && $2 == 1 && $5 == "nostate" { ns = $11 }
   END { exit !(kd > 0 && ns > kd) }' "$work/kdtree.csv" || { echo "kdtree candidates not below nostate's"; cat "$work/kdtree.csv"; exit 1; }
 
+# Interleaved rounds of two builds (here: the two leaf sizes' files stand in for before and after): one row per rung,
+# size and thread count both sides share, with the rates' ratio; a call without --after is refused.
+/usr/bin/python3 "$src/bench/ab_tables.py" rounds "$work/kdtree_1.json" --after "$work/kdtree_4.json" --name kd-ab \
+  --csv "$work/kd_ab.csv" > "$work/kd_ab.md"
+grep -q '^| [0-9,]*, nostate, 1 | [0-9.]* | [0-9.]* | x[0-9.]* |' "$work/kd_ab.md" ||
+  { echo "no rounds row"; cat "$work/kd_ab.md"; exit 1; }
+[ "$(awk -F, 'NR > 1' "$work/kd_ab.csv" | wc -l)" = 3 ] || { echo "rounds: not 3 rows"; cat "$work/kd_ab.csv"; exit 1; }
+if /usr/bin/python3 "$src/bench/ab_tables.py" rounds "$work/kdtree_1.json" --name kd-ab > /dev/null 2>&1; then
+  echo "rounds without --after accepted"; exit 1
+fi
+
 # The MPI sweep at tiny sizes (one rep): CSV rows for both studies, the model, both tables, the figure; bad options
 # refused with exit 2 before any run.
 /usr/bin/python3 "$src/bench/mpi.py" "$build" --sizes 0.05,0.04 --weak-h 0.05 --ranks 1,2 --reps 1 \

@@ -119,5 +119,91 @@ TEST(ListBuild, EquivalenceCheckRejectsADifferentBuild) {
   EXPECT_TRUE(differs);
 }
 
+// Whether `lists` holds each particle's run, entry by entry in order, through SellLists::neighbour.
+bool lists_hold_runs(const SellLists& lists, const ChunkedRuns& runs, std::size_t n) {
+  for (std::size_t s = 0; s < n; ++s) {
+    if (lists.length[s] != runs.length[s]) return false;
+    for (std::int32_t k = 0; k < runs.length[s]; ++k)
+      if (lists.neighbour(s / kSimdGroup, s % kSimdGroup, static_cast<std::size_t>(k)) != runs.run(s)[k]) return false;
+  }
+  return true;
+}
+
+std::size_t wide_groups(const SellLists& lists) {
+  std::size_t wide = 0;
+  for (const SellLists::Group& g : lists.group) wide += g.wide ? 1 : 0;
+  return wide;
+}
+
+// The pair passes read a narrow group's 16-bit offsets and a wide group's 32-bit slots: the same lists must give
+// the same densities and accelerations, bit for bit, however many groups are narrow (reach: the default, a reach
+// that splits the groups between the streams, and one that leaves none narrow).
+TEST(ListBuild, NarrowAndWideGroupsGiveTheSameListsAndSums) {
+  std::vector<float> x, y;
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+  for (int i = 0; i < 1500; ++i) x.push_back(0.1f + 0.3f * unit(rng)), y.push_back(0.1f + 0.3f * unit(rng));
+  BuildFixture f(x, y, 0.02f);
+  const std::size_t n = f.particles.n, padded = f.particles.padded(), chunk = 4 * kSimdGroup;
+  for (std::size_t s = 0; s < n; ++s) f.particles.vx[s] = unit(rng) - 0.5f, f.particles.vy[s] = unit(rng) - 0.5f;
+  ChunkedRuns runs;
+  runs.collect_full_vectorised<false>(f.input(), chunk);
+  std::vector<float> records(4 * padded);
+  fill_records(f.particles.x.data(), f.particles.y.data(), f.particles.vx.data(), f.particles.vy.data(), 0, padded,
+               records.data());
+  SimdConstants K;
+  K.h2 = 0.015f * 0.015f, K.inv_h = 1 / 0.015f, K.density_scale = 2e9f, K.self_density = 300.0f;
+  K.force_scale = 1e4f, K.pressure_scale = 15000.0f, K.viscosity_scale = -4.0f, K.twice_rest_density = 2000.0f;
+  K.gravity = 9.8f;
+  struct Sums {
+    std::vector<float> rho, ax, ay;
+  };
+  auto sums = [&](std::int32_t reach, std::size_t& wide) {
+    SellLists lists;
+    lay_out_sell<false>(runs, n, padded, chunk, lists, reach);
+    EXPECT_TRUE(lists_hold_runs(lists, runs, n)) << "reach " << reach;
+    wide = wide_groups(lists);
+    Sums out{std::vector<float>(padded), std::vector<float>(padded), std::vector<float>(padded)};
+    simd_density(lists, records.data(), out.rho.data(), 0, lists.groups(), K);
+    simd_forces(lists, records.data(), out.rho.data(), out.ax.data(), out.ay.data(), 0, lists.groups(), K);
+    return out;
+  };
+  std::size_t wide_default = 0, wide_split = 0, wide_all = 0;
+  const Sums narrow = sums(kNarrowReach, wide_default), split = sums(200, wide_split), wide = sums(-1, wide_all);
+  const std::size_t groups = padded / kSimdGroup;
+  EXPECT_EQ(wide_default, 0u) << "1500 slots: every neighbour is within the 16-bit reach";
+  EXPECT_GT(wide_split, 0u) << "a reach of 200 slots must send some groups to the wide stream";
+  EXPECT_LT(wide_split, groups) << "and keep some narrow";
+  EXPECT_EQ(wide_all, groups);
+  bool any_force = false;
+  for (std::size_t s = 0; s < n; ++s) {
+    for (const Sums* other : {&split, &wide}) {
+      ASSERT_EQ(narrow.rho[s], other->rho[s]) << "slot " << s;
+      ASSERT_EQ(narrow.ax[s], other->ax[s]) << "slot " << s;
+      ASSERT_EQ(narrow.ay[s], other->ay[s]) << "slot " << s;
+    }
+    any_force |= narrow.ax[s] != 0.0f;
+  }
+  EXPECT_TRUE(any_force) << "a state with no pair forces tests nothing";
+}
+
+// The layout check itself: a narrow entry moved to another slot must be told apart.
+TEST(ListBuild, LayoutCheckRejectsAWrongEntry) {
+  std::vector<float> x, y;
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+  for (int i = 0; i < 300; ++i) x.push_back(0.2f * unit(rng)), y.push_back(0.2f * unit(rng));
+  BuildFixture f(x, y, 0.02f);
+  ChunkedRuns runs;
+  runs.collect_full_vectorised<false>(f.input(), 4 * kSimdGroup);
+  SellLists lists;
+  lay_out_sell<false>(runs, f.particles.n, f.particles.padded(), 4 * kSimdGroup, lists);
+  ASSERT_TRUE(lists_hold_runs(lists, runs, f.particles.n));
+  std::size_t s = 0;
+  while (runs.length[s] == 0) ++s;
+  lists.narrow[lists.group[s / kSimdGroup].start + s % kSimdGroup] += 1;  // its first entry, one slot on
+  EXPECT_FALSE(lists_hold_runs(lists, runs, f.particles.n));
+}
+
 }  // namespace
 }  // namespace sph::test

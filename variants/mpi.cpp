@@ -113,7 +113,6 @@ class SlabRung final : public Simulation<float> {
     const SimdConstants S = simd_constants(K);
     const std::size_t local = padded_ + ghosts_, groups = padded_ / kSimdGroup;
     records_.resize(4 * local);
-    const PairStreams streams{x_.data(), y_.data(), vx_.data(), vy_.data(), records_.data()};
 #pragma omp parallel
     {
 #pragma omp for schedule(static)
@@ -123,13 +122,14 @@ class SlabRung final : public Simulation<float> {
       // Chunks of groups handed out dynamically: each lane's sum is its own, so chunking changes no bit.
 #pragma omp for schedule(dynamic, 1)
       for (std::size_t c = 0; c < groups; c += kGroupsPerChunk)
-        simd_density(lists_, streams, rho_.data(), c, std::min(groups, c + kGroupsPerChunk), S);
+        simd_density(lists_, records_.data(), rho_.data(), c, std::min(groups, c + kGroupsPerChunk), S);
     }
     watch.lap(Phase::density);
     refresh_ghost_densities(watch);
 #pragma omp parallel for schedule(dynamic, 1)
     for (std::size_t c = 0; c < groups; c += kGroupsPerChunk)
-      simd_forces(lists_, streams, rho_.data(), ax_.data(), ay_.data(), c, std::min(groups, c + kGroupsPerChunk), S);
+      simd_forces(lists_, records_.data(), rho_.data(), ax_.data(), ay_.data(), c,
+                  std::min(groups, c + kGroupsPerChunk), S);
     watch.lap(Phase::force);
   }
 
@@ -201,8 +201,7 @@ class SlabRung final : public Simulation<float> {
     for (std::size_t s = 0; s < owned_; ++s) {
       const std::size_t g = s / kSimdGroup, lane = s % kSimdGroup;
       for (std::int32_t k = 0; k < lists_.length[s]; ++k) {
-        const auto t =
-            static_cast<std::size_t>(lists_.index[lists_.start[g] + static_cast<std::size_t>(k) * kSimdGroup + lane]);
+        const std::size_t t = lists_.neighbour(g, lane, static_cast<std::size_t>(k));
         const bool both_mine = t < owned_;
         if (both_mine && ids_[s] > ids_[t]) continue;
         const float dx = x_[s] - x_[t], dy = y_[s] - y_[t];
@@ -219,8 +218,7 @@ class SlabRung final : public Simulation<float> {
     for (const std::vector<float>* f : {&x_, &y_, &vx_, &vy_, &vxh_, &vyh_, &ax_, &ay_, &rho_, &x0_, &y0_, &records_})
       bytes += f->capacity() * sizeof(float);
     bytes += (ids_.capacity() + box_start_.capacity() + members_.capacity()) * sizeof(std::uint32_t);
-    stats.list_bytes =
-        (lists_.index.capacity() + lists_.length.capacity() + lists_.start.capacity()) * 4 + runs_.bytes();
+    stats.list_bytes = lists_.bytes() + runs_.bytes();
     stats.bytes = bytes + stats.list_bytes;
     return stats;
   }

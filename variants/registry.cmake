@@ -42,7 +42,7 @@ sph_rung(evict Evict serial nostate after-IX float,double naive "NoState re-grid
 sph_rung(verlet Verlet serial nostate after float,double naive "NoState with CSR half neighbour lists within (1 + skin) h, rebuilt when a particle has moved skin h / 2")
 sph_rung(soa SoA serial verlet after float naive "Verlet's lists over nine float arrays (structure of arrays), particles sorted along a Z-order curve at each rebuild")
 sph_rung(gather Gather serial soa after float naive "SoA with full lists: each particle sums its own list and writes only itself")
-sph_rung(simd SIMD serial gather after float f64 "Gather vectorised with Google Highway over sliced-ELLPACK lists: one 16-byte record load per neighbour, rsqrt/rcp estimates and a Newton step, FMA; a vectorised list build")
+sph_rung(simd SIMD serial gather after float f64 "Gather vectorised with Google Highway over sliced-ELLPACK lists (16-bit offsets where they fit): one 16-byte record load per neighbour, rsqrt/rcp estimates and a Newton step, FMA; a vectorised list build")
 sph_rung(simdpar SimdPar parallel simd after float f64 "SIMD on every core: one contiguous range of particles per thread, resized by its measured rate; the rebuild parallel too")
 sph_rung(idorder IdOrder parallel simdpar after float f64 "SimdPar with every neighbour list sorted by the neighbours' original indices, so no sum depends on memory order")
 

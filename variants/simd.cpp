@@ -1,9 +1,9 @@
 // SIMD (after the report): Gather's full lists vectorised with Google Highway.
 //
 // Delta against Gather: the lists are stored in slices of 16 consecutive particles, column by column
-// (sliced ELLPACK, common/simd_kernels.hpp), so that a vector of particles loads its k-th neighbours'
-// indices with one load and their (x, y, vx, vy) records with one load each; the pair kernels run 16 particles
-// at a time on AVX-512 (8 on AVX2), chosen at run time. The list build tests a box's candidates a vector at a
+// (sliced ELLPACK, common/simd_kernels.hpp; 16-bit offsets from the slice's first slot where they fit), so that a
+// vector of particles takes its k-th neighbours' (x, y, vx, vy) records with one load each; the pair kernels run 16
+// particles at a time on AVX-512 (8 on AVX2), chosen at run time. The list build tests a box's candidates a vector at a
 // time (the same lists as Gather's scalar build, in the same order). The arithmetic changes: float square root, one
 // division where the starter has two, the poly6 scale applied once to the sum, fused multiply-adds. So this rung is not
 // Naive to rounding but validated against the double-precision reference (the f64 gate: density 1e-5,

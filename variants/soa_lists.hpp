@@ -796,36 +796,67 @@ inline void sort_runs_by_identity(ChunkedRuns& runs, const std::uint32_t* ids, s
 }
 
 /// Lays the runs of particles [0, n) out as sliced ELLPACK over `padded` slots (whole groups): each group as
-/// wide as its longest run, shorter lists padded with the particle's own index (masked by length). Returns
-/// the number of real entries.
+/// wide as its longest run, shorter lists padded with the particle's own slot (masked by length), in the narrow
+/// stream when every entry, and the group's own slots, lie within `reach` slots of its first slot, else in the
+/// wide one (SellLists; tests pass a smaller reach to make groups wide). Returns the number of real entries.
 template <bool Threaded>
 inline std::size_t lay_out_sell(const ChunkedRuns& runs, std::size_t n, std::size_t padded, std::size_t chunk,
-                                SellLists& lists) {
+                                SellLists& lists, std::int32_t reach = kNarrowReach) {
   const std::size_t groups = padded / kSimdGroup;
   lists.length = runs.length;
   lists.length.resize(padded, 0);
-  lists.start.resize(groups + 1);
-  lists.start[0] = 0;
-  std::size_t real_entries = 0;
+  lists.group.resize(groups);
+  // Every group gets room in the narrow stream (a wide group's stays unused: a few percent of the slots), so that
+  // one pass can test a group's reach and write it while its runs are in cache.
+  std::size_t narrow_slots = 0, real_entries = 0;
   for (std::size_t g = 0; g < groups; ++g) {
     std::int32_t width = 0;
     for (std::size_t l = 0; l < kSimdGroup; ++l) width = std::max(width, lists.length[g * kSimdGroup + l]);
-    lists.start[g + 1] = lists.start[g] + static_cast<std::uint32_t>(width) * kSimdGroup;
+    lists.group[g] = {static_cast<std::uint32_t>(narrow_slots), static_cast<std::uint32_t>(width), false};
+    narrow_slots += static_cast<std::size_t>(width) * kSimdGroup;
   }
   for (std::size_t s = 0; s < n; ++s) real_entries += static_cast<std::size_t>(lists.length[s]);
-  lists.index.resize(lists.start[groups]);
-#pragma omp parallel if (Threaded)
-  for_chunks<Threaded>(padded, chunk, [&](std::size_t lo, std::size_t hi) {
-    for (std::size_t s = lo; s < hi; ++s) {
-      const std::size_t g = s / kSimdGroup, lane = s % kSimdGroup;
-      std::int32_t* column = lists.index.data() + lists.start[g] + lane;
+  lists.narrow.resize(narrow_slots);
+  // Group g's columns, entries counted from `base` (its first slot when narrow), the padding's too.
+  auto fill = [&](std::size_t g, auto* columns, std::size_t base) {
+    using Entry = std::remove_reference_t<decltype(*columns)>;
+    const auto entry = [&](std::size_t t) {
+      return static_cast<Entry>(static_cast<std::int64_t>(t) - static_cast<std::int64_t>(base));
+    };
+    const std::size_t width = lists.group[g].width;
+    for (std::size_t lane = 0; lane < kSimdGroup; ++lane) {
+      const std::size_t s = g * kSimdGroup + lane;
+      Entry* column = columns + lane;
       std::size_t k = 0;
       if (s < n)
         for (const std::uint32_t *t = runs.run(s), *end = t + lists.length[s]; t != end; ++t)
-          column[kSimdGroup * k++] = static_cast<std::int32_t>(*t);
-      for (; k < lists.width(g); ++k) column[kSimdGroup * k] = static_cast<std::int32_t>(s);  // masked padding
+          column[kSimdGroup * k++] = entry(*t);
+      for (; k < width; ++k) column[kSimdGroup * k] = entry(s);  // masked padding
+    }
+  };
+#pragma omp parallel if (Threaded)
+  for_chunks<Threaded>(padded, chunk, [&](std::size_t lo, std::size_t hi) {
+    for (std::size_t g = lo / kSimdGroup; g < hi / kSimdGroup; ++g) {
+      // The group's nearest and farthest slots, its own included (its padding).
+      const std::size_t first = g * kSimdGroup;
+      auto lowest = static_cast<std::uint32_t>(first), highest = static_cast<std::uint32_t>(first + kSimdGroup - 1);
+      for (std::size_t s = first; s < std::min(first + kSimdGroup, n); ++s)
+        for (const std::uint32_t *t = runs.run(s), *end = t + lists.length[s]; t != end; ++t)
+          lowest = std::min(lowest, *t), highest = std::max(highest, *t);
+      if (static_cast<std::int64_t>(highest) - static_cast<std::int64_t>(first) > reach ||
+          static_cast<std::int64_t>(first) - static_cast<std::int64_t>(lowest) > reach)
+        lists.group[g].wide = true;
+      else
+        fill(g, lists.narrow.data() + lists.group[g].start, first);
     }
   });
+  std::size_t wide_slots = 0;
+  for (SellLists::Group& group : lists.group)
+    if (group.wide) group.start = static_cast<std::uint32_t>(wide_slots), wide_slots += group.width * kSimdGroup;
+  lists.wide.resize(wide_slots);
+  for (std::size_t g = 0; g < groups; ++g)
+    if (lists.group[g].wide) fill(g, lists.wide.data() + lists.group[g].start, 0);
+  lists.padded_slots = narrow_slots;
   return real_entries;
 }
 
@@ -837,7 +868,7 @@ struct SellTraversalT {
   static constexpr bool kSimdIntegrate = true;  // the integrate-and-check pass in Highway too
   ChunkedRuns runs;
   SellLists lists;
-  std::vector<float> records;    // (x, y, vx, vy) per particle (PairStreams)
+  std::vector<float> records;    // (x, y, vx, vy) per particle, padding included (simd_kernels.hpp)
   bool records_current = false;  // written by the last integrate pass (else refreshed before the density pass)
   std::size_t real_entries = 0;
 
@@ -857,7 +888,6 @@ struct SellTraversalT {
     constexpr bool threaded = ThreadedTag::value;
     const SimdConstants S = simd_constants(K);
     records.resize(4 * p.padded());
-    const PairStreams streams{p.x.data(), p.y.data(), p.vx.data(), p.vy.data(), records.data()};
     const bool refresh = !records_current;
     records_current = false;  // until the next integrate pass writes them
 #pragma omp parallel if (threaded) num_threads(share.threads())
@@ -869,13 +899,13 @@ struct SellTraversalT {
 #pragma omp barrier  // the neighbours' records are read across ranges
       }
       for_my_share(share, [&](std::size_t lo, std::size_t hi) {
-        simd_density(lists, streams, p.rho.data(), lo / kSimdGroup, hi / kSimdGroup, S);
+        simd_density(lists, records.data(), p.rho.data(), lo / kSimdGroup, hi / kSimdGroup, S);
       });
 #pragma omp barrier
 #pragma omp master
       watch.lap(Phase::density);
       for_my_share(share, [&](std::size_t lo, std::size_t hi) {
-        simd_forces(lists, streams, p.rho.data(), p.ax.data(), p.ay.data(), lo / kSimdGroup, hi / kSimdGroup, S);
+        simd_forces(lists, records.data(), p.rho.data(), p.ax.data(), p.ay.data(), lo / kSimdGroup, hi / kSimdGroup, S);
       });
     }
     watch.lap(Phase::force);
@@ -893,17 +923,12 @@ struct SellTraversalT {
     for (std::size_t g = 0; g < lists.groups(); ++g)
       for (std::size_t l = 0; l < kSimdGroup; ++l) {
         const std::size_t s = g * kSimdGroup + l;
-        for (std::int32_t k = 0; k < lists.length[s]; ++k)
-          visit(s,
-                static_cast<std::size_t>(lists.index[lists.start[g] + static_cast<std::size_t>(k) * kSimdGroup + l]));
+        for (std::int32_t k = 0; k < lists.length[s]; ++k) visit(s, lists.neighbour(g, l, static_cast<std::size_t>(k)));
       }
   }
   [[nodiscard]] std::size_t listed() const { return real_entries; }
-  [[nodiscard]] std::size_t slots() const { return lists.index.size(); }  // padded columns included
-  [[nodiscard]] std::size_t bytes() const {
-    return (lists.index.capacity() + lists.length.capacity() + lists.start.capacity() + records.capacity()) * 4 +
-           runs.bytes();
-  }
+  [[nodiscard]] std::size_t slots() const { return lists.slots(); }  // padded columns included
+  [[nodiscard]] std::size_t bytes() const { return lists.bytes() + records.capacity() * sizeof(float) + runs.bytes(); }
 };
 
 using SellTraversal = SellTraversalT<false>;
