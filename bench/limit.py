@@ -50,12 +50,13 @@ def efficiency(par, one, capacity):
 
 
 def bytes_per_particle_step(slots):
-    """Memory a SIMD-rung step streams per particle if nothing stays in cache: the neighbour records are
-    refreshed (reads x, y, vx, vy, writes the 16-byte record: 32 bytes); density reads x, y, the list column and
-    its length and writes rho (16 + 4 P bytes); force reads x, y, vx, vy, rho, the list and writes ax, ay
-    (32 + 4 P); integrate-and-check reads nine streams and the build positions and writes six (68).
-    P: list slots per particle, padding included."""
-    return 32 + 16 + 32 + 68 + 8 * slots
+    """Memory a SIMD-rung step streams per particle if nothing stays in cache (neighbours' records excepted: they
+    are the lanes' own records, read again): density reads the lanes' 16-byte records, the list column (2 P: the
+    16-bit offsets of a narrow group; the few wide groups' 4 bytes a slot are left out) and its length and writes rho
+    (24 + 2 P); force reads the records, rho, the length and the list and writes ax, ay (32 + 2 P); integrate-and-check
+    reads nine streams and the build positions and writes six and the next step's records (84). The records'
+    refresh after a rebuild is left out. P: list slots per particle, padding included."""
+    return 24 + 32 + 84 + 4 * slots
 
 
 def list_slots(b):

@@ -433,6 +433,9 @@ class SlabRung final : public Simulation<float> {
     runs_.buffers.resize((owned_ + chunk - 1) / chunk);
     runs_.local_start.resize(owned_);
     runs_.length.assign(padded_, 0);
+    runs_.lowest.resize(padded_ / kSimdGroup);
+    runs_.highest.resize(padded_ / kSimdGroup);
+    for (std::size_t g = 0; g < padded_ / kSimdGroup; ++g) runs_.reset_span(g);
 #pragma omp parallel
     for_chunks<true>(owned_, chunk, [&](std::size_t lo, std::size_t hi) {
       std::vector<std::uint32_t>& buffer = runs_.buffers[lo / chunk];
@@ -448,6 +451,7 @@ class SlabRung final : public Simulation<float> {
         if (buffer.size() < used + candidates) buffer.resize(2 * (used + candidates));
         runs_.local_start[s] = static_cast<std::uint32_t>(used);
         const float xs = x_[s], ys = y_[s];
+        auto nearest = static_cast<std::uint32_t>(s), farthest = nearest;
         for (int cc = std::max(0, c - 1); cc <= std::min(top, c + 1); ++cc)
           for (int rr = std::max(0, r - 1); rr <= std::min(top, r + 1); ++rr) {
             const std::uint32_t b = boxes_.rank(cc, rr);
@@ -456,9 +460,11 @@ class SlabRung final : public Simulation<float> {
               const float dx = xs - x_[t], dy = ys - y_[t];
               buffer[used] = t;
               used += static_cast<std::size_t>((dx * dx + dy * dy < r2_list) & (t != s));
+              nearest = std::min(nearest, t), farthest = std::max(farthest, t);
             }
           }
         runs_.length[s] = static_cast<std::int32_t>(used - runs_.local_start[s]);
+        runs_.widen_spans(s, s + 1, nearest, farthest);
       }
     });
     sort_runs_by_identity<true>(runs_, ids_.data(), owned_, chunk);

@@ -223,7 +223,21 @@ struct ChunkedRuns {
   std::vector<std::vector<std::uint32_t>> buffers;  // one per chunk, capacity kept across rebuilds
   std::vector<std::uint32_t> local_start;           // per particle: its run's start in its chunk's buffer
   std::vector<std::int32_t> length;                 // per (padded) particle: its run's length
+  // Per group of kSimdGroup slots: the nearest and farthest slot its particles' runs may hold (the candidates',
+  // and the group's own), so that a layout can tell whether 16-bit offsets reach them without reading the runs.
+  std::vector<std::uint32_t> lowest, highest;
   std::size_t chunk = 1;
+
+  /// Starts group g's span at its own slots (a list build then widens it by its particles' candidates).
+  void reset_span(std::size_t g) {
+    lowest[g] = static_cast<std::uint32_t>(g * kSimdGroup);
+    highest[g] = static_cast<std::uint32_t>(g * kSimdGroup + kSimdGroup - 1);
+  }
+  /// Widens the spans of the groups of slots [s, s_end) by candidates lowest_candidate .. highest_candidate.
+  void widen_spans(std::size_t s, std::size_t s_end, std::uint32_t lowest_candidate, std::uint32_t highest_candidate) {
+    for (std::size_t g = s / kSimdGroup; g <= (s_end - 1) / kSimdGroup; ++g)
+      lowest[g] = std::min(lowest[g], lowest_candidate), highest[g] = std::max(highest[g], highest_candidate);
+  }
 
   /// The scalar test (SoA, Gather): each candidate in turn.
   template <bool Threaded, class Keep>
@@ -291,6 +305,9 @@ struct ChunkedRuns {
     buffers.resize((n + chunk - 1) / chunk);
     local_start.resize(n);
     length.assign(in.particles.padded(), 0);
+    lowest.resize(in.particles.padded() / kSimdGroup);
+    highest.resize(lowest.size());
+    for (std::size_t g = 0; g < lowest.size(); ++g) reset_span(g);
 #pragma omp parallel if (Threaded)
     for_chunks<Threaded>(n, chunk, [&](std::size_t lo, std::size_t hi) {
       std::vector<std::uint32_t>& buffer = buffers[lo / chunk];
@@ -311,6 +328,11 @@ struct ChunkedRuns {
         });
         std::size_t box_end = s + 1;
         while (box_end < hi && in.column[box_end] == in.column[s] && in.row[box_end] == in.row[s]) ++box_end;
+        std::uint32_t nearest = static_cast<std::uint32_t>(s), farthest = nearest;  // the box's own slot is one
+        for (int k = 0; k < c.boxes; ++k)
+          if (c.range[k][0] < c.range[k][1])
+            nearest = std::min(nearest, c.range[k][0]), farthest = std::max(farthest, c.range[k][1] - 1);
+        widen_spans(s, box_end, nearest, farthest);
         const std::size_t needed = used + c.candidates * (box_end - s) + kSimdGroup;  // + a vector store's overrun
         if (buffer.size() < needed) buffer.resize(2 * needed);
         used = per_box(c, s, box_end, buffer.data(), used);
@@ -797,8 +819,9 @@ inline void sort_runs_by_identity(ChunkedRuns& runs, const std::uint32_t* ids, s
 
 /// Lays the runs of particles [0, n) out as sliced ELLPACK over `padded` slots (whole groups): each group as
 /// wide as its longest run, shorter lists padded with the particle's own slot (masked by length), in the narrow
-/// stream when every entry, and the group's own slots, lie within `reach` slots of its first slot, else in the
-/// wide one (SellLists; tests pass a smaller reach to make groups wide). Returns the number of real entries.
+/// stream when the group's span (ChunkedRuns::lowest, highest: its candidates and its own slots) lies within
+/// `reach` slots of its first slot, else in the wide one (SellLists; tests pass a smaller reach to make groups
+/// wide). Returns the number of real entries.
 template <bool Threaded>
 inline std::size_t lay_out_sell(const ChunkedRuns& runs, std::size_t n, std::size_t padded, std::size_t chunk,
                                 SellLists& lists, std::int32_t reach = kNarrowReach) {
@@ -817,37 +840,29 @@ inline std::size_t lay_out_sell(const ChunkedRuns& runs, std::size_t n, std::siz
   }
   for (std::size_t s = 0; s < n; ++s) real_entries += static_cast<std::size_t>(lists.length[s]);
   lists.narrow.resize(narrow_slots);
-  // Group g's columns, entries counted from `base` (its first slot when narrow), the padding's too.
-  auto fill = [&](std::size_t g, auto* columns, std::size_t base) {
+  // Lane `lane` of group g's columns, entries counted from `base` (its first slot when narrow), the padding's too
+  // (unsigned 32-bit differences: their low 16 bits are a narrow offset's two's complement).
+  auto fill = [&](std::size_t g, std::size_t lane, auto* columns, std::uint32_t base) {
     using Entry = std::remove_reference_t<decltype(*columns)>;
-    const auto entry = [&](std::size_t t) {
-      return static_cast<Entry>(static_cast<std::int64_t>(t) - static_cast<std::int64_t>(base));
-    };
-    const std::size_t width = lists.group[g].width;
-    for (std::size_t lane = 0; lane < kSimdGroup; ++lane) {
-      const std::size_t s = g * kSimdGroup + lane;
-      Entry* column = columns + lane;
-      std::size_t k = 0;
-      if (s < n)
-        for (const std::uint32_t *t = runs.run(s), *end = t + lists.length[s]; t != end; ++t)
-          column[kSimdGroup * k++] = entry(*t);
-      for (; k < width; ++k) column[kSimdGroup * k] = entry(s);  // masked padding
-    }
+    const std::size_t s = g * kSimdGroup + lane, width = lists.group[g].width;
+    Entry* column = columns + lane;
+    std::size_t k = 0;
+    if (s < n)
+      for (const std::uint32_t *t = runs.run(s), *end = t + lists.length[s]; t != end; ++t)
+        column[kSimdGroup * k++] = static_cast<Entry>(*t - base);
+    for (; k < width; ++k) column[kSimdGroup * k] = static_cast<Entry>(static_cast<std::uint32_t>(s) - base);
   };
 #pragma omp parallel if (Threaded)
   for_chunks<Threaded>(padded, chunk, [&](std::size_t lo, std::size_t hi) {
     for (std::size_t g = lo / kSimdGroup; g < hi / kSimdGroup; ++g) {
-      // The group's nearest and farthest slots, its own included (its padding).
-      const std::size_t first = g * kSimdGroup;
-      auto lowest = static_cast<std::uint32_t>(first), highest = static_cast<std::uint32_t>(first + kSimdGroup - 1);
-      for (std::size_t s = first; s < std::min(first + kSimdGroup, n); ++s)
-        for (const std::uint32_t *t = runs.run(s), *end = t + lists.length[s]; t != end; ++t)
-          lowest = std::min(lowest, *t), highest = std::max(highest, *t);
-      if (static_cast<std::int64_t>(highest) - static_cast<std::int64_t>(first) > reach ||
-          static_cast<std::int64_t>(first) - static_cast<std::int64_t>(lowest) > reach)
+      const auto first = static_cast<std::int64_t>(g * kSimdGroup);
+      if (static_cast<std::int64_t>(runs.highest[g]) - first > reach ||
+          first - static_cast<std::int64_t>(runs.lowest[g]) > reach) {
         lists.group[g].wide = true;
-      else
-        fill(g, lists.narrow.data() + lists.group[g].start, first);
+        continue;
+      }
+      std::int16_t* columns = lists.narrow.data() + lists.group[g].start;
+      for (std::size_t lane = 0; lane < kSimdGroup; ++lane) fill(g, lane, columns, static_cast<std::uint32_t>(first));
     }
   });
   std::size_t wide_slots = 0;
@@ -855,7 +870,8 @@ inline std::size_t lay_out_sell(const ChunkedRuns& runs, std::size_t n, std::siz
     if (group.wide) group.start = static_cast<std::uint32_t>(wide_slots), wide_slots += group.width * kSimdGroup;
   lists.wide.resize(wide_slots);
   for (std::size_t g = 0; g < groups; ++g)
-    if (lists.group[g].wide) fill(g, lists.wide.data() + lists.group[g].start, 0);
+    if (lists.group[g].wide)
+      for (std::size_t lane = 0; lane < kSimdGroup; ++lane) fill(g, lane, lists.wide.data() + lists.group[g].start, 0);
   lists.padded_slots = narrow_slots;
   return real_entries;
 }
