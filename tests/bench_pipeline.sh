@@ -116,6 +116,16 @@ if /usr/bin/python3 "$src/bench/ab_tables.py" rounds "$work/kdtree_1.json" --nam
   echo "rounds without --after accepted"; exit 1
 fi
 
+# Two builds timed at once on the two cores, then swapped (here one build against itself): four runs, the pairs'
+# geometric mean; a bad call is refused with exit 2 before any run.
+"$src/bench/paired.sh" 1 "$build/bin/sph-naive" "$build/bin/sph-naive" -s 0.1 -F 2 -f 5 > "$work/paired.txt"
+[ "$(grep -c '^round 1: A on core' "$work/paired.txt")" = 2 ] && grep -q '^geometric mean of B / A over 2 pairs: [0-9.]*$' "$work/paired.txt" ||
+  { echo "paired.sh output"; cat "$work/paired.txt"; exit 1; }
+for bad in "0 $build/bin/sph-naive $build/bin/sph-naive -s 0.1" "1 $work/no-such-rung $build/bin/sph-naive -s 0.1"; do
+  set +e; "$src/bench/paired.sh" $bad > /dev/null 2>&1; rc=$?; set -e
+  [ "$rc" = 2 ] || { echo "paired.sh $bad: exit $rc, not 2"; exit 1; }
+done
+
 # The MPI sweep at tiny sizes (one rep): CSV rows for both studies, the model, both tables, the figure; bad options
 # refused with exit 2 before any run.
 /usr/bin/python3 "$src/bench/mpi.py" "$build" --sizes 0.05,0.04 --weak-h 0.05 --ranks 1,2 --reps 1 \
