@@ -12,11 +12,11 @@
 //
 // Expect: the pair passes 4-8x faster than Gather's; integrate and the rebuild unchanged, so they become
 // the larger share of the step.
-// Measured (results/limit.csv, make sweep SWEEP=large at 9e951f9, one thread on the faster core): 5.4x Gather at
-// 67,600 (force 3.57 -> 0.38 ms per step), 7.7x NoState; 56 M particle-steps/s at 16,900, 61 at 67,600, 47 at
-// 270,400, 36 at 1.08e6. Record loads instead of gathers and the vectorised list build changed no bit (sph-simd
-// writes the same file as at 8b7a341), so the work-precision diagram (results/accuracy_limit_t0.03.csv, at
-// 3b09b9a) still holds: errors equal float NoState's.
+// Measured (results/limit.csv, make sweep SWEEP=large at b164c7e, one thread on the faster core): 5.3x Gather at
+// 67,600 (force 3.5 -> 0.37 ms per step), 7.6x NoState; 60 M particle-steps/s at 16,900, 60 at 67,600, 51 at
+// 270,400, 36 at 1.08e6. Record loads instead of gathers, the vectorised list build and the 16-bit list entries
+// changed no bit (sph-simd writes the same file as at 8b7a341), so the work-precision diagram
+// (results/accuracy_limit_t0.03.csv, at 3b09b9a) still holds: errors equal float NoState's.
 
 #include "variants/soa_lists.hpp"
 
