@@ -830,7 +830,7 @@ inline std::size_t lay_out_sell(const ChunkedRuns& runs, std::size_t n, std::siz
   lists.length.resize(padded, 0);
   lists.group.resize(groups);
   // Every group gets room in the narrow stream (a wide group's stays unused: a few percent of the slots), so that
-  // one pass can test a group's reach and write it while its runs are in cache.
+  // one parallel pass can choose each group's stream from its span and write the narrow ones; the wide ones follow.
   std::size_t narrow_slots = 0, real_entries = 0;
   for (std::size_t g = 0; g < groups; ++g) {
     std::int32_t width = 0;
