@@ -449,6 +449,8 @@ void run_window(benchmark::State& bench, const RungEntry& entry, float h, int th
     bench.counters["listed_per_particle"] = static_cast<double>(after.listed) / static_cast<double>(w.start.n);
     if (after.slots > 0)
       bench.counters["slots_per_particle"] = static_cast<double>(after.slots) / static_cast<double>(w.start.n);
+    if (after.slots > 0 && after.wide_slots)
+      bench.counters["wide_slot_fraction"] = static_cast<double>(*after.wide_slots) / static_cast<double>(after.slots);
     bench.counters["rebuilds_per_step"] = (static_cast<double>(after.rebuilds - before.rebuilds) - loads) / passes;
     bench.counters["bytes_per_particle"] = static_cast<double>(after.bytes) / static_cast<double>(w.start.n);
     bench.counters["list_bytes_per_particle"] = static_cast<double>(after.list_bytes) / static_cast<double>(w.start.n);

@@ -49,14 +49,15 @@ def efficiency(par, one, capacity):
     return par["particle_steps_per_s"] / one["particle_steps_per_s"] / capacity
 
 
-def bytes_per_particle_step(slots):
+def bytes_per_particle_step(slots, wide=0.0):
     """Memory a SIMD-rung step streams per particle if nothing stays in cache (neighbours' records excepted: they
     are the lanes' own records, read again): density reads the lanes' 16-byte records, the list column (2 P: the
-    16-bit offsets of a narrow group; the few wide groups' 4 bytes a slot are left out) and its length and writes rho
+    16-bit offsets of a narrow group; a wide group's 4 bytes a slot count through `wide`) and its length and writes rho
     (24 + 2 P); force reads the records, rho, the length and the list and writes ax, ay (32 + 2 P); integrate-and-check
     reads nine streams and the build positions and writes six and the next step's records (84). The records'
-    refresh after a rebuild is left out. P: list slots per particle, padding included."""
-    return 24 + 32 + 84 + 4 * slots
+    refresh after a rebuild is left out. P: list slots per particle, padding included; wide: the fraction of them
+    in 32-bit columns (4 bytes a slot instead of 2)."""
+    return 24 + 32 + 84 + 4 * slots * (1 + wide)
 
 
 def list_slots(b):
@@ -130,7 +131,8 @@ def findings(points, rungs, sizes, one_thread, capacity, bandwidth, record_ns=No
         split = ", ".join(f"{p} {100 * b.get('s_per_step_' + p, 0) / total:.0f}%" for p in PHASES
                           if b.get("s_per_step_" + p, 0) > 1e-3 * total)
         slots = list_slots(b)
-        roof = bandwidth / bytes_per_particle_step(slots)
+        wide = b.get("wide_slot_fraction", 0.0)
+        roof = bandwidth / bytes_per_particle_step(slots, wide)
         pct = 100 * b["particle_steps_per_s"] / roof
         pair_ns = 1e9 * (b.get("s_per_step_density", 0) + b.get("s_per_step_force", 0)) / b["n"] / slots
         fetch = (f", against {2 * record_ns:.2f} ns for the slot's two record loads alone (sph_probe)"
@@ -140,7 +142,9 @@ def findings(points, rungs, sizes, one_thread, capacity, bandwidth, record_ns=No
                  "close to it: memory bandwidth bounds it")
         out.append(f"- SIMD at n = {sizes[-1]:,}: phase split {split} (the check runs inside integrate); "
                    f"{pct:.0f}% of the memory roof ({roof / 1e6:.0f} M/s = {bandwidth / 1e9:.1f} GB/s over "
-                   f"{bytes_per_particle_step(slots):.0f} B per particle-step at {slots:.1f} slots), {bound}.")
+                   f"{bytes_per_particle_step(slots, wide):.0f} B per particle-step at {slots:.1f} slots"
+                   + (f", {100 * wide:.1f}% of them in 32-bit groups" if "wide_slot_fraction" in b else "")
+                   + f"), {bound}.")
         if "bytes_per_particle" in b:
             lists = b.get("list_bytes_per_particle", 0)
             out.append(f"- Memory at n = {sizes[-1]:,}: {b['bytes_per_particle'] - lists:.0f} bytes per particle "
@@ -169,9 +173,9 @@ def main():
     one_core = ctx.get("one_thread_core", "any")
     capacity = sum(rates) / max(rates) if one_core in ("fastest", "any") else sum(rates) / rates[int(one_core)]
     bandwidth = max(p["triad_GBps"] for p in probes) * 1e9
-    # the figure's roof: the SIMD layout's bytes per particle-step at its longest padded lists
-    slots = [list_slots(b) for (r, t, n), b in points.items() if r == "simd" and "listed_per_particle" in b]
-    roof_bytes = bytes_per_particle_step(max(slots)) if slots else None
+    # the figure's roof: the SIMD layout's most bytes per particle-step over the sizes (longest padded lists)
+    roof_bytes = max((bytes_per_particle_step(list_slots(b), b.get("wide_slot_fraction", 0.0))
+                      for (r, t, n), b in points.items() if r == "simd" and "listed_per_particle" in b), default=None)
     record_ns = min((p["load_ns_per_record"] for p in probes if "load_ns_per_record" in p), default=None)
 
     rungs = []
@@ -187,7 +191,7 @@ def main():
     prov = {k: ctx.get(k, "") for k in ("git_commit", "compiler", "flags", "host_name", "cpu_model", "date")}
     cols = ["rung", "n", "threads", "ns_per_particle_step", "M_particle_steps_per_s", "x_nostate",
             "pct_of_capacity", "neighbours_per_particle", "grid_candidates_per_particle"] + [f"{p}_ms_per_step" for p in PHASES] + [
-            "listed_per_particle", "slots_per_particle", "rebuilds_per_step", "bytes_per_particle", "list_bytes_per_particle", "density_error",
+            "listed_per_particle", "slots_per_particle", "wide_slot_fraction", "rebuilds_per_step", "bytes_per_particle", "list_bytes_per_particle", "density_error",
             "acceleration_error", "naive_f64_acceleration_error", "core_rate", "capacity_rate", "core_rates_before", "core_rates_after", "one_thread_core", "simd_target", "triad_GBps", "roof_bytes_per_particle_step",
             "roof_M_particle_steps_per_s"] + list(prov)
     rows = []
@@ -207,7 +211,7 @@ def main():
             row["pct_of_capacity"] = f"{100 * efficiency(b, one_thread[(r, n)], capacity):.0f}"
         for p in PHASES:
             row[f"{p}_ms_per_step"] = f"{1e3 * b.get('s_per_step_' + p, 0):.4f}"
-        for k in ("listed_per_particle", "slots_per_particle", "rebuilds_per_step", "bytes_per_particle", "list_bytes_per_particle",
+        for k in ("listed_per_particle", "slots_per_particle", "wide_slot_fraction", "rebuilds_per_step", "bytes_per_particle", "list_bytes_per_particle",
                   "density_error", "acceleration_error", "naive_f64_acceleration_error", "neighbours_per_particle",
                   "grid_candidates_per_particle", "core_rate", "capacity_rate"):
             if k in b:

@@ -13,6 +13,7 @@
 #pragma once
 
 #include <cstddef>
+#include <optional>
 
 #include "params.hpp"
 
@@ -40,12 +41,13 @@ struct SkinRule {
 
 /// What a neighbour-list rung reports of its traversal (the benchmark records it per point).
 struct ListStats {
-  std::size_t listed = 0;      // entries in the lists now (a half list holds each pair once, a full list twice)
-  std::size_t slots = 0;       // entries the pair kernels walk: listed, plus sliced ELLPACK's padding (0: not reported)
-  long long rebuilds = 0;      // list builds since construction (load included)
-  long long force_passes = 0;  // compute_forces calls since construction
-  std::size_t bytes = 0;       // the rung's memory for particles, sort buffers and lists
-  std::size_t list_bytes = 0;  // of which the lists and their build buffers
+  std::size_t listed = 0;  // entries in the lists now (a half list holds each pair once, a full list twice)
+  std::size_t slots = 0;   // entries the pair kernels walk: listed, plus sliced ELLPACK's padding (0: not reported)
+  std::optional<std::size_t> wide_slots;  // of the slots, those in 32-bit columns (SIMD's wide groups), where reported
+  long long rebuilds = 0;                 // list builds since construction (load included)
+  long long force_passes = 0;             // compute_forces calls since construction
+  std::size_t bytes = 0;                  // the rung's memory for particles, sort buffers and lists
+  std::size_t list_bytes = 0;             // of which the lists and their build buffers
 };
 
 }  // namespace sph

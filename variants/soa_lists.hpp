@@ -516,6 +516,7 @@ class SoaListRung final : public Simulation<float> {
     ListStats stats = stats_;
     stats.listed = traversal_.listed();
     stats.slots = traversal_.slots();
+    if constexpr (requires { traversal_.wide_slots(); }) stats.wide_slots = traversal_.wide_slots();
     std::size_t bytes = 0;
     for (const std::vector<float>* f :
          {&current_.x, &current_.y, &current_.vx, &current_.vy, &current_.vxh, &current_.vyh, &current_.ax,
@@ -944,6 +945,7 @@ struct SellTraversalT {
   }
   [[nodiscard]] std::size_t listed() const { return real_entries; }
   [[nodiscard]] std::size_t slots() const { return lists.slots(); }  // padded columns included
+  [[nodiscard]] std::size_t wide_slots() const { return lists.wide.size(); }
   [[nodiscard]] std::size_t bytes() const { return lists.bytes() + records.capacity() * sizeof(float) + runs.bytes(); }
 };
 
