@@ -52,10 +52,10 @@ struct SellLists {
   std::vector<std::int32_t> wide;    // the wide groups' columns: slots
   std::vector<Group> group;
   std::vector<std::int32_t> length;  // one per (padded) particle: its real list length
-  std::size_t padded_slots = 0;      // all groups' columns: entries and padding
   [[nodiscard]] std::size_t groups() const { return group.size(); }
   [[nodiscard]] std::size_t width(std::size_t g) const { return group[g].width; }
-  [[nodiscard]] std::size_t slots() const { return padded_slots; }
+  /// All groups' columns, entries and padding: the narrow stream's size, since it has room for every group.
+  [[nodiscard]] std::size_t slots() const { return narrow.size(); }
   /// The slot of entry k of lane l's list in group g.
   [[nodiscard]] std::size_t neighbour(std::size_t g, std::size_t l, std::size_t k) const {
     const std::size_t at = group[g].start + k * kSimdGroup + l;

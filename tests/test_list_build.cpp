@@ -42,6 +42,15 @@ struct BuildFixture {
   [[nodiscard]] ListBuildInput input() const { return {particles, boxes, box_start, column, row, r2}; }
 };
 
+// `count` particles uniformly at random in [0, 0.2]^2, lists within 0.02 (about 10 candidates a box).
+BuildFixture random_square(unsigned seed, int count) {
+  std::vector<float> x, y;
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+  for (int i = 0; i < count; ++i) x.push_back(0.2f * unit(rng)), y.push_back(0.2f * unit(rng));
+  return BuildFixture(x, y, 0.02f);
+}
+
 // Both builds on the same sorted state: the runs must be equal, entry by entry.
 void expect_same_runs(const BuildFixture& f, const char* what) {
   ChunkedRuns scalar, vectorised;
@@ -104,11 +113,7 @@ TEST(ListBuild, VectorisedBuildGivesTheScalarBuildsListsInOrder) {
 // The check itself: a build that drops one kept candidate (here: the scalar build with a narrower radius) must be
 // told apart.
 TEST(ListBuild, EquivalenceCheckRejectsADifferentBuild) {
-  std::vector<float> x, y;
-  std::mt19937 rng(3);
-  std::uniform_real_distribution<float> unit(0.0f, 1.0f);
-  for (int i = 0; i < 500; ++i) x.push_back(0.2f * unit(rng)), y.push_back(0.2f * unit(rng));
-  BuildFixture f(x, y, 0.02f);
+  const BuildFixture f = random_square(3, 500);
   ChunkedRuns wide, narrow;
   wide.collect_full_vectorised<false>(f.input(), 16 * kSimdGroup);
   ListBuildInput smaller = f.input();
@@ -189,11 +194,7 @@ TEST(ListBuild, NarrowAndWideGroupsGiveTheSameListsAndSums) {
 
 // The layout check itself: a narrow entry moved to another slot must be told apart.
 TEST(ListBuild, LayoutCheckRejectsAWrongEntry) {
-  std::vector<float> x, y;
-  std::mt19937 rng(5);
-  std::uniform_real_distribution<float> unit(0.0f, 1.0f);
-  for (int i = 0; i < 300; ++i) x.push_back(0.2f * unit(rng)), y.push_back(0.2f * unit(rng));
-  BuildFixture f(x, y, 0.02f);
+  const BuildFixture f = random_square(5, 300);
   ChunkedRuns runs;
   runs.collect_full_vectorised<false>(f.input(), 4 * kSimdGroup);
   SellLists lists;

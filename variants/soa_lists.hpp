@@ -873,7 +873,6 @@ inline std::size_t lay_out_sell(const ChunkedRuns& runs, std::size_t n, std::siz
   for (std::size_t g = 0; g < groups; ++g)
     if (lists.group[g].wide)
       for (std::size_t lane = 0; lane < kSimdGroup; ++lane) fill(g, lane, lists.wide.data() + lists.group[g].start, 0);
-  lists.padded_slots = narrow_slots;
   return real_entries;
 }
 
