@@ -85,7 +85,7 @@ def findings(points, rungs, sizes, one_thread, capacity, bandwidth, record_ns=No
               for n in sizes if ("nostate", 1, n) in points and n in best]
     if ratios:
         out.append("- Over NoState (the report's best serial code), one thread: " + ", ".join(ratios) + ".")
-    ladder = [("nostate", "verlet"), ("verlet", "soa"), ("soa", "gather"), ("gather", "simd")]
+    ladder = [("nostate", "verlet"), ("verlet", "soa"), ("soa", "gather"), ("gather", "simd"), ("simdpar", "rows")]
     for n in sizes:
         steps = []
         for parent, child in ladder:
@@ -117,16 +117,19 @@ def findings(points, rungs, sizes, one_thread, capacity, bandwidth, record_ns=No
             verdict = ("met" if big and min(big) >= 95 else "not met") + " (>= 95% at n >= 67,600)"
             out.append(f"- `{r}` on {top} threads, speedup over its own one-thread rate against the capacity measured "
                        f"next to each timing: {cells}; {verdict}.")
-    gated = [(n, points[(r, 1, n)]) for r in ("simd",) for n in sizes if (r, 1, n) in points]
-    gated = [(n, b) for n, b in gated if "naive_f64_acceleration_error" in b]
-    if gated:
-        cells = ", ".join(f"{b['acceleration_error']:.2g} against float Naive's {b['naive_f64_acceleration_error']:.2g} "
-                          f"at n = {n:,}" for n, b in gated)
-        out.append("- Accuracy on the timed state (f64 gate: error against the double-precision reference, "
-                   f"acceleration relative to the pair-force scale): SIMD {cells}; densities within "
-                   f"{max(b['density_error'] for _, b in gated):.2g}.")
-    if ("simd", 1, sizes[-1]) in points:
-        b = points[("simd", 1, sizes[-1])]
+    for r in ("simd", "rows"):
+        gated = [(n, points[(r, 1, n)]) for n in sizes if (r, 1, n) in points]
+        gated = [(n, b) for n, b in gated if "naive_f64_acceleration_error" in b]
+        if gated:
+            cells = ", ".join(f"{b['acceleration_error']:.2g} against float Naive's "
+                              f"{b['naive_f64_acceleration_error']:.2g} at n = {n:,}" for n, b in gated)
+            out.append("- Accuracy on the timed state (f64 gate: error against the double-precision reference, "
+                       f"acceleration relative to the pair-force scale): `{r}` {cells}; densities within "
+                       f"{max(b['density_error'] for _, b in gated):.2g}.")
+    for r in ("simd", "rows"):
+        if (r, 1, sizes[-1]) not in points:
+            continue
+        b = points[(r, 1, sizes[-1])]
         total = sum(b.get("s_per_step_" + p, 0) for p in PHASES)
         split = ", ".join(f"{p} {100 * b.get('s_per_step_' + p, 0) / total:.0f}%" for p in PHASES
                           if b.get("s_per_step_" + p, 0) > 1e-3 * total)
@@ -140,12 +143,12 @@ def findings(points, rungs, sizes, one_thread, capacity, bandwidth, record_ns=No
         bound = (f"far below it, so memory bandwidth is not what bounds it: the pair kernels' instructions are "
                  f"({pair_ns:.2f} ns per list slot in density and force together{fetch})" if pct < 50 else
                  "close to it: memory bandwidth bounds it")
-        out.append(f"- SIMD at n = {sizes[-1]:,}: phase split {split} (the check runs inside integrate); "
+        out.append(f"- `{r}` at n = {sizes[-1]:,}, one thread: phase split {split} (the check runs inside integrate); "
                    f"{pct:.0f}% of the memory roof ({roof / 1e6:.0f} M/s = {bandwidth / 1e9:.1f} GB/s over "
                    f"{bytes_per_particle_step(slots, wide):.0f} B per particle-step at {slots:.1f} slots"
                    + (f", {100 * wide:.1f}% of them in 32-bit groups" if "wide_slot_fraction" in b else "")
                    + f"), {bound}.")
-        if "bytes_per_particle" in b:
+        if "bytes_per_particle" in b and r == "simd":
             lists = b.get("list_bytes_per_particle", 0)
             out.append(f"- Memory at n = {sizes[-1]:,}: {b['bytes_per_particle'] - lists:.0f} bytes per particle "
                        f"plus {lists:.0f} for the lists and their build buffers (target: <= 100 plus the lists).")
@@ -182,7 +185,7 @@ def main():
     for r, _, _ in points:
         if r not in rungs:
             rungs.append(r)
-    order = ["nostate", "parbin", "verlet", "soa", "gather", "simd", "simdpar"]
+    order = ["nostate", "parbin", "verlet", "soa", "gather", "simd", "simdpar", "rows"]
     rungs.sort(key=lambda r: order.index(r) if r in order else 99)
     sizes = sorted({n for _, _, n in points})
     nostate = {n: b for (r, t, n), b in points.items() if r == "nostate" and t == 1}

@@ -1,5 +1,5 @@
 // Space-filling curves over a grid of boxes: the Z-order (Morton) and Hilbert orders, and the dense rank
-// of every box along one of them.
+// of every box along one of them; and the plain row-by-row order they are compared against.
 //
 // A curve of order `bits` visits every cell of the 2^bits x 2^bits square once; position d along it
 // decodes to a cell (column, row). A grid of columns x rows boxes sits in the smallest such square, and
@@ -69,6 +69,18 @@ std::vector<std::uint32_t> rank_along_curve(int columns, int rows, Cell&& cell) 
     if (c < static_cast<std::uint32_t>(columns) && r < static_cast<std::uint32_t>(rows))
       rank[static_cast<std::size_t>(c) * rows + r] = next++;
   }
+  return rank;
+}
+
+/// rank[column * rows + row] = row * columns + column: the boxes row by row, the order of a raster scan (not a
+/// space-filling curve). A box's 3 x 3 neighbourhood is then three runs of consecutive ranks, one box row apart:
+/// the window of memory that a pass over the sorted particles keeps reading is three box rows wide, however many
+/// rows there are.
+inline std::vector<std::uint32_t> row_major_ranks(int columns, int rows) {
+  std::vector<std::uint32_t> rank(static_cast<std::size_t>(columns) * static_cast<std::size_t>(rows), 0);
+  for (int c = 0; c < columns; ++c)
+    for (int r = 0; r < rows; ++r)
+      rank[static_cast<std::size_t>(c) * rows + r] = static_cast<std::uint32_t>(r) * columns + c;
   return rank;
 }
 

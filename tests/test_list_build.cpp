@@ -16,14 +16,15 @@ namespace {
 
 struct BuildFixture {
   SoaParticles particles;
-  MortonRanks boxes;
+  BoxRanks boxes;
   std::vector<std::uint32_t> box_start;
   std::vector<std::int32_t> column, row;
   float r2;
 
   // Sorts the positions by box rank (as SoaListRung::rebuild does) and keeps what a Traversal is given.
-  BuildFixture(const std::vector<float>& xs, const std::vector<float>& ys, float radius)
-      : boxes(radius), r2(radius * radius) {
+  BuildFixture(const std::vector<float>& xs, const std::vector<float>& ys, float radius,
+               BoxOrder box_order = BoxOrder::z_order)
+      : boxes(radius, box_order), r2(radius * radius) {
     const std::size_t n = xs.size();
     std::vector<std::size_t> order(n);
     for (std::size_t i = 0; i < n; ++i) order[i] = i;
@@ -204,6 +205,44 @@ TEST(ListBuild, LayoutCheckRejectsAWrongEntry) {
   while (runs.length[s] == 0) ++s;
   lists.narrow[lists.group[s / kSimdGroup].start + s % kSimdGroup] += 1;  // its first entry, one slot on
   EXPECT_FALSE(lists_hold_runs(lists, runs, f.particles.n));
+}
+
+// The farthest any listed neighbour sits from its particle in slots, and the most particles in three consecutive box
+// rows: Rows' claim (variants/rows.cpp) is that the first never exceeds the second.
+std::pair<std::size_t, std::size_t> reach_and_three_rows(const BuildFixture& f, const ChunkedRuns& runs) {
+  std::size_t reach = 0;
+  for (std::size_t s = 0; s < f.particles.n; ++s)
+    for (std::int32_t k = 0; k < runs.length[s]; ++k) {
+      const std::size_t t = runs.run(s)[k];
+      reach = std::max(reach, t > s ? t - s : s - t);
+    }
+  std::vector<std::size_t> in_row(static_cast<std::size_t>(f.boxes.columns()) + 2, 0);
+  for (std::size_t s = 0; s < f.particles.n; ++s) ++in_row[static_cast<std::size_t>(f.row[s]) + 1];
+  std::size_t three = 0;
+  for (std::size_t r = 1; r + 1 < in_row.size(); ++r)
+    three = std::max(three, in_row[r - 1] + in_row[r] + in_row[r + 1]);
+  return {reach, three};
+}
+
+// Rows sorts box row by box row, so a particle's neighbours are within three box rows of slots of it; along the
+// Z-order curve (the other rungs) the quadrant boundaries put some neighbours much farther, so the same bound must
+// fail there (the check can fail).
+TEST(ListBuild, RowOrderKeepsEveryNeighbourWithinThreeBoxRowsOfSlots) {
+  std::vector<float> x, y;
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+  for (int i = 0; i < 20000; ++i) x.push_back(unit(rng)), y.push_back(unit(rng));  // 50 x 50 boxes, 8 a box
+  for (BoxOrder order : {BoxOrder::rows, BoxOrder::z_order}) {
+    const BuildFixture f(x, y, 0.02f, order);
+    ChunkedRuns runs;
+    runs.collect_full_vectorised<false>(f.input(), 16 * kSimdGroup);
+    const auto [reach, three_rows] = reach_and_three_rows(f, runs);
+    if (order == BoxOrder::rows) {
+      EXPECT_LE(reach, three_rows);
+    } else {
+      EXPECT_GT(reach, 4 * three_rows) << "Z-order should put some neighbours far apart in memory";
+    }
+  }
 }
 
 }  // namespace

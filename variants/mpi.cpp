@@ -544,7 +544,7 @@ class SlabRung final : public Simulation<float> {
 
   Params params_;
   SkinRule skin_;
-  MortonRanks boxes_;
+  BoxRanks boxes_;
   Ranks& ranks_;
   float mass_ = 1;
   std::size_t total_ = 0;  // particles over all ranks

@@ -45,6 +45,7 @@ sph_rung(gather Gather serial soa after float naive "SoA with full lists: each p
 sph_rung(simd SIMD serial gather after float f64 "Gather vectorised with Google Highway over sliced-ELLPACK lists (16-bit offsets where they fit): one 16-byte record load per neighbour, rsqrt/rcp estimates and a Newton step, FMA; a vectorised list build")
 sph_rung(simdpar SimdPar parallel simd after float f64 "SIMD on every core: one contiguous range of particles per thread, resized by its measured rate; the rebuild parallel too")
 sph_rung(idorder IdOrder parallel simdpar after float f64 "SimdPar with every neighbour list sorted by the neighbours' original indices, so no sum depends on memory order")
+sph_rung(rows Rows parallel simdpar after float f64 "SimdPar with the boxes numbered row by row instead of along a Z-order curve: every neighbour within three box rows of memory, a window one core's cache holds at a million particles")
 
 # Past one machine: distributed memory (README "On many machines: MPI"). sph-mpi runs under mpirun.
 sph_rung(mpi MPI parallel idorder after float f64 "IdOrder on slabs of grid columns, one per MPI rank: ghosts every step, migration at each rebuild, IdOrder's bits at any rank count")

@@ -1,6 +1,7 @@
-// The structure-of-arrays neighbour-list family (after the report): SoA, Gather, SIMD and SimdPar share
-// this implementation and differ only in their Traversal (how lists are stored and walked) and in whether
-// the passes run on threads. Each rung's file states its delta; this header is the machinery.
+// The structure-of-arrays neighbour-list family (after the report): SoA, Gather, SIMD, SimdPar, IdOrder and Rows
+// share this implementation and differ only in their Traversal (how lists are stored and walked), in whether the
+// passes run on threads, and in the order of the boxes (Rows). Each rung's file states its delta; this header is
+// the machinery.
 //
 // Storage: float arrays x, y, vx, vy, vxh, vyh, ax, ay, rho (each particle's fields in nine streams, not one
 // 36-byte record), the original index of every slot, and the positions at the last list build. Arrays are
@@ -8,8 +9,8 @@
 // loads of a last, partial group stay inside them.
 //
 // Rebuild (when the skin rule fires, common/verlet_skin.hpp): the particles are sorted by box along a
-// Z-order curve (boxes of side R = h (1 + skin), MortonRanks below), a stable counting sort, so that a
-// particle's neighbours sit near it in memory; then the Traversal builds its lists by scanning the 3 x 3
+// Z-order curve (boxes of side R = h (1 + skin), BoxRanks below; Rows: row by row), a stable counting sort, so
+// that a particle's neighbours sit near it in memory; then the Traversal builds its lists by scanning the 3 x 3
 // boxes around each particle. Both passes are deterministic functions of the previous order, so the
 // lists, and with them every sum, are the same at any thread count.
 //
@@ -45,12 +46,19 @@
 
 namespace sph {
 
-/// Boxes of side >= R numbered by their rank along a Z-order curve: dense indices 0 .. columns * rows - 1
-/// (no power-of-two padding, unlike the Morton rung's index space), computed once per grid.
-class MortonRanks {
+/// How the family numbers its boxes, and so sorts its particles: along a Z-order curve (SoA .. SimdPar), or
+/// row by row (Rows: a particle's neighbours then lie in three runs of memory one box row apart, a window of
+/// three box rows that stays in one core's cache however many rows there are).
+enum class BoxOrder { z_order, rows };
+
+/// Boxes of side >= R numbered densely, 0 .. columns * rows - 1, in the given order (for Z-order, no
+/// power-of-two padding, unlike the Morton rung's index space), computed once per grid.
+class BoxRanks {
  public:
-  explicit MortonRanks(float radius)
-      : grid_(radius), rank_(rank_along_curve(grid_.columns(), grid_.rows(), morton_cell)) {}
+  explicit BoxRanks(float radius, BoxOrder order = BoxOrder::z_order)
+      : grid_(radius),
+        rank_(order == BoxOrder::rows ? row_major_ranks(grid_.columns(), grid_.rows())
+                                      : rank_along_curve(grid_.columns(), grid_.rows(), morton_cell)) {}
   [[nodiscard]] int columns() const { return grid_.columns(); }
   [[nodiscard]] std::size_t boxes() const { return rank_.size(); }
   [[nodiscard]] int column_of(float x) const { return grid_.column_of(x); }
@@ -61,7 +69,7 @@ class MortonRanks {
 
  private:
   GridGeometry grid_;                // sizes, clamping and the rounding budget (common/grid.hpp)
-  std::vector<std::uint32_t> rank_;  // column * rows + row -> rank along the curve
+  std::vector<std::uint32_t> rank_;  // column * rows + row -> rank in the order
 };
 
 /// The particles as nine float streams (plus ids and build positions), padded to whole groups.
@@ -192,7 +200,7 @@ inline void for_my_share(AdaptivePartition& partition, Body&& body) {
 /// box starts in rank order, and the list radius squared.
 struct ListBuildInput {
   const SoaParticles& particles;
-  const MortonRanks& boxes;
+  const BoxRanks& boxes;
   const std::vector<std::uint32_t>& box_start;
   const std::vector<std::int32_t>& column;
   const std::vector<std::int32_t>& row;
@@ -289,7 +297,7 @@ struct ChunkedRuns {
   [[nodiscard]] const std::uint32_t* run(std::size_t s) const { return buffers[s / chunk].data() + local_start[s]; }
   [[nodiscard]] std::uint32_t* run(std::size_t s) { return buffers[s / chunk].data() + local_start[s]; }
   [[nodiscard]] std::size_t bytes() const {
-    std::size_t total = (local_start.capacity() + length.capacity()) * 4;
+    std::size_t total = (local_start.capacity() + length.capacity() + lowest.capacity() + highest.capacity()) * 4;
     for (const auto& b : buffers) total += b.capacity() * 4;
     return total;
   }
@@ -358,11 +366,11 @@ inline void build_csr(const ListBuildInput& in, std::size_t chunk, Keep&& keep, 
   });
 }
 
-template <class Traversal, bool Threaded>
+template <class Traversal, bool Threaded, BoxOrder Order = BoxOrder::z_order>
 class SoaListRung final : public Simulation<float> {
  public:
   explicit SoaListRung(const RungConfig& config)
-      : params_(config.params), skin_(config.params), boxes_(static_cast<float>(skin_.box_side)) {}
+      : params_(config.params), skin_(config.params), boxes_(static_cast<float>(skin_.box_side), Order) {}
 
   void load(const ParticleState<float>& state) override {
     mass_ = state.mass;
@@ -645,7 +653,7 @@ class SoaListRung final : public Simulation<float> {
 
   Params params_;
   SkinRule skin_;
-  MortonRanks boxes_;
+  BoxRanks boxes_;
   float mass_ = 1;
   SoaParticles current_;
   Traversal traversal_;
