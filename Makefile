@@ -81,6 +81,8 @@ plots: deps-plots
 	$(call draw,$(FROM)/validation_dam_mm.csv,plots/validation.py $(FROM) --to $(TO))
 	$(call draw,$(FROM)/validation_simdpar/validation_dam_mm.csv,plots/validation.py $(FROM)/validation_simdpar \
 	  --to $(TO)/validation_simdpar)
+	$(call draw,$(FROM)/validation_rows/validation_dam_mm.csv,plots/validation.py $(FROM)/validation_rows \
+	  --to $(TO)/validation_rows)
 	$(call draw,$(FROM)/cachegrind/summary.csv,plots/cachegrind.py $(FROM)/cachegrind/summary.csv \
 	  -o $(TO)/cachegrind.png)
 	$(call draw,$(FROM)/convergence.csv,plots/convergence.py $(FROM)/convergence.csv -o $(TO)/convergence.png)
