@@ -5,7 +5,8 @@
 // to the rate each thread measured, so that a core that delivers less (this VM's two cores differ, and which is
 // slower changes: results/limit_cores.json) gets less and neither waits for the other at the barrier; a fixed split
 // of equal halves would be capped by the slower core. The rebuild (the counting sort with per-thread histograms,
-// the permutation, the list build) runs on static blocks, each core rebuilding what it last wrote. With full lists
+// the permutation, the list build) follows the same ranges, each core rebuilding what it last wrote (equal static
+// blocks until 779e1bf). With full lists
 // every thread writes only its own particles: no colouring, no atomics, and the same bits at 1, 2, 3 or 4 threads
 // (tests/test_parallel.cpp).
 //

@@ -23,9 +23,10 @@
 // contiguous range of particles, resized before each force pass in proportion to the rate each thread measured
 // (AdaptivePartition below), so a core that runs slower (this VM's cores differ, and which is slower changes:
 // results/limit_cores.json) gets less instead of holding the other at the barrier. The rebuild's passes (sort,
-// permutation, list build) split the particles into static blocks of chunks, so that each core mostly rebuilds
-// what it last wrote. A pass writes only its own particles, so there are no races and no colouring; ranges and
-// chunk boundaries do not change any result.
+// permutation, list build) give each thread the chunks that start in its range of the same partition (for_chunks),
+// so that each core rebuilds what it last wrote, and the slower core less (until 779e1bf: equal static blocks,
+// which held the rebuild, a third of the step, to the slower core). A pass writes only its own particles, so there are
+// no races and no colouring; ranges and chunk boundaries do not change any result.
 #pragma once
 
 #include <omp.h>
@@ -93,20 +94,6 @@ struct SoaParticles {
     y0.resize(count);
   }
 };
-
-/// Runs body(begin, end) over [0, n) in chunks: on the threads of the enclosing parallel region, each thread one
-/// contiguous block of chunks (static: the cores share no cache, so a thread should rebuild the particles it last
-/// wrote), when Threaded; else in order on the calling thread.
-template <bool Threaded, class Body>
-inline void for_chunks(std::size_t n, std::size_t chunk, Body&& body) {
-  const std::size_t chunks = (n + chunk - 1) / chunk;
-  if constexpr (Threaded) {
-#pragma omp for schedule(static)
-    for (std::size_t c = 0; c < chunks; ++c) body(c * chunk, std::min(n, (c + 1) * chunk));
-  } else {
-    for (std::size_t c = 0; c < chunks; ++c) body(c * chunk, std::min(n, (c + 1) * chunk));
-  }
-}
 
 /// Each thread's share of the step's passes: one contiguous range of particles (whole groups) per thread,
 /// the same range in every pass, so that a thread mostly reads what it wrote itself in the pass before (the
@@ -196,6 +183,30 @@ inline void for_my_share(AdaptivePartition& partition, Body&& body) {
   partition.charge(t, omp_get_wtime() - start);
 }
 
+/// Runs body(begin, end) over [0, n) in chunks: on the threads of the enclosing parallel region, each thread one
+/// contiguous block of chunks when Threaded (the cores share no cache, so a thread should rebuild the particles it
+/// last wrote), else in order on the calling thread. The blocks follow `split`, the step's measured ranges, when
+/// it is given for this many threads (each thread the chunks that start in its range: a slower core rebuilds less,
+/// and the particles its step passes wrote); else they are equal (static). Ends with a barrier when Threaded.
+template <bool Threaded, class Body>
+inline void for_chunks(std::size_t n, std::size_t chunk, Body&& body, const AdaptivePartition* split = nullptr) {
+  const std::size_t chunks = (n + chunk - 1) / chunk;
+  if constexpr (Threaded) {
+    if (split != nullptr && split->threads() == omp_get_num_threads()) {
+      const int t = omp_get_thread_num();
+      const std::size_t first = (split->begin(t) + chunk - 1) / chunk;
+      const std::size_t last = std::min(chunks, (split->end(t) + chunk - 1) / chunk);
+      for (std::size_t c = first; c < last; ++c) body(c * chunk, std::min(n, (c + 1) * chunk));
+#pragma omp barrier
+      return;
+    }
+#pragma omp for schedule(static)
+    for (std::size_t c = 0; c < chunks; ++c) body(c * chunk, std::min(n, (c + 1) * chunk));
+  } else {
+    for (std::size_t c = 0; c < chunks; ++c) body(c * chunk, std::min(n, (c + 1) * chunk));
+  }
+}
+
 /// What a Traversal is given to build its lists: the sorted particles, each one's box (column, row), the
 /// box starts in rank order, and the list radius squared.
 struct ListBuildInput {
@@ -205,6 +216,7 @@ struct ListBuildInput {
   const std::vector<std::int32_t>& column;
   const std::vector<std::int32_t>& row;
   float r2_list;
+  const AdaptivePartition* split = nullptr;  // which thread builds which chunks (for_chunks); null: equal blocks
 };
 
 /// Calls visit(b) for each of the (up to) 3 x 3 boxes around slot s's box, in a fixed order.
@@ -317,36 +329,39 @@ struct ChunkedRuns {
     highest.resize(lowest.size());
     for (std::size_t g = 0; g < lowest.size(); ++g) reset_span(g);
 #pragma omp parallel if (Threaded)
-    for_chunks<Threaded>(n, chunk, [&](std::size_t lo, std::size_t hi) {
-      std::vector<std::uint32_t>& buffer = buffers[lo / chunk];
-      std::size_t used = 0;
-      std::size_t s = lo;
-      while (s < hi) {
-        // The particles of one box are consecutive (sorted by box) and share their 3 x 3 candidate boxes:
-        // look the boxes up once per box, not once per particle. The lookups (rank, then box start, then
-        // the candidates' positions) are a chain of dependent loads, which is what a rebuild waits on.
-        CandidateRanges c;
-        for_each_candidate_box(in, s, [&](std::uint32_t b) {
-          const std::uint32_t first = in.box_start[b], last = in.box_start[b + 1];
-          c.candidates += last - first;
-          if (c.boxes > 0 && c.range[c.boxes - 1][1] == first)  // next along the curve: one range
-            c.range[c.boxes - 1][1] = last;
-          else
-            c.range[c.boxes][0] = first, c.range[c.boxes][1] = last, ++c.boxes;
-        });
-        std::size_t box_end = s + 1;
-        while (box_end < hi && in.column[box_end] == in.column[s] && in.row[box_end] == in.row[s]) ++box_end;
-        std::uint32_t nearest = static_cast<std::uint32_t>(s), farthest = nearest;  // the box's own slot is one
-        for (int k = 0; k < c.boxes; ++k)
-          if (c.range[k][0] < c.range[k][1])
-            nearest = std::min(nearest, c.range[k][0]), farthest = std::max(farthest, c.range[k][1] - 1);
-        widen_spans(s, box_end, nearest, farthest);
-        const std::size_t needed = used + c.candidates * (box_end - s) + kSimdGroup;  // + a vector store's overrun
-        if (buffer.size() < needed) buffer.resize(2 * needed);
-        used = per_box(c, s, box_end, buffer.data(), used);
-        s = box_end;
-      }
-    });
+    for_chunks<Threaded>(
+        n, chunk,
+        [&](std::size_t lo, std::size_t hi) {
+          std::vector<std::uint32_t>& buffer = buffers[lo / chunk];
+          std::size_t used = 0;
+          std::size_t s = lo;
+          while (s < hi) {
+            // The particles of one box are consecutive (sorted by box) and share their 3 x 3 candidate boxes:
+            // look the boxes up once per box, not once per particle. The lookups (rank, then box start, then
+            // the candidates' positions) are a chain of dependent loads, which is what a rebuild waits on.
+            CandidateRanges c;
+            for_each_candidate_box(in, s, [&](std::uint32_t b) {
+              const std::uint32_t first = in.box_start[b], last = in.box_start[b + 1];
+              c.candidates += last - first;
+              if (c.boxes > 0 && c.range[c.boxes - 1][1] == first)  // next along the curve: one range
+                c.range[c.boxes - 1][1] = last;
+              else
+                c.range[c.boxes][0] = first, c.range[c.boxes][1] = last, ++c.boxes;
+            });
+            std::size_t box_end = s + 1;
+            while (box_end < hi && in.column[box_end] == in.column[s] && in.row[box_end] == in.row[s]) ++box_end;
+            std::uint32_t nearest = static_cast<std::uint32_t>(s), farthest = nearest;  // the box's own slot is one
+            for (int k = 0; k < c.boxes; ++k)
+              if (c.range[k][0] < c.range[k][1])
+                nearest = std::min(nearest, c.range[k][0]), farthest = std::max(farthest, c.range[k][1] - 1);
+            widen_spans(s, box_end, nearest, farthest);
+            const std::size_t needed = used + c.candidates * (box_end - s) + kSimdGroup;  // + a vector store's overrun
+            if (buffer.size() < needed) buffer.resize(2 * needed);
+            used = per_box(c, s, box_end, buffer.data(), used);
+            s = box_end;
+          }
+        },
+        in.split);
   }
 };
 
@@ -394,9 +409,9 @@ class SoaListRung final : public Simulation<float> {
     PhaseStopwatch watch(times);
     ++stats_.force_passes;
     checked_ = false;
-    if (skin_.needs_rebuild(largest_displacement2_)) rebuild(watch);
     share_.prepare(current_.padded(), Threaded ? omp_get_max_threads() : 1);
-    share_.rebalance();
+    share_.rebalance();  // before a rebuild, whose passes follow the same ranges
+    if (skin_.needs_rebuild(largest_displacement2_)) rebuild(watch);
     const KernelConstants<float> K(mass_, params_);
     traversal_.forces(current_, K, share_, watch, std::bool_constant<Threaded>{});
   }
@@ -573,6 +588,11 @@ class SoaListRung final : public Simulation<float> {
     // (first touch and reuse on its own core; this VM's cores share no cache).
     const int threads = Threaded ? omp_get_max_threads() : 1;
     const auto team = static_cast<std::size_t>(threads);
+    // Every pass of the rebuild gives each thread its range of the step's partition (measured rates): a slower
+    // core rebuilds less, and mostly the particles its own step passes wrote.
+    share_.prepare(p.padded(), threads);
+    const AdaptivePartition* split = Threaded ? &share_ : nullptr;
+    auto first_slot = [&](std::size_t t) { return std::min(n, Threaded ? share_.begin(static_cast<int>(t)) : n * t); };
     std::vector<std::uint32_t>& rank = scratch_ids_;  // each slot's box rank (scratch until the permutation)
     rank.resize(n);
     box_counts_.resize(team * boxes);
@@ -582,7 +602,7 @@ class SoaListRung final : public Simulation<float> {
 #pragma omp parallel if (Threaded) num_threads(threads)
     {
       const auto t = static_cast<std::size_t>(Threaded ? omp_get_thread_num() : 0);
-      const std::size_t lo = n * t / team, hi = n * (t + 1) / team;
+      const std::size_t lo = first_slot(t), hi = t + 1 == team ? n : first_slot(t + 1);
       for (std::size_t s = lo; s < hi; ++s) {
         column_[s] = boxes_.column_of(p.x[s]);
         row_[s] = boxes_.column_of(p.y[s]);
@@ -594,7 +614,7 @@ class SoaListRung final : public Simulation<float> {
         // Thread t's boxes: from its first particle's box (kept increasing) to the next thread's.
         for (std::size_t u = 1; u < team; ++u)
           block_[u] =
-              std::max(block_[u - 1], n * u / team < n ? rank[n * u / team] : static_cast<std::uint32_t>(boxes));
+              std::max(block_[u - 1], first_slot(u) < n ? rank[first_slot(u)] : static_cast<std::uint32_t>(boxes));
         block_[team] = static_cast<std::uint32_t>(boxes);
       }
       const std::size_t b_lo = block_[t], b_hi = block_[t + 1];
@@ -622,15 +642,18 @@ class SoaListRung final : public Simulation<float> {
     permute(column_, scratch_boxes_);
     permute(row_, scratch_boxes_);
 #pragma omp parallel if (Threaded)
-    for_chunks<Threaded>(n, chunk(), [&](std::size_t lo, std::size_t hi) {
-      std::copy(p.x.begin() + static_cast<std::ptrdiff_t>(lo), p.x.begin() + static_cast<std::ptrdiff_t>(hi),
-                p.x0.begin() + static_cast<std::ptrdiff_t>(lo));
-      std::copy(p.y.begin() + static_cast<std::ptrdiff_t>(lo), p.y.begin() + static_cast<std::ptrdiff_t>(hi),
-                p.y0.begin() + static_cast<std::ptrdiff_t>(lo));
-    });
+    for_chunks<Threaded>(
+        n, chunk(),
+        [&](std::size_t lo, std::size_t hi) {
+          std::copy(p.x.begin() + static_cast<std::ptrdiff_t>(lo), p.x.begin() + static_cast<std::ptrdiff_t>(hi),
+                    p.x0.begin() + static_cast<std::ptrdiff_t>(lo));
+          std::copy(p.y.begin() + static_cast<std::ptrdiff_t>(lo), p.y.begin() + static_cast<std::ptrdiff_t>(hi),
+                    p.y0.begin() + static_cast<std::ptrdiff_t>(lo));
+        },
+        split);
     watch.lap(Phase::bin);
     const float r2_list = static_cast<float>(skin_.list_radius * skin_.list_radius);
-    traversal_.build(ListBuildInput{p, boxes_, box_start_, column_, row_, r2_list}, chunk(),
+    traversal_.build(ListBuildInput{p, boxes_, box_start_, column_, row_, r2_list, split}, chunk(),
                      std::bool_constant<Threaded>{});
     largest_displacement2_ = 0;
     ++stats_.rebuilds;
@@ -643,9 +666,12 @@ class SoaListRung final : public Simulation<float> {
     const std::size_t n = current_.n;
     scratch.resize(field.size());
 #pragma omp parallel if (Threaded)
-    for_chunks<Threaded>(n, chunk(), [&](std::size_t lo, std::size_t hi) {
-      for (std::size_t s = lo; s < hi; ++s) scratch[slot_of_[s]] = field[s];
-    });
+    for_chunks<Threaded>(
+        n, chunk(),
+        [&](std::size_t lo, std::size_t hi) {
+          for (std::size_t s = lo; s < hi; ++s) scratch[slot_of_[s]] = field[s];
+        },
+        Threaded ? &share_ : nullptr);
     std::copy(field.begin() + static_cast<std::ptrdiff_t>(n), field.end(),
               scratch.begin() + static_cast<std::ptrdiff_t>(n));
     field.swap(scratch);
@@ -833,7 +859,8 @@ inline void sort_runs_by_identity(ChunkedRuns& runs, const std::uint32_t* ids, s
 /// wide). Returns the number of real entries.
 template <bool Threaded>
 inline std::size_t lay_out_sell(const ChunkedRuns& runs, std::size_t n, std::size_t padded, std::size_t chunk,
-                                SellLists& lists, std::int32_t reach = kNarrowReach) {
+                                SellLists& lists, std::int32_t reach = kNarrowReach,
+                                const AdaptivePartition* split = nullptr) {
   const std::size_t groups = padded / kSimdGroup;
   lists.length = runs.length;
   lists.length.resize(padded, 0);
@@ -862,18 +889,22 @@ inline std::size_t lay_out_sell(const ChunkedRuns& runs, std::size_t n, std::siz
     for (; k < width; ++k) column[kSimdGroup * k] = static_cast<Entry>(static_cast<std::uint32_t>(s) - base);
   };
 #pragma omp parallel if (Threaded)
-  for_chunks<Threaded>(padded, chunk, [&](std::size_t lo, std::size_t hi) {
-    for (std::size_t g = lo / kSimdGroup; g < hi / kSimdGroup; ++g) {
-      const auto first = static_cast<std::int64_t>(g * kSimdGroup);
-      if (static_cast<std::int64_t>(runs.highest[g]) - first > reach ||
-          first - static_cast<std::int64_t>(runs.lowest[g]) > reach) {
-        lists.group[g].wide = true;
-        continue;
-      }
-      std::int16_t* columns = lists.narrow.data() + lists.group[g].start;
-      for (std::size_t lane = 0; lane < kSimdGroup; ++lane) fill(g, lane, columns, static_cast<std::uint32_t>(first));
-    }
-  });
+  for_chunks<Threaded>(
+      padded, chunk,
+      [&](std::size_t lo, std::size_t hi) {
+        for (std::size_t g = lo / kSimdGroup; g < hi / kSimdGroup; ++g) {
+          const auto first = static_cast<std::int64_t>(g * kSimdGroup);
+          if (static_cast<std::int64_t>(runs.highest[g]) - first > reach ||
+              first - static_cast<std::int64_t>(runs.lowest[g]) > reach) {
+            lists.group[g].wide = true;
+            continue;
+          }
+          std::int16_t* columns = lists.narrow.data() + lists.group[g].start;
+          for (std::size_t lane = 0; lane < kSimdGroup; ++lane)
+            fill(g, lane, columns, static_cast<std::uint32_t>(first));
+        }
+      },
+      split);
   std::size_t wide_slots = 0;
   for (SellLists::Group& group : lists.group)
     if (group.wide) group.start = static_cast<std::uint32_t>(wide_slots), wide_slots += group.width * kSimdGroup;
@@ -903,7 +934,7 @@ struct SellTraversalT {
     runs.collect_full_vectorised<threaded>(in, chunk);
     records_current = false;  // the particles were permuted
     if constexpr (ByIdentity) sort_runs_by_identity<threaded>(runs, in.particles.ids.data(), n, chunk);
-    real_entries = lay_out_sell<threaded>(runs, n, padded, chunk, lists);
+    real_entries = lay_out_sell<threaded>(runs, n, padded, chunk, lists, kNarrowReach, in.split);
   }
 
   template <class ThreadedTag>
