@@ -16,7 +16,8 @@ fi
 rounds=$1 a=$2 b=$3
 shift 3
 for bin in "$a" "$b"; do [ -x "$bin" ] || { echo "bench/paired.sh: $bin is not an executable rung" >&2; exit 2; }; done
-[ "$(nproc)" -ge 2 ] || { echo "bench/paired.sh: needs two cores (nproc says $(nproc))" >&2; exit 2; }
+cores=$(env -u OMP_NUM_THREADS -u OMP_THREAD_LIMIT nproc)  # nproc itself honours OMP_NUM_THREADS
+[ "$cores" -ge 2 ] || { echo "bench/paired.sh: needs two cores (nproc says $cores)" >&2; exit 2; }
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 one() {  # core binary out: wall seconds of one run into out

@@ -15,10 +15,10 @@
 // Expect: SimdPar's rate where the records fit the cache anyway (16,900 to 67,600 particles), and much faster
 // pair passes at 270,400 and beyond. Cost: the window grows with the domain's width, so a domain a few times wider
 // in particles would outgrow L2 again; a space-filling curve's locality has no such width.
-// Measured (results/limit.csv, make sweep SWEEP=large at 1984d71): one thread 59.4 / 61.3 / 60.2 / 59.0 M
-// particle-steps/s at 16,900 / 67,600 / 270,400 / 1.08e6 against SIMD's 61.5 / 58.5 / 53.1 / 39.8 (density 6.6 ->
-// 3.1 and force 10.2 -> 5.3 ns per particle-step at 1.08e6; 1.25 ns per list slot there, 1.03 at 16,900); on 2
-// threads 82% / 93% / 96% / 79% of the capacity. Paired with SimdPar on one thread (results/rows_ab/): 0.99 of its
+// Measured (results/limit.csv, make sweep SWEEP=large at b39e716): one thread 63.3 / 66.1 / 63.9 / 61.6 M
+// particle-steps/s at 16,900 / 67,600 / 270,400 / 1.08e6 against SIMD's 67.1 / 65.1 / 58.8 / 45.0 (density 5.6 ->
+// 3.0 and force 8.9 -> 4.9 ns per particle-step at 1.08e6; 1.18 ns per list slot there, 0.95 at 16,900); on 2
+// threads 83% / 92% / 100% / 97% of the capacity. Paired with SimdPar on one thread (results/rows_ab/): 0.99 of its
 // time at 16,900, 0.78 at 270,400, 0.74 at 1.08e6. The work-precision diagram gives it SIMD's errors
 // (results/accuracy_limit_t0.03.csv).
 
