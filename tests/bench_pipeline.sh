@@ -75,6 +75,7 @@ grep -q "^simdpar,[0-9]*,2,.*" "$work/limit.csv" || { echo "no 2-thread simdpar 
 awk -F, 'NR > 1 && $1 == "simdpar" && $3 == 2 && $7 == "" { exit 1 }' "$work/limit.csv" || { echo "no % of capacity"; exit 1; }
 grep -q "Against the targets, in this run" "$work/README.md" || { echo "no findings"; exit 1; }
 grep -q "^At the machine's limit" "$work/README.md" || { echo "no targets summary"; exit 1; }
+[ "$(grep -c '^- One thread, >= 50 M' "$work/README.md")" -ge 2 ] || { echo "the targets summary lacks the one-thread line"; exit 1; }
 grep -q '| `nostate` |' "$work/README.md" || { echo "the limit table replaced the ladder table"; exit 1; }
 [ -s "$work/plots/limit.png" ] || { echo "missing limit.png"; exit 1; }
 # bad options are refused before any work

@@ -589,10 +589,10 @@ class SoaListRung final : public Simulation<float> {
     const int threads = Threaded ? omp_get_max_threads() : 1;
     const auto team = static_cast<std::size_t>(threads);
     // Every pass of the rebuild gives each thread its range of the step's partition (measured rates): a slower
-    // core rebuilds less, and mostly the particles its own step passes wrote.
+    // core rebuilds less, and mostly the particles its own step passes wrote (serially: one range, [0, padded)).
     share_.prepare(p.padded(), threads);
-    const AdaptivePartition* split = Threaded ? &share_ : nullptr;
-    auto first_slot = [&](std::size_t t) { return std::min(n, Threaded ? share_.begin(static_cast<int>(t)) : n * t); };
+    const AdaptivePartition* split = &share_;
+    auto first_slot = [&](std::size_t t) { return std::min(n, share_.begin(static_cast<int>(t))); };
     std::vector<std::uint32_t>& rank = scratch_ids_;  // each slot's box rank (scratch until the permutation)
     rank.resize(n);
     box_counts_.resize(team * boxes);
@@ -602,7 +602,7 @@ class SoaListRung final : public Simulation<float> {
 #pragma omp parallel if (Threaded) num_threads(threads)
     {
       const auto t = static_cast<std::size_t>(Threaded ? omp_get_thread_num() : 0);
-      const std::size_t lo = first_slot(t), hi = t + 1 == team ? n : first_slot(t + 1);
+      const std::size_t lo = first_slot(t), hi = std::min(n, share_.end(static_cast<int>(t)));
       for (std::size_t s = lo; s < hi; ++s) {
         column_[s] = boxes_.column_of(p.x[s]);
         row_[s] = boxes_.column_of(p.y[s]);
@@ -671,7 +671,7 @@ class SoaListRung final : public Simulation<float> {
         [&](std::size_t lo, std::size_t hi) {
           for (std::size_t s = lo; s < hi; ++s) scratch[slot_of_[s]] = field[s];
         },
-        Threaded ? &share_ : nullptr);
+        &share_);
     std::copy(field.begin() + static_cast<std::ptrdiff_t>(n), field.end(),
               scratch.begin() + static_cast<std::ptrdiff_t>(n));
     field.swap(scratch);
