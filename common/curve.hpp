@@ -72,16 +72,4 @@ std::vector<std::uint32_t> rank_along_curve(int columns, int rows, Cell&& cell) 
   return rank;
 }
 
-/// rank[column * rows + row] = row * columns + column: the boxes row by row, the order of a raster scan (not a
-/// space-filling curve). A box's 3 x 3 neighbourhood is then three runs of consecutive ranks, one box row apart:
-/// the window of memory that a pass over the sorted particles keeps reading is three box rows wide, however many
-/// rows there are.
-inline std::vector<std::uint32_t> row_major_ranks(int columns, int rows) {
-  std::vector<std::uint32_t> rank(static_cast<std::size_t>(columns) * static_cast<std::size_t>(rows), 0);
-  for (int c = 0; c < columns; ++c)
-    for (int r = 0; r < rows; ++r)
-      rank[static_cast<std::size_t>(c) * rows + r] = static_cast<std::uint32_t>(r) * columns + c;
-  return rank;
-}
-
 }  // namespace sph

@@ -79,25 +79,6 @@ TEST(Curve, RanksNumberAnyGridDenselyInCurveOrder) {
   }
 }
 
-TEST(Curve, RowMajorRanksNumberEachRowLeftToRightThenTheNextRow) {
-  for (auto [columns, rows] : std::vector<std::pair<int, int>>{{1, 1}, {5, 3}, {3, 5}, {9, 9}}) {
-    const std::vector<std::uint32_t> rank = row_major_ranks(columns, rows);
-    std::vector<std::uint32_t> sorted = rank;
-    std::sort(sorted.begin(), sorted.end());
-    for (std::size_t k = 0; k < sorted.size(); ++k) ASSERT_EQ(sorted[k], k) << columns << " x " << rows;
-    auto at = [&](int c, int r) { return rank[static_cast<std::size_t>(c) * rows + r]; };
-    for (int r = 0; r < rows; ++r)
-      for (int c = 0; c < columns; ++c) {
-        if (c + 1 < columns) {
-          ASSERT_EQ(at(c + 1, r), at(c, r) + 1);
-        }
-        if (c == 0 && r > 0) {
-          ASSERT_EQ(at(0, r), at(columns - 1, r - 1) + 1);
-        }
-      }
-  }
-}
-
 TEST(Curve, HilbertGeometryIsDenseWhereMortonPads) {
   const HilbertGeometry hilbert(0.005f);
   const MortonGeometry morton(0.005f);

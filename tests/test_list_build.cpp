@@ -227,6 +227,36 @@ std::pair<std::size_t, std::size_t> reach_and_three_rows(const BuildFixture& f, 
 // Rows sorts box row by box row, so a particle's neighbours are within three box rows of slots of it; along the
 // Z-order curve (the other rungs) the quadrant boundaries put some neighbours much farther, so the same bound must
 // fail there (the check can fail).
+// Both orders number every box exactly once, 0 .. boxes - 1; the row order (arithmetic, no table) numbers each
+// row left to right and starts a row where the one below it ends.
+TEST(ListBuild, BoxRanksNumberEveryBoxOnceAndRowOrderRowByRow) {
+  for (float radius : {0.3f, 0.05f, 0.013f}) {
+    for (BoxOrder order : {BoxOrder::z_order, BoxOrder::rows}) {
+      const BoxRanks boxes(radius, order);
+      const int columns = boxes.columns();
+      ASSERT_EQ(boxes.boxes(), static_cast<std::size_t>(columns) * static_cast<std::size_t>(columns));
+      std::vector<int> seen(boxes.boxes(), 0);
+      for (int c = 0; c < columns; ++c)
+        for (int r = 0; r < columns; ++r) {
+          const std::uint32_t rank = boxes.rank(c, r);
+          ASSERT_LT(rank, boxes.boxes()) << radius;
+          ++seen[rank];
+        }
+      for (std::size_t k = 0; k < seen.size(); ++k) ASSERT_EQ(seen[k], 1) << "box rank " << k << ", radius " << radius;
+      if (order != BoxOrder::rows) continue;
+      for (int r = 0; r < columns; ++r)
+        for (int c = 0; c < columns; ++c) {
+          if (c + 1 < columns) {
+            ASSERT_EQ(boxes.rank(c + 1, r), boxes.rank(c, r) + 1);
+          }
+          if (c == 0 && r > 0) {
+            ASSERT_EQ(boxes.rank(0, r), boxes.rank(columns - 1, r - 1) + 1);
+          }
+        }
+    }
+  }
+}
+
 TEST(ListBuild, RowOrderKeepsEveryNeighbourWithinThreeBoxRowsOfSlots) {
   std::vector<float> x, y;
   std::mt19937 rng(11);

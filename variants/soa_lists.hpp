@@ -52,25 +52,35 @@ namespace sph {
 /// three box rows that stays in one core's cache however many rows there are).
 enum class BoxOrder { z_order, rows };
 
-/// Boxes of side >= R numbered densely, 0 .. columns * rows - 1, in the given order (for Z-order, no
-/// power-of-two padding, unlike the Morton rung's index space), computed once per grid.
+/// Boxes of side >= R numbered densely, 0 .. columns * rows - 1, in the given order: along the Z-order curve from
+/// a table computed once per grid (no power-of-two padding, unlike the Morton rung's index space), or row by row
+/// as arithmetic, row * columns + column, with no table: the rebuild looks a rank up for every particle and for
+/// every box's 3 x 3 neighbours, and a table indexed column by column, read along rows, is a cache miss per
+/// lookup once the passes have evicted it (a development run: the sort's rank pass took 4.4 ns per particle).
 class BoxRanks {
  public:
   explicit BoxRanks(float radius, BoxOrder order = BoxOrder::z_order)
       : grid_(radius),
-        rank_(order == BoxOrder::rows ? row_major_ranks(grid_.columns(), grid_.rows())
+        order_(order),
+        rank_(order == BoxOrder::rows ? std::vector<std::uint32_t>{}
                                       : rank_along_curve(grid_.columns(), grid_.rows(), morton_cell)) {}
   [[nodiscard]] int columns() const { return grid_.columns(); }
-  [[nodiscard]] std::size_t boxes() const { return rank_.size(); }
+  [[nodiscard]] std::size_t boxes() const {
+    return static_cast<std::size_t>(grid_.columns()) * static_cast<std::size_t>(grid_.rows());
+  }
   [[nodiscard]] int column_of(float x) const { return grid_.column_of(x); }
   [[nodiscard]] std::uint32_t rank(int column, int row) const {
+    if (order_ == BoxOrder::rows)
+      return static_cast<std::uint32_t>(row) * static_cast<std::uint32_t>(grid_.columns()) +
+             static_cast<std::uint32_t>(column);
     return rank_[static_cast<std::size_t>(column) * grid_.columns() + static_cast<std::size_t>(row)];
   }
   [[nodiscard]] std::size_t bytes() const { return rank_.size() * sizeof(std::uint32_t); }
 
  private:
-  GridGeometry grid_;                // sizes, clamping and the rounding budget (common/grid.hpp)
-  std::vector<std::uint32_t> rank_;  // column * rows + row -> rank in the order
+  GridGeometry grid_;  // sizes, clamping and the rounding budget (common/grid.hpp)
+  BoxOrder order_;
+  std::vector<std::uint32_t> rank_;  // Z-order: column * rows + row -> rank along the curve (rows: empty)
 };
 
 /// The particles as nine float streams (plus ids and build positions), padded to whole groups.
@@ -81,8 +91,11 @@ struct SoaParticles {
   std::vector<float> x0, y0;  // positions at the last list build
 
   [[nodiscard]] std::size_t padded() const { return x.size(); }
-  /// The nine per-particle streams, for passes that treat them alike (the sort's permutation).
-  [[nodiscard]] std::array<std::vector<float>*, 9> fields() { return {&x, &y, &vx, &vy, &vxh, &vyh, &ax, &ay, &rho}; }
+  /// The streams one step hands the next (positions, velocities, half-step velocities), for passes that treat
+  /// them alike (the sort's permutation).
+  [[nodiscard]] std::array<std::vector<float>*, 6> carried() { return {&x, &y, &vx, &vy, &vxh, &vyh}; }
+  /// The force pass's outputs: every force pass rewrites them (all n) before anything reads them.
+  [[nodiscard]] std::array<std::vector<float>*, 3> force_outputs() { return {&rho, &ax, &ay}; }
   void resize(std::size_t count, float rho0) {
     n = count;
     const std::size_t pad = (count + kSimdGroup - 1) / kSimdGroup * kSimdGroup;
@@ -324,14 +337,16 @@ struct ChunkedRuns {
     chunk = chunk_size;
     buffers.resize((n + chunk - 1) / chunk);
     local_start.resize(n);
-    length.assign(in.particles.padded(), 0);
+    length.resize(in.particles.padded());  // every real particle's is written below; the padding's are 0
+    std::fill(length.begin() + static_cast<std::ptrdiff_t>(n), length.end(), 0);
     lowest.resize(in.particles.padded() / kSimdGroup);
     highest.resize(lowest.size());
-    for (std::size_t g = 0; g < lowest.size(); ++g) reset_span(g);
 #pragma omp parallel if (Threaded)
     for_chunks<Threaded>(
         n, chunk,
         [&](std::size_t lo, std::size_t hi) {
+          // The chunk's groups (chunks are whole groups; the last one's padding included) start at their own slots.
+          for (std::size_t g = lo / kSimdGroup; g <= (hi - 1) / kSimdGroup; ++g) reset_span(g);
           std::vector<std::uint32_t>& buffer = buffers[lo / chunk];
           std::size_t used = 0;
           std::size_t s = lo;
@@ -411,7 +426,7 @@ class SoaListRung final : public Simulation<float> {
     checked_ = false;
     share_.prepare(current_.padded(), Threaded ? omp_get_max_threads() : 1);
     share_.rebalance();  // before a rebuild, whose passes follow the same ranges
-    if (skin_.needs_rebuild(largest_displacement2_)) rebuild(watch);
+    if (skin_.needs_rebuild(largest_displacement2_)) rebuild(watch, ForceOutputs::recomputed);
     const KernelConstants<float> K(mass_, params_);
     traversal_.forces(current_, K, share_, watch, std::bool_constant<Threaded>{});
   }
@@ -548,7 +563,7 @@ class SoaListRung final : public Simulation<float> {
     bytes += (current_.ids.capacity() + scratch_ids_.capacity() + box_start_.capacity() + slot_of_.capacity() +
               box_counts_.capacity()) *
              sizeof(std::uint32_t);
-    bytes += (column_.capacity() + row_.capacity() + scratch_boxes_.capacity()) * sizeof(std::int32_t) + boxes_.bytes();
+    bytes += (column_.capacity() + row_.capacity()) * sizeof(std::int32_t) + boxes_.bytes();
     stats.list_bytes = traversal_.bytes();
     stats.bytes = bytes + stats.list_bytes;
     return stats;
@@ -572,9 +587,14 @@ class SoaListRung final : public Simulation<float> {
     if (p.ids[i] < first_bad) first_bad = p.ids[i], failure = std::move(exact);
   }
 
-  // Stable counting sort of the slots by box rank, every field permuted, then the Traversal's lists. SimdPar's
+  // What a rebuild does with the force pass's outputs (rho, ax, ay): sort them with the rest (a loaded or exported
+  // state reads them back), or leave them, when the force pass that follows rewrites every one before anything
+  // reads it (compute_forces): three of the permutation's ten streams.
+  enum class ForceOutputs { sorted, recomputed };
+
+  // Stable counting sort of the slots by box rank, the fields permuted, then the Traversal's lists. SimdPar's
   // sort runs on its threads too (per-thread histograms), with the slots of the serial sort.
-  void rebuild(PhaseStopwatch& watch) {
+  void rebuild(PhaseStopwatch& watch, ForceOutputs outputs = ForceOutputs::sorted) {
     SoaParticles& p = current_;
     const std::size_t n = p.n;
     const std::size_t boxes = boxes_.boxes();
@@ -599,24 +619,44 @@ class SoaListRung final : public Simulation<float> {
     box_start_.resize(boxes + 1);
     block_.assign(team + 1, 0);
     block_total_.assign(team, 0);
+    rank_low_.assign(team, static_cast<std::uint32_t>(boxes));
+    rank_high_.assign(team, 0);
 #pragma omp parallel if (Threaded) num_threads(threads)
     {
       const auto t = static_cast<std::size_t>(Threaded ? omp_get_thread_num() : 0);
       const std::size_t lo = first_slot(t), hi = std::min(n, share_.end(static_cast<int>(t)));
+      std::uint32_t low = static_cast<std::uint32_t>(boxes), high = 0;
       for (std::size_t s = lo; s < hi; ++s) {
-        column_[s] = boxes_.column_of(p.x[s]);
-        row_[s] = boxes_.column_of(p.y[s]);
-        rank[s] = boxes_.rank(column_[s], row_[s]);
+        rank[s] = boxes_.rank(boxes_.column_of(p.x[s]), boxes_.column_of(p.y[s]));
+        low = std::min(low, rank[s]), high = std::max(high, rank[s]);
       }
+      rank_low_[t] = low, rank_high_[t] = high;
 #pragma omp barrier
 #pragma omp single
       {
-        // Thread t's boxes: from its first particle's box (kept increasing) to the next thread's.
+        // Only the boxes from the lowest particle's to the highest's are counted and numbered (the empty ones
+        // beyond, most of the tank above the water in row order, just get their start below). Thread t's boxes:
+        // from its first particle's box (kept increasing) to the next thread's.
+        const std::uint32_t lowest = n > 0 ? *std::min_element(rank_low_.begin(), rank_low_.end()) : 0;
+        const std::uint32_t end = n > 0 ? *std::max_element(rank_high_.begin(), rank_high_.end()) + 1 : 0;
+        block_[0] = lowest;
         for (std::size_t u = 1; u < team; ++u)
-          block_[u] =
-              std::max(block_[u - 1], first_slot(u) < n ? rank[first_slot(u)] : static_cast<std::uint32_t>(boxes));
-        block_[team] = static_cast<std::uint32_t>(boxes);
+          block_[u] = std::clamp(first_slot(u) < n ? rank[first_slot(u)] : end, block_[u - 1], end);
+        block_[team] = end;
       }
+      // The empty boxes outside [lowest, end): before the first particle's start 0, after the last one's n.
+      const auto share_of = [&](std::size_t first, std::size_t last, auto fill) {
+        const std::size_t count = last - first;
+        fill(first + count * t / team, first + count * (t + 1) / team);
+      };
+      share_of(0, block_[0], [&](std::size_t a, std::size_t b) {
+        std::fill(box_start_.begin() + static_cast<std::ptrdiff_t>(a),
+                  box_start_.begin() + static_cast<std::ptrdiff_t>(b), 0u);
+      });
+      share_of(block_[team], boxes + 1, [&](std::size_t a, std::size_t b) {
+        std::fill(box_start_.begin() + static_cast<std::ptrdiff_t>(a),
+                  box_start_.begin() + static_cast<std::ptrdiff_t>(b), static_cast<std::uint32_t>(n));
+      });
       const std::size_t b_lo = block_[t], b_hi = block_[t + 1];
       std::fill(box_counts_.begin() + static_cast<std::ptrdiff_t>(b_lo * team),
                 box_counts_.begin() + static_cast<std::ptrdiff_t>(b_hi * team), 0u);
@@ -633,24 +673,25 @@ class SoaListRung final : public Simulation<float> {
         box_start_[b] = running;
         for (std::size_t u = 0; u < team; ++u) running += std::exchange(box_counts_[b * team + u], running);
       }
-      if (t + 1 == team) box_start_[boxes] = running;
 #pragma omp barrier
       for (std::size_t s = lo; s < hi; ++s) slot_of_[s] = box_counts_[rank[s] * team + t]++;
+      // The permutation, in the same region (each permute starts with a barrier): each stream scattered to its new
+      // slots, then the build positions copied and each slot's box taken from its new position (the values the
+      // sort ranked it by; cheaper than permuting them too).
+      permute(p.ids, scratch_ids_);  // rank's storage: every slot_of_ is taken when the permute's barrier passes
+      for (std::vector<float>* field : p.carried()) permute(*field, scratch_);
+      if (outputs == ForceOutputs::sorted)
+        for (std::vector<float>* field : p.force_outputs()) permute(*field, scratch_);
+      for_chunks<Threaded>(
+          n, chunk(),
+          [&](std::size_t first, std::size_t end) {
+            for (std::size_t s = first; s < end; ++s) {
+              p.x0[s] = p.x[s], p.y0[s] = p.y[s];
+              column_[s] = boxes_.column_of(p.x[s]), row_[s] = boxes_.column_of(p.y[s]);
+            }
+          },
+          split);
     }
-    permute(p.ids, scratch_ids_);
-    for (std::vector<float>* field : p.fields()) permute(*field, scratch_);
-    permute(column_, scratch_boxes_);
-    permute(row_, scratch_boxes_);
-#pragma omp parallel if (Threaded)
-    for_chunks<Threaded>(
-        n, chunk(),
-        [&](std::size_t lo, std::size_t hi) {
-          std::copy(p.x.begin() + static_cast<std::ptrdiff_t>(lo), p.x.begin() + static_cast<std::ptrdiff_t>(hi),
-                    p.x0.begin() + static_cast<std::ptrdiff_t>(lo));
-          std::copy(p.y.begin() + static_cast<std::ptrdiff_t>(lo), p.y.begin() + static_cast<std::ptrdiff_t>(hi),
-                    p.y0.begin() + static_cast<std::ptrdiff_t>(lo));
-        },
-        split);
     watch.lap(Phase::bin);
     const float r2_list = static_cast<float>(skin_.list_radius * skin_.list_radius);
     traversal_.build(ListBuildInput{p, boxes_, box_start_, column_, row_, r2_list, split}, chunk(),
@@ -660,21 +701,25 @@ class SoaListRung final : public Simulation<float> {
     watch.lap(Phase::lists);
   }
 
-  // field[slot_of[s]] = field[s] for the n real particles, through a scratch array (padding untouched).
+  // field[slot_of[s]] = field[s] for the n real particles, through a scratch array (padding copied), on the
+  // threads of the enclosing region.
   template <class T>
   void permute(std::vector<T>& field, std::vector<T>& scratch) {
     const std::size_t n = current_.n;
+#pragma omp single
     scratch.resize(field.size());
-#pragma omp parallel if (Threaded)
     for_chunks<Threaded>(
         n, chunk(),
         [&](std::size_t lo, std::size_t hi) {
           for (std::size_t s = lo; s < hi; ++s) scratch[slot_of_[s]] = field[s];
         },
         &share_);
-    std::copy(field.begin() + static_cast<std::ptrdiff_t>(n), field.end(),
-              scratch.begin() + static_cast<std::ptrdiff_t>(n));
-    field.swap(scratch);
+#pragma omp single
+    {
+      std::copy(field.begin() + static_cast<std::ptrdiff_t>(n), field.end(),
+                scratch.begin() + static_cast<std::ptrdiff_t>(n));
+      field.swap(scratch);
+    }
   }
 
   Params params_;
@@ -686,10 +731,10 @@ class SoaListRung final : public Simulation<float> {
   AdaptivePartition share_;
   std::vector<float> scratch_;
   std::vector<std::uint32_t> scratch_ids_, box_start_, slot_of_;
-  std::vector<std::uint32_t> box_counts_;           // the sort's histograms: box x thread
-  std::vector<std::uint32_t> block_, block_total_;  // the sort's box range per thread, and its count
-  std::vector<std::int32_t> column_, row_;          // each slot's box at the last build
-  std::vector<std::int32_t> scratch_boxes_;
+  std::vector<std::uint32_t> box_counts_;            // the sort's histograms: box x thread
+  std::vector<std::uint32_t> block_, block_total_;   // the sort's box range per thread, and its count
+  std::vector<std::uint32_t> rank_low_, rank_high_;  // the lowest and highest box rank of each thread's particles
+  std::vector<std::int32_t> column_, row_;           // each slot's box at the last build
   double largest_displacement2_ = 0;
   bool checked_ = false;
   std::optional<CheckFailure> failure_;
@@ -862,20 +907,8 @@ inline std::size_t lay_out_sell(const ChunkedRuns& runs, std::size_t n, std::siz
                                 SellLists& lists, std::int32_t reach = kNarrowReach,
                                 const AdaptivePartition* split = nullptr) {
   const std::size_t groups = padded / kSimdGroup;
-  lists.length = runs.length;
-  lists.length.resize(padded, 0);
+  lists.length.resize(padded);
   lists.group.resize(groups);
-  // Every group gets room in the narrow stream (a wide group's stays unused: a few percent of the slots), so that
-  // one parallel pass can choose each group's stream from its span and write the narrow ones; the wide ones follow.
-  std::size_t narrow_slots = 0, real_entries = 0;
-  for (std::size_t g = 0; g < groups; ++g) {
-    std::int32_t width = 0;
-    for (std::size_t l = 0; l < kSimdGroup; ++l) width = std::max(width, lists.length[g * kSimdGroup + l]);
-    lists.group[g] = {static_cast<std::uint32_t>(narrow_slots), static_cast<std::uint32_t>(width), false};
-    narrow_slots += static_cast<std::size_t>(width) * kSimdGroup;
-  }
-  for (std::size_t s = 0; s < n; ++s) real_entries += static_cast<std::size_t>(lists.length[s]);
-  lists.narrow.resize(narrow_slots);
   // Lane `lane` of group g's columns, entries counted from `base` (its first slot when narrow), the padding's too
   // (unsigned 32-bit differences: their low 16 bits are a narrow offset's two's complement).
   auto fill = [&](std::size_t g, std::size_t lane, auto* columns, std::uint32_t base) {
@@ -888,23 +921,54 @@ inline std::size_t lay_out_sell(const ChunkedRuns& runs, std::size_t n, std::siz
         column[kSimdGroup * k++] = static_cast<Entry>(*t - base);
     for (; k < width; ++k) column[kSimdGroup * k] = static_cast<Entry>(static_cast<std::uint32_t>(s) - base);
   };
+  // Every group gets room in the narrow stream (a wide group's stays unused: a few percent of the slots), so that
+  // one parallel pass can choose each group's stream from its span and write the narrow ones; the wide ones follow.
+  // The groups' widths and the lengths are taken on the threads too; only the running sum of the widths (one
+  // number per group) is serial.
+  std::size_t real_entries = 0;
 #pragma omp parallel if (Threaded)
-  for_chunks<Threaded>(
-      padded, chunk,
-      [&](std::size_t lo, std::size_t hi) {
-        for (std::size_t g = lo / kSimdGroup; g < hi / kSimdGroup; ++g) {
-          const auto first = static_cast<std::int64_t>(g * kSimdGroup);
-          if (static_cast<std::int64_t>(runs.highest[g]) - first > reach ||
-              first - static_cast<std::int64_t>(runs.lowest[g]) > reach) {
-            lists.group[g].wide = true;
-            continue;
+  {
+    std::size_t entries = 0;
+    for_chunks<Threaded>(
+        padded, chunk,
+        [&](std::size_t lo, std::size_t hi) {
+          for (std::size_t g = lo / kSimdGroup; g < hi / kSimdGroup; ++g) {
+            std::int32_t width = 0;
+            for (std::size_t s = g * kSimdGroup; s < (g + 1) * kSimdGroup; ++s) {
+              lists.length[s] = runs.length[s];
+              width = std::max(width, lists.length[s]);
+              entries += static_cast<std::size_t>(lists.length[s]);
+            }
+            lists.group[g] = {0, static_cast<std::uint32_t>(width), false};
           }
-          std::int16_t* columns = lists.narrow.data() + lists.group[g].start;
-          for (std::size_t lane = 0; lane < kSimdGroup; ++lane)
-            fill(g, lane, columns, static_cast<std::uint32_t>(first));
-        }
-      },
-      split);
+        },
+        split);
+#pragma omp atomic
+    real_entries += entries;
+#pragma omp single
+    {
+      std::size_t narrow_slots = 0;
+      for (SellLists::Group& group : lists.group)
+        group.start = static_cast<std::uint32_t>(narrow_slots), narrow_slots += group.width * kSimdGroup;
+      lists.narrow.resize(narrow_slots);
+    }
+    for_chunks<Threaded>(
+        padded, chunk,
+        [&](std::size_t lo, std::size_t hi) {
+          for (std::size_t g = lo / kSimdGroup; g < hi / kSimdGroup; ++g) {
+            const auto first = static_cast<std::int64_t>(g * kSimdGroup);
+            if (static_cast<std::int64_t>(runs.highest[g]) - first > reach ||
+                first - static_cast<std::int64_t>(runs.lowest[g]) > reach) {
+              lists.group[g].wide = true;
+              continue;
+            }
+            std::int16_t* columns = lists.narrow.data() + lists.group[g].start;
+            for (std::size_t lane = 0; lane < kSimdGroup; ++lane)
+              fill(g, lane, columns, static_cast<std::uint32_t>(first));
+          }
+        },
+        split);
+  }
   std::size_t wide_slots = 0;
   for (SellLists::Group& group : lists.group)
     if (group.wide) group.start = static_cast<std::uint32_t>(wide_slots), wide_slots += group.width * kSimdGroup;
