@@ -23,10 +23,12 @@
 // contiguous range of particles, resized before each force pass in proportion to the rate each thread measured
 // (AdaptivePartition below), so a core that runs slower (this VM's cores differ, and which is slower changes:
 // results/limit_cores.json) gets less instead of holding the other at the barrier. The rebuild's passes (sort,
-// permutation, list build) give each thread the chunks that start in its range of the same partition (for_chunks),
-// so that each core rebuilds what it last wrote, and the slower core less (until 779e1bf: equal static blocks,
-// which held the rebuild, a third of the step, to the slower core). A pass writes only its own particles, so there are
-// no races and no colouring; ranges and chunk boundaries do not change any result.
+// permutation) give each thread the chunks that start in its range of the same partition (for_chunks), so that
+// each core rebuilds what it last wrote, and the slower core less (until 779e1bf: equal static blocks, which held
+// the rebuild, a third of the step, to the slower core). The list build has a partition of its own, measured by
+// its candidate pass: its cost per particle is not the force pass's, and on the force pass's ranges one thread
+// waited about 15% of the build for the other (a development run at 67,600). A pass writes only its own
+// particles, so there are no races and no colouring; ranges and chunk boundaries do not change any result.
 #pragma once
 
 #include <omp.h>
@@ -229,7 +231,10 @@ struct ListBuildInput {
   const std::vector<std::int32_t>& column;
   const std::vector<std::int32_t>& row;
   float r2_list;
-  const AdaptivePartition* split = nullptr;  // which thread builds which chunks (for_chunks); null: equal blocks
+  // Which thread builds which chunks (for_chunks; null: equal blocks). The list build's own partition: the
+  // candidate pass charges it each thread's time, so that it balances the build, whose cost per particle is
+  // not the force pass's.
+  AdaptivePartition* split = nullptr;
 };
 
 /// Calls visit(b) for each of the (up to) 3 x 3 boxes around slot s's box, in a fixed order.
@@ -342,41 +347,49 @@ struct ChunkedRuns {
     lowest.resize(in.particles.padded() / kSimdGroup);
     highest.resize(lowest.size());
 #pragma omp parallel if (Threaded)
-    for_chunks<Threaded>(
-        n, chunk,
-        [&](std::size_t lo, std::size_t hi) {
-          // The chunk's groups (chunks are whole groups; the last one's padding included) start at their own slots.
-          for (std::size_t g = lo / kSimdGroup; g <= (hi - 1) / kSimdGroup; ++g) reset_span(g);
-          std::vector<std::uint32_t>& buffer = buffers[lo / chunk];
-          std::size_t used = 0;
-          std::size_t s = lo;
-          while (s < hi) {
-            // The particles of one box are consecutive (sorted by box) and share their 3 x 3 candidate boxes:
-            // look the boxes up once per box, not once per particle. The lookups (rank, then box start, then
-            // the candidates' positions) are a chain of dependent loads, which is what a rebuild waits on.
-            CandidateRanges c;
-            for_each_candidate_box(in, s, [&](std::uint32_t b) {
-              const std::uint32_t first = in.box_start[b], last = in.box_start[b + 1];
-              c.candidates += last - first;
-              if (c.boxes > 0 && c.range[c.boxes - 1][1] == first)  // next along the curve: one range
-                c.range[c.boxes - 1][1] = last;
-              else
-                c.range[c.boxes][0] = first, c.range[c.boxes][1] = last, ++c.boxes;
-            });
-            std::size_t box_end = s + 1;
-            while (box_end < hi && in.column[box_end] == in.column[s] && in.row[box_end] == in.row[s]) ++box_end;
-            std::uint32_t nearest = static_cast<std::uint32_t>(s), farthest = nearest;  // the box's own slot is one
-            for (int k = 0; k < c.boxes; ++k)
-              if (c.range[k][0] < c.range[k][1])
-                nearest = std::min(nearest, c.range[k][0]), farthest = std::max(farthest, c.range[k][1] - 1);
-            widen_spans(s, box_end, nearest, farthest);
-            const std::size_t needed = used + c.candidates * (box_end - s) + kSimdGroup;  // + a vector store's overrun
-            if (buffer.size() < needed) buffer.resize(2 * needed);
-            used = per_box(c, s, box_end, buffer.data(), used);
-            s = box_end;
-          }
-        },
-        in.split);
+    {
+      double busy = 0;  // this thread's time in its chunks, for the partition (the barrier's wait excluded)
+      for_chunks<Threaded>(
+          n, chunk,
+          [&](std::size_t lo, std::size_t hi) {
+            const double start = omp_get_wtime();
+            // The chunk's groups (chunks are whole groups; the last one's padding included) start at their own slots.
+            for (std::size_t g = lo / kSimdGroup; g <= (hi - 1) / kSimdGroup; ++g) reset_span(g);
+            std::vector<std::uint32_t>& buffer = buffers[lo / chunk];
+            std::size_t used = 0;
+            std::size_t s = lo;
+            while (s < hi) {
+              // The particles of one box are consecutive (sorted by box) and share their 3 x 3 candidate boxes:
+              // look the boxes up once per box, not once per particle. The lookups (rank, then box start, then
+              // the candidates' positions) are a chain of dependent loads, which is what a rebuild waits on.
+              CandidateRanges c;
+              for_each_candidate_box(in, s, [&](std::uint32_t b) {
+                const std::uint32_t first = in.box_start[b], last = in.box_start[b + 1];
+                c.candidates += last - first;
+                if (c.boxes > 0 && c.range[c.boxes - 1][1] == first)  // next along the curve: one range
+                  c.range[c.boxes - 1][1] = last;
+                else
+                  c.range[c.boxes][0] = first, c.range[c.boxes][1] = last, ++c.boxes;
+              });
+              std::size_t box_end = s + 1;
+              while (box_end < hi && in.column[box_end] == in.column[s] && in.row[box_end] == in.row[s]) ++box_end;
+              std::uint32_t nearest = static_cast<std::uint32_t>(s), farthest = nearest;  // the box's own slot is one
+              for (int k = 0; k < c.boxes; ++k)
+                if (c.range[k][0] < c.range[k][1])
+                  nearest = std::min(nearest, c.range[k][0]), farthest = std::max(farthest, c.range[k][1] - 1);
+              widen_spans(s, box_end, nearest, farthest);
+              const std::size_t needed =
+                  used + c.candidates * (box_end - s) + kSimdGroup;  // + a vector store's overrun
+              if (buffer.size() < needed) buffer.resize(2 * needed);
+              used = per_box(c, s, box_end, buffer.data(), used);
+              s = box_end;
+            }
+            busy += omp_get_wtime() - start;
+          },
+          in.split);
+      if (Threaded && in.split != nullptr && in.split->threads() == omp_get_num_threads())
+        in.split->charge(omp_get_thread_num(), busy);
+    }
   }
 };
 
@@ -608,8 +621,9 @@ class SoaListRung final : public Simulation<float> {
     // (first touch and reuse on its own core; this VM's cores share no cache).
     const int threads = Threaded ? omp_get_max_threads() : 1;
     const auto team = static_cast<std::size_t>(threads);
-    // Every pass of the rebuild gives each thread its range of the step's partition (measured rates): a slower
+    // The sort and the permutation give each thread its range of the step's partition (measured rates): a slower
     // core rebuilds less, and mostly the particles its own step passes wrote (serially: one range, [0, padded)).
+    // The list build, below, follows its own.
     share_.prepare(p.padded(), threads);
     const AdaptivePartition* split = &share_;
     auto first_slot = [&](std::size_t t) { return std::min(n, share_.begin(static_cast<int>(t))); };
@@ -694,7 +708,9 @@ class SoaListRung final : public Simulation<float> {
     }
     watch.lap(Phase::bin);
     const float r2_list = static_cast<float>(skin_.list_radius * skin_.list_radius);
-    traversal_.build(ListBuildInput{p, boxes_, box_start_, column_, row_, r2_list, split}, chunk(),
+    list_share_.prepare(p.padded(), threads);
+    list_share_.rebalance();
+    traversal_.build(ListBuildInput{p, boxes_, box_start_, column_, row_, r2_list, &list_share_}, chunk(),
                      std::bool_constant<Threaded>{});
     largest_displacement2_ = 0;
     ++stats_.rebuilds;
@@ -728,7 +744,8 @@ class SoaListRung final : public Simulation<float> {
   float mass_ = 1;
   SoaParticles current_;
   Traversal traversal_;
-  AdaptivePartition share_;
+  AdaptivePartition share_;       // the step's passes and the sort, measured by the force pass
+  AdaptivePartition list_share_;  // the list build's, measured by its candidate pass
   std::vector<float> scratch_;
   std::vector<std::uint32_t> scratch_ids_, box_start_, slot_of_;
   std::vector<std::uint32_t> box_counts_;            // the sort's histograms: box x thread
