@@ -155,15 +155,24 @@ def rounds(args):
         sys.exit("ab_tables.py rounds: error: give the before files, then --after with the after files, and --name")
     phases = ["lists", "density", "force", "integrate", "bin"]
 
+    def capacity_pct(b, points):
+        """A parallel point's % of the machine's capacity (bench/limit.py's reading): its rate over the capacity
+        measured next to it, against its rung's one-thread rate over that point's core rate, from the same file;
+        NaN for one-thread points and files without --calibrate."""
+        one = points.get((b["run_name"].split("/")[0], int(b["n"]), 1))
+        if int(b["threads"]) == 1 or one is None or "capacity_rate" not in b or "core_rate" not in one:
+            return float("nan")
+        return 100 * (b["particle_steps_per_s"] / b["capacity_rate"]) / (one["particle_steps_per_s"] / one["core_rate"])
+
     def collect(paths):
         per_point = {}
         ctx = None
         for path in paths:
             ctx, med = medians(path)
-            for b in med.values():
-                key = (b["run_name"].split("/")[0], int(b["n"]), int(b["threads"]))
-                per_point.setdefault(key, []).append(
-                    [b["particle_steps_per_s"] / 1e6] + [b.get(f"s_per_step_{p}", 0.0) * 1e6 for p in phases])
+            points = {(b["run_name"].split("/")[0], int(b["n"]), int(b["threads"])): b for b in med.values()}
+            for key, b in points.items():
+                per_point.setdefault(key, []).append([b["particle_steps_per_s"] / 1e6] + [
+                    b.get(f"s_per_step_{p}", 0.0) * 1e6 for p in phases] + [capacity_pct(b, points)])
         return ctx, {k: [statistics.median(col) for col in zip(*v)] + [len(v)] for k, v in per_point.items()}
 
     _, before = collect(args.json)
@@ -172,8 +181,10 @@ def rounds(args):
     if not keys:
         sys.exit("ab_tables.py rounds: error: the before and after files share no rung, size and thread count")
     rows = []
-    lines = ["| n, rung, threads | M/s before | M/s after | ratio | " + " | ".join(phases) + " |",
-             "|---|---|---|---|" + "---|" * len(phases)]
+    pct = len(phases) + 1  # the column of the % of capacity
+    with_capacity = any(v[pct] == v[pct] for v in list(before.values()) + list(after.values()))
+    lines = ["| n, rung, threads | M/s before | M/s after | ratio | " + ("% of capacity | " if with_capacity else "") +
+             " | ".join(phases) + " |", "|---|---|---|---|" + ("---|" if with_capacity else "") + "---|" * len(phases)]
     for key in keys:
         b, a = before[key], after[key]
         rung, n, threads = key
@@ -181,12 +192,19 @@ def rounds(args):
                "M_per_s_after": a[0], "ratio": a[0] / b[0]}
         for i, p in enumerate(phases, start=1):
             row[f"{p}_us_before"], row[f"{p}_us_after"] = b[i], a[i]
+        row["pct_of_capacity_before"], row["pct_of_capacity_after"] = b[pct], a[pct]
         rows.append(row)
-        lines.append(f"| {n:,}, {rung}, {threads} | {b[0]:.1f} | {a[0]:.1f} | x{a[0] / b[0]:.2f} | " +
+        capacity = ""
+        if with_capacity:
+            capacity = (f"{b[pct]:.0f} -> {a[pct]:.0f} | " if b[pct] == b[pct] and a[pct] == a[pct] else "| ")
+        lines.append(f"| {n:,}, {rung}, {threads} | {b[0]:.1f} | {a[0]:.1f} | x{a[0] / b[0]:.2f} | {capacity}" +
                      " | ".join(f"{b[i]:.0f} -> {a[i]:.0f}" for i in range(1, len(phases) + 1)) + " |")
     lines.append("")
     lines.append(f"Medians over {rows[0]['rounds']} interleaved rounds of each round's median, microseconds per step "
-                 f"for the phases; {provenance(ctx)} (the after files' context; the commit is the checkout's at run "
+                 f"for the phases" + (", % of capacity as bench/limit.py reads it (each round's parallel rate over "
+                                      "the capacity measured next to it, against the one-thread rate over its core's "
+                                      "rate)" if with_capacity else "") +
+                 f"; {provenance(ctx)} (the after files' context; the commit is the checkout's at run "
                  "time, not the binary's).")
     finish(args, rows, lines, args.name, f"before against after ({args.name})")
 

@@ -15,12 +15,12 @@
 // Expect: SimdPar's rate where the records fit the cache anyway (16,900 to 67,600 particles), and much faster
 // pair passes at 270,400 and beyond. Cost: the window grows with the domain's width, so a domain a few times wider
 // in particles would outgrow L2 again; a space-filling curve's locality has no such width.
-// Measured (results/limit.csv, make sweep SWEEP=large at b39e716): one thread 63.3 / 66.1 / 63.9 / 61.6 M
-// particle-steps/s at 16,900 / 67,600 / 270,400 / 1.08e6 against SIMD's 67.1 / 65.1 / 58.8 / 45.0 (density 5.6 ->
-// 3.0 and force 8.9 -> 4.9 ns per particle-step at 1.08e6; 1.18 ns per list slot there, 0.95 at 16,900); on 2
-// threads 83% / 92% / 100% / 97% of the capacity. Paired with SimdPar on one thread (results/rows_ab/): 0.99 of its
-// time at 16,900, 0.78 at 270,400, 0.74 at 1.08e6. The work-precision diagram gives it SIMD's errors
-// (results/accuracy_limit_t0.03.csv).
+// Measured (results/limit.csv, make sweep SWEEP=large at 9593836): one thread 54.2 / 56.5 / 53.4 / 62.6 M
+// particle-steps/s at 16,900 / 67,600 / 270,400 / 1.08e6 against SIMD's 54.8 / 58.1 / 52.2 / 38.4 (density 6.7 ->
+// 2.9 and force 10.6 -> 5.3 ns per particle-step at 1.08e6; 1.22 ns per list slot there, 1.16 at 16,900); on 2
+// threads 98% / 98% / 103% / 115% of the capacity (at b39e716, before the rebuild's rework: 83% / 92% / 100% / 97%).
+// Paired with SimdPar on one thread (results/rows_ab/): 0.99 of its time at 16,900, 0.78 at 270,400, 0.74 at 1.08e6.
+// The work-precision diagram gives it SIMD's errors (results/accuracy_limit_t0.03.csv).
 
 #include "variants/soa_lists.hpp"
 

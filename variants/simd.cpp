@@ -12,9 +12,9 @@
 //
 // Expect: the pair passes 4-8x faster than Gather's; integrate and the rebuild unchanged, so they become
 // the larger share of the step.
-// Measured (results/limit.csv, make sweep SWEEP=large at b39e716, one thread on the faster core): 5.2x Gather at
-// 67,600 (force 3.2 -> 0.35 ms per step), 7.3x NoState; 67 M particle-steps/s at 16,900, 65 at 67,600, 59 at
-// 270,400, 45 at 1.08e6 (where the Z-order sort leaves the neighbours' records out of cache: Rows, rows.cpp). Record
+// Measured (results/limit.csv, make sweep SWEEP=large at 9593836, one thread on the faster core): 5.2x Gather at
+// 67,600 (force 3.6 -> 0.38 ms per step), 7.3x NoState; 55 M particle-steps/s at 16,900, 58 at 67,600, 52 at
+// 270,400, 38 at 1.08e6 (where the Z-order sort leaves the neighbours' records out of cache: Rows, rows.cpp). Record
 // loads instead of gathers, the vectorised list build and the 16-bit list entries changed no bit (sph-simd writes the
 // same file as at 8b7a341), so the work-precision diagram (results/accuracy_limit_t0.03.csv, at 3b09b9a) still holds:
 // errors equal float NoState's.

@@ -12,11 +12,11 @@
 //
 // Expect: close to the machine's capacity (the sum of the cores' one-thread rates) at n >= 67,600; below
 // it at 16,900, where a step is a few hundred microseconds and the barriers' cost shows.
-// Measured (results/limit.csv at b39e716): on 2 threads 73% of the machine's capacity at 16,900, 87% / 93% / 98%
-// at 67,600 / 270,400 / 1.08e6 (capacity measured next to each timing; at 1984d71, before the rebuild followed the
-// partition, 77% and 85% / 100% / 145%, the last because its one-thread point ran slow; at b164c7e 65% and 84% /
-// 101% / 103%: the reading moves with the machine); side by side with 8b7a341's code, results/limit_ab/
-// (docs/limit.md).
+// Measured (results/limit.csv at 9593836): on 2 threads 80% of the machine's capacity at 16,900, 91% / 100% / 110%
+// at 67,600 / 270,400 / 1.08e6 (capacity measured next to each timing; at b39e716 73% and 87% / 93% / 98%; at 1984d71,
+// before the rebuild followed the partition, 77% and 85% / 100% / 145%, the last because its one-thread point ran slow;
+// at b164c7e 65% and 84% / 101% / 103%: the reading moves with the machine); side by side with 8b7a341's code,
+// results/limit_ab/ (docs/limit.md).
 
 #include "variants/soa_lists.hpp"
 
