@@ -8,13 +8,16 @@
                        [--csv results/kdtree.csv] [--readme PAGE ...]
     bench/ab_tables.py rounds BEFORE_1.json BEFORE_2.json ... --after AFTER_1.json AFTER_2.json ... --name NAME
                        [--csv FILE] [--readme PAGE ...]
+    bench/ab_tables.py repeats RUN_1.json RUN_2.json ... --name NAME [--csv FILE] [--readme PAGE ...]
 
 physics: the force pass with and without the viscosity term, the integration with and without walls
 (bench/bench_physics.cpp). bbox: BBox against NoState per scene and size (sph_bench --scene=...). kdtree: every
 rung of each file against NoState measured in the same file, per scene, leaf size (sph_bench --leaf-size) and size,
 with the phase split and the rung's own candidate pairs per particle. rounds: two builds of sph_bench run in
 interleaved rounds (before 1, after 1, before 2, ...): per rung, size and thread count, the median over the rounds
-of each round's median rate and phase times, before against after (table NAME).
+of each round's median rate and phase times, before against after (table NAME). repeats: one build run again and
+again with --calibrate: per rung, size and parallel thread count, each run's % of the machine's capacity and their
+median and range (table NAME), for how far one reading of that figure can be trusted on this machine.
 Medians of the repetitions; ratios are of medians measured in the same run.
 """
 import argparse
@@ -150,26 +153,68 @@ def kdtree(args):
     finish(args, rows, lines, "kdtree", "KdTree against NoState and BBox (make bench-kdtree)")
 
 
+def point_key(b):
+    return b["run_name"].split("/")[0], int(b["n"]), int(b["threads"])
+
+
+def capacity_pct(b, points):
+    """A parallel point's % of the machine's capacity (bench/limit.py's reading): its rate over the capacity
+    measured next to it, against its rung's one-thread rate over that point's core rate, from the same file (points:
+    the file's medians by point_key); NaN for one-thread points and files without --calibrate."""
+    one = points.get((b["run_name"].split("/")[0], int(b["n"]), 1))
+    if int(b["threads"]) == 1 or one is None or "capacity_rate" not in b or "core_rate" not in one:
+        return float("nan")
+    return 100 * (b["particle_steps_per_s"] / b["capacity_rate"]) / (one["particle_steps_per_s"] / one["core_rate"])
+
+
+def repeats(args):
+    if not args.name:
+        sys.exit("ab_tables.py repeats: error: give --name (the table's markers in the page)")
+    runs = {}  # point -> [(% of capacity, one-thread M/s, parallel M/s)] in the order of the files
+    ctx = None
+    for path in args.json:
+        ctx, med = medians(path)
+        points = {point_key(b): b for b in med.values()}
+        for key, b in points.items():
+            pct = capacity_pct(b, points)
+            if pct == pct:
+                one = points[(key[0], key[1], 1)]
+                runs.setdefault(key, []).append((pct, one["particle_steps_per_s"] / 1e6, b["particle_steps_per_s"] / 1e6))
+    if not runs:
+        sys.exit("ab_tables.py repeats: error: no parallel point with its one-thread point and a calibration "
+                 "(run sph_bench with --calibrate and both thread counts)")
+    rows = []
+    lines = ["| n, rung, threads | runs | % of capacity, each run | median | range | M/s, 1 thread / parallel (median) |",
+             "|---|---|---|---|---|---|"]
+    for key in sorted(runs, key=lambda k: (k[2], k[0], k[1])):
+        rung, n, threads = key
+        pcts = [r[0] for r in runs[key]]
+        one, par = statistics.median(r[1] for r in runs[key]), statistics.median(r[2] for r in runs[key])
+        rows.append({"rung": rung, "n": n, "threads": threads, "runs": len(pcts),
+                     "pct_of_capacity_each": " ".join(f"{p:.1f}" for p in pcts),
+                     "pct_of_capacity_median": statistics.median(pcts), "pct_of_capacity_min": min(pcts),
+                     "pct_of_capacity_max": max(pcts), "one_thread_M_per_s_median": one,
+                     "parallel_M_per_s_median": par})
+        lines.append(f"| {n:,}, {rung}, {threads} | {len(pcts)} | {' / '.join(f'{p:.0f}' for p in pcts)} | "
+                     f"{statistics.median(pcts):.0f}% | {min(pcts):.0f}-{max(pcts):.0f}% | {one:.1f} / {par:.1f} |")
+    lines.append("")
+    lines.append(f"Each run's % of capacity as bench/limit.py reads it (the parallel rate over the capacity measured "
+                 f"next to it, against the one-thread rate over its core's rate), from {len(args.json)} runs of the "
+                 f"same build in the order they ran; {provenance(ctx)} (the last file's context).")
+    finish(args, rows, lines, args.name, f"repeated runs ({args.name})")
+
+
 def rounds(args):
     if not args.after or not args.name:
         sys.exit("ab_tables.py rounds: error: give the before files, then --after with the after files, and --name")
     phases = ["lists", "density", "force", "integrate", "bin"]
-
-    def capacity_pct(b, points):
-        """A parallel point's % of the machine's capacity (bench/limit.py's reading): its rate over the capacity
-        measured next to it, against its rung's one-thread rate over that point's core rate, from the same file;
-        NaN for one-thread points and files without --calibrate."""
-        one = points.get((b["run_name"].split("/")[0], int(b["n"]), 1))
-        if int(b["threads"]) == 1 or one is None or "capacity_rate" not in b or "core_rate" not in one:
-            return float("nan")
-        return 100 * (b["particle_steps_per_s"] / b["capacity_rate"]) / (one["particle_steps_per_s"] / one["core_rate"])
 
     def collect(paths):
         per_point = {}
         ctx = None
         for path in paths:
             ctx, med = medians(path)
-            points = {(b["run_name"].split("/")[0], int(b["n"]), int(b["threads"])): b for b in med.values()}
+            points = {point_key(b): b for b in med.values()}
             for key, b in points.items():
                 per_point.setdefault(key, []).append([b["particle_steps_per_s"] / 1e6] + [
                     b.get(f"s_per_step_{p}", 0.0) * 1e6 for p in phases] + [capacity_pct(b, points)])
@@ -230,14 +275,14 @@ def finish(args, rows, lines, name, heading, by=None):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("what", choices=["physics", "bbox", "kdtree", "rounds"])
+    ap.add_argument("what", choices=["physics", "bbox", "kdtree", "rounds", "repeats"])
     ap.add_argument("json", nargs="+")
     ap.add_argument("--after", nargs="+", help="rounds: the after files, in the order they ran")
-    ap.add_argument("--name", help="rounds: the table's name (its markers in the page)")
+    ap.add_argument("--name", help="rounds, repeats: the table's name (its markers in the page)")
     ap.add_argument("--csv")
     add_pages_argument(ap)
     args = ap.parse_args()
-    {"physics": physics, "bbox": bbox, "kdtree": kdtree, "rounds": rounds}[args.what](args)
+    {"physics": physics, "bbox": bbox, "kdtree": kdtree, "rounds": rounds, "repeats": repeats}[args.what](args)
 
 
 if __name__ == "__main__":

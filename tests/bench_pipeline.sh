@@ -117,6 +117,20 @@ grep -q '^| [0-9,]*, nostate, 1 | [0-9.]* | [0-9.]* | x[0-9.]* |' "$work/kd_ab.m
 if /usr/bin/python3 "$src/bench/ab_tables.py" rounds "$work/kdtree_1.json" --name kd-ab > /dev/null 2>&1; then
   echo "rounds without --after accepted"; exit 1
 fi
+# With calibrated files (the limit study's) the rounds carry each parallel point's % of capacity, and repeated runs
+# of one build give each run's and their median; files without the calibration are refused by repeats.
+/usr/bin/python3 "$src/bench/ab_tables.py" rounds "$work/limit.json" --after "$work/limit.json" --name lim-ab \
+  > "$work/lim_ab.md"
+grep -q '^| [0-9,]*, simdpar, 2 | [0-9.]* | [0-9.]* | x1.00 | [0-9]* -> [0-9]* |' "$work/lim_ab.md" ||
+  { echo "rounds: no % of capacity on a parallel row"; cat "$work/lim_ab.md"; exit 1; }
+/usr/bin/python3 "$src/bench/ab_tables.py" repeats "$work/limit.json" "$work/limit.json" --name lim-rep \
+  --csv "$work/lim_rep.csv" > "$work/lim_rep.md"
+grep -q '^| [0-9,]*, simdpar, 2 | 2 | \([0-9]*\) / \1 | \1% | \1-\1% |' "$work/lim_rep.md" ||
+  { echo "repeats: no row with both runs, their median and range"; cat "$work/lim_rep.md"; exit 1; }
+[ "$(awk -F, 'NR > 1' "$work/lim_rep.csv" | wc -l)" = 2 ] || { echo "repeats: not 2 rows"; cat "$work/lim_rep.csv"; exit 1; }
+if /usr/bin/python3 "$src/bench/ab_tables.py" repeats "$work/kdtree_1.json" --name kd-rep > /dev/null 2>&1; then
+  echo "repeats without a calibration accepted"; exit 1
+fi
 
 # Two builds timed at once on the two cores, then swapped (here one build against itself): four runs, the pairs'
 # geometric mean; a bad call is refused with exit 2 before any run.
