@@ -26,6 +26,7 @@ import json
 import statistics
 import sys
 
+from limit import efficiency
 from readme_table import add_pages_argument, splice
 
 
@@ -161,10 +162,11 @@ def capacity_pct(b, points):
     """A parallel point's % of the machine's capacity (bench/limit.py's reading): its rate over the capacity
     measured next to it, against its rung's one-thread rate over that point's core rate, from the same file (points:
     the file's medians by point_key); NaN for one-thread points and files without --calibrate."""
-    one = points.get((b["run_name"].split("/")[0], int(b["n"]), 1))
-    if int(b["threads"]) == 1 or one is None or "capacity_rate" not in b or "core_rate" not in one:
+    rung, n, threads = point_key(b)
+    one = points.get((rung, n, 1))
+    if threads == 1 or one is None or "capacity_rate" not in b or "core_rate" not in one:
         return float("nan")
-    return 100 * (b["particle_steps_per_s"] / b["capacity_rate"]) / (one["particle_steps_per_s"] / one["core_rate"])
+    return 100 * efficiency(b, one, capacity=None)  # with both counters present it never uses the run's ratio
 
 
 def repeats(args):

@@ -224,9 +224,6 @@ std::pair<std::size_t, std::size_t> reach_and_three_rows(const BuildFixture& f, 
   return {reach, three};
 }
 
-// Rows sorts box row by box row, so a particle's neighbours are within three box rows of slots of it; along the
-// Z-order curve (the other rungs) the quadrant boundaries put some neighbours much farther, so the same bound must
-// fail there (the check can fail).
 // Both orders number every box exactly once, 0 .. boxes - 1; the row order (arithmetic, no table) numbers each
 // row left to right and starts a row where the one below it ends.
 TEST(ListBuild, BoxRanksNumberEveryBoxOnceAndRowOrderRowByRow) {
@@ -257,6 +254,9 @@ TEST(ListBuild, BoxRanksNumberEveryBoxOnceAndRowOrderRowByRow) {
   }
 }
 
+// Rows sorts box row by box row, so a particle's neighbours are within three box rows of slots of it; along the
+// Z-order curve (the other rungs) the quadrant boundaries put some neighbours much farther, so the same bound must
+// fail there (the check can fail).
 TEST(ListBuild, RowOrderKeepsEveryNeighbourWithinThreeBoxRowsOfSlots) {
   std::vector<float> x, y;
   std::mt19937 rng(11);

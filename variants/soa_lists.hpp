@@ -24,7 +24,7 @@
 // (AdaptivePartition below), so a core that runs slower (this VM's cores differ, and which is slower changes:
 // results/limit_cores.json) gets less instead of holding the other at the barrier. The rebuild's passes (sort,
 // permutation) give each thread the chunks that start in its range of the same partition (for_chunks), so that
-// each core rebuilds what it last wrote, and the slower core less (until 779e1bf: equal static blocks, which held
+// each core rebuilds what it last wrote, and the slower core less (before b39e716: equal static blocks, which held
 // the rebuild, a third of the step, to the slower core). The list build has a partition of its own, measured by
 // its candidate pass: its cost per particle is not the force pass's, and on the force pass's ranges one thread
 // waited about 15% of the build for the other (a development run at 67,600). A pass writes only its own
@@ -203,8 +203,9 @@ inline void for_my_share(AdaptivePartition& partition, Body&& body) {
 /// last wrote), else in order on the calling thread. The blocks follow `split`, the step's measured ranges, when
 /// it is given for this many threads (each thread the chunks that start in its range: a slower core rebuilds less,
 /// and the particles its step passes wrote); else they are equal (static). Ends with a barrier when Threaded.
+/// Returns whether the blocks followed `split` (so a caller may charge it this thread's time).
 template <bool Threaded, class Body>
-inline void for_chunks(std::size_t n, std::size_t chunk, Body&& body, const AdaptivePartition* split = nullptr) {
+inline bool for_chunks(std::size_t n, std::size_t chunk, Body&& body, const AdaptivePartition* split = nullptr) {
   const std::size_t chunks = (n + chunk - 1) / chunk;
   if constexpr (Threaded) {
     if (split != nullptr && split->threads() == omp_get_num_threads()) {
@@ -213,13 +214,14 @@ inline void for_chunks(std::size_t n, std::size_t chunk, Body&& body, const Adap
       const std::size_t last = std::min(chunks, (split->end(t) + chunk - 1) / chunk);
       for (std::size_t c = first; c < last; ++c) body(c * chunk, std::min(n, (c + 1) * chunk));
 #pragma omp barrier
-      return;
+      return true;
     }
 #pragma omp for schedule(static)
     for (std::size_t c = 0; c < chunks; ++c) body(c * chunk, std::min(n, (c + 1) * chunk));
   } else {
     for (std::size_t c = 0; c < chunks; ++c) body(c * chunk, std::min(n, (c + 1) * chunk));
   }
+  return false;
 }
 
 /// What a Traversal is given to build its lists: the sorted particles, each one's box (column, row), the
@@ -349,7 +351,7 @@ struct ChunkedRuns {
 #pragma omp parallel if (Threaded)
     {
       double busy = 0;  // this thread's time in its chunks, for the partition (the barrier's wait excluded)
-      for_chunks<Threaded>(
+      const bool followed = for_chunks<Threaded>(
           n, chunk,
           [&](std::size_t lo, std::size_t hi) {
             const double start = omp_get_wtime();
@@ -387,8 +389,7 @@ struct ChunkedRuns {
             busy += omp_get_wtime() - start;
           },
           in.split);
-      if (Threaded && in.split != nullptr && in.split->threads() == omp_get_num_threads())
-        in.split->charge(omp_get_thread_num(), busy);
+      if (followed) in.split->charge(omp_get_thread_num(), busy);
     }
   }
 };
@@ -658,19 +659,15 @@ class SoaListRung final : public Simulation<float> {
           block_[u] = std::clamp(first_slot(u) < n ? rank[first_slot(u)] : end, block_[u - 1], end);
         block_[team] = end;
       }
-      // The empty boxes outside [lowest, end): before the first particle's start 0, after the last one's n.
-      const auto share_of = [&](std::size_t first, std::size_t last, auto fill) {
+      // The empty boxes outside [lowest, end): before the first particle's start 0, after the last one's n
+      // (box_start_[first, last) = value, this thread's equal share of it).
+      const auto fill_share = [&](std::size_t first, std::size_t last, std::uint32_t value) {
         const std::size_t count = last - first;
-        fill(first + count * t / team, first + count * (t + 1) / team);
+        std::fill(box_start_.begin() + static_cast<std::ptrdiff_t>(first + count * t / team),
+                  box_start_.begin() + static_cast<std::ptrdiff_t>(first + count * (t + 1) / team), value);
       };
-      share_of(0, block_[0], [&](std::size_t a, std::size_t b) {
-        std::fill(box_start_.begin() + static_cast<std::ptrdiff_t>(a),
-                  box_start_.begin() + static_cast<std::ptrdiff_t>(b), 0u);
-      });
-      share_of(block_[team], boxes + 1, [&](std::size_t a, std::size_t b) {
-        std::fill(box_start_.begin() + static_cast<std::ptrdiff_t>(a),
-                  box_start_.begin() + static_cast<std::ptrdiff_t>(b), static_cast<std::uint32_t>(n));
-      });
+      fill_share(0, block_[0], 0);
+      fill_share(block_[team], boxes + 1, static_cast<std::uint32_t>(n));
       const std::size_t b_lo = block_[t], b_hi = block_[t + 1];
       std::fill(box_counts_.begin() + static_cast<std::ptrdiff_t>(b_lo * team),
                 box_counts_.begin() + static_cast<std::ptrdiff_t>(b_hi * team), 0u);
