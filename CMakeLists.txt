@@ -34,7 +34,7 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 find_package(OpenMP REQUIRED)
 # Google Highway (Debian libhwy-dev, installed by scripts/deps.sh): the SIMD rungs' kernels, compiled for
-# every x86-64 target and dispatched at run time (common/simd_kernels.cpp).
+# every x86-64 target and dispatched at run time (variants/lists/simd_kernels.cpp).
 find_package(HWY REQUIRED)
 # Open MPI (Debian openmpi-bin and libopenmpi-dev, installed by scripts/deps.sh): sph-mpi, the MPI rung's
 # executable (variants/mpi_main.cpp). Without it the MPI rung still builds and runs, on one rank.
@@ -43,9 +43,8 @@ if(NOT MPI_CXX_FOUND)
   message(WARNING "MPI not found: sph-mpi will run on one rank only (install openmpi-bin libopenmpi-dev)")
 endif()
 
-# ---- the shared core ---------------------------------------------------------------------------------
+# ---- the shared core (docs/architecture.md: common/ is the core every rung and tool stands on) ------------
 add_library(sph_core STATIC
-  common/compare.cpp
   common/driver.cpp
   common/memory.cpp
   common/observables.cpp
@@ -53,11 +52,16 @@ add_library(sph_core STATIC
   common/reference.cpp
   common/registry.cpp
   common/scene.cpp
-  common/simd_kernels.cpp
   common/sphview.cpp
   common/validate.cpp)
 target_include_directories(sph_core PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(sph_core PUBLIC OpenMP::OpenMP_CXX hwy::hwy)
+target_link_libraries(sph_core PUBLIC OpenMP::OpenMP_CXX)
+
+# ---- the rung families' compiled code ----------------------------------------------------------------
+# The list family's Highway kernels, compiled for every x86-64 target and dispatched at run time
+# (variants/lists/simd_kernels.cpp). Every rung links this library; only the list family calls into it.
+add_library(sph_families STATIC variants/lists/simd_kernels.cpp)
+target_link_libraries(sph_families PUBLIC sph_core hwy::hwy)
 
 # ---- the registry of rungs ---------------------------------------------------------------------------
 # sph_rung() (called from variants/registry.cmake) builds the rung's object library and executables and
@@ -77,7 +81,7 @@ function(sph_rung ident report kind parent section precisions gate summary)
     message(FATAL_ERROR "sph_rung(${ident}): variants/${ident}.cpp does not exist")
   endif()
   add_library(rung_${ident} OBJECT variants/${ident}.cpp)
-  target_link_libraries(rung_${ident} PUBLIC sph_core)
+  target_link_libraries(rung_${ident} PUBLIC sph_families sph_core)
 
   # A rung with its own main (variants/<ident>_main.cpp: the MPI rung, started by mpirun) is built with it when
   # MPI was found; otherwise, and for every other rung, common/main.cpp runs it in one process.
@@ -161,7 +165,7 @@ endforeach()
 target_link_libraries(sph_all_rungs PUBLIC sph_core)
 
 # ---- tools -------------------------------------------------------------------------------------------
-# sph-compare: the frame-by-frame distance between two runs of one scene (common/compare.hpp).
+# sph-compare: the frame-by-frame distance between two runs of one scene (tools/lib/compare.hpp).
 # sph-reference(-f64): Naive's bits at O(n), the accuracy reference (tools/reference_main.cpp).
 add_executable(sph-reference tools/reference_main.cpp)
 target_link_libraries(sph-reference PRIVATE sph_core)
@@ -169,8 +173,11 @@ target_compile_definitions(sph-reference PRIVATE SPH_REFERENCE_REAL=float)
 add_executable(sph-reference-f64 tools/reference_main.cpp)
 target_link_libraries(sph-reference-f64 PRIVATE sph_core)
 target_compile_definitions(sph-reference-f64 PRIVATE SPH_REFERENCE_REAL=double)
+# The tools' library (tools/lib/): the frame-by-frame comparison of two runs, shared by sph-compare and the tests.
+add_library(sph_tools STATIC tools/lib/compare.cpp)
+target_link_libraries(sph_tools PUBLIC sph_core)
 add_executable(sph-compare tools/compare.cpp)
-target_link_libraries(sph-compare PRIVATE sph_core)
+target_link_libraries(sph-compare PRIVATE sph_tools sph_core)
 # sph-convert: a run as VTK XML PolyData frames and a .pvd collection, for ParaView (tools/convert.cpp).
 add_executable(sph-convert tools/convert.cpp)
 target_link_libraries(sph-convert PRIVATE sph_core)

@@ -2,7 +2,7 @@
 // costs (issue 11, "load balancing by work"). Nothing here is a rung; it measures the partitions.
 //
 // For each size and moment of the dam break: the state (SimdPar, the fastest rung, run from the initial
-// lattice), put into LoadBal's grid; every column's density and force pass (common/box_pairs.hpp, the
+// lattice), put into LoadBal's grid; every column's density and force pass (variants/grids/box_pairs.hpp, the
 // half-shell traversal all the grid rungs share) timed on its own, one thread, the minimum of --repeats; then
 // for each thread count the two partitions (partitionJobs over particle counts, LoadBal; over the columns'
 // estimated work, WorkBal) and the step time each predicts: the report's even/odd phases each end at a
@@ -22,7 +22,7 @@
 #include <string>
 #include <vector>
 
-#include "common/box_pairs.hpp"
+#include "variants/grids/box_pairs.hpp"
 #include "common/registry.hpp"
 #include "common/scene.hpp"
 #include "variants/loadbal.hpp"
@@ -108,7 +108,7 @@ int main(int argc, char** argv) {
   for (const double h : hs) {
     Params params;
     params.h = static_cast<float>(h);
-    params.dt = static_cast<float>(1e-4 * std::min(1.0, h / 0.01));  // the ladder's workload (common/workload.hpp)
+    params.dt = static_cast<float>(1e-4 * std::min(1.0, h / 0.01));  // the ladder's workload (bench/workload.hpp)
     ParticleState<float> state = place_particles<float>(params.scene, params.h, params.spacing_ratio);
     normalise_mass(state, params);
     auto sim = find_rung_entry("simdpar").make_float(RungConfig{params, state.n});

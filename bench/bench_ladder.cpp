@@ -1,6 +1,6 @@
 // Google Benchmark over every registered rung x particle count (x threads, for parallel rungs).
 //
-// Workload (common/workload.hpp): the default dam break at size h with dt scaled to keep c0 dt / h at
+// Workload (bench/workload.hpp): the default dam break at size h with dt scaled to keep c0 dt / h at
 // or below its h = 1e-2 value, warmed up for 0.1 simulated seconds by Static so the column is
 // falling; every point is then validated on that state by its rung's gate (same-state densities and
 // accelerations against Naive or the double reference, common/validate.hpp) before anything is timed, and
@@ -39,16 +39,17 @@
 #include <memory>
 #include <sstream>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "bench/provenance.hpp"
-#include "common/box_pairs.hpp"
+#include "variants/grids/box_pairs.hpp"
 #include "common/reference.hpp"
 #include "common/registry.hpp"
 #include "common/scene.hpp"
-#include "common/simd_kernels.hpp"
+#include "variants/lists/simd_kernels.hpp"
 #include "common/validate.hpp"
-#include "common/workload.hpp"
+#include "bench/workload.hpp"
 
 namespace {
 
@@ -402,8 +403,7 @@ void run_window(benchmark::State& bench, const RungEntry& entry, float h, int th
   if (!errors.pass()) stop_on_validation_failure(entry, h, w.start.n, errors);
 
   PhaseTimes phases;
-  const ListStats before = sim->list_stats();
-  const std::vector<std::pair<std::string, double>> tallies_before = sim->tallies();
+  const Counters before = sim->counters();
   for (auto _ : bench) {
     bench.PauseTiming();
     sim->load(w.start);
@@ -439,26 +439,37 @@ void run_window(benchmark::State& bench, const RungEntry& entry, float h, int th
   bench.counters["dt"] = w.params.dt;
   bench.counters["steps_per_iteration"] = window;
   bench.counters["particle_steps_per_s"] = benchmark::Counter(particle_steps, benchmark::Counter::kIsRate);
-  // Neighbour-list rungs: entries per particle (a full list counts each pair twice), rebuilds per step
-  // (each iteration's load() is one more build, not counted), and bytes per particle.
-  const ListStats after = sim->list_stats();
-  if (after.force_passes > before.force_passes) {
-    const double passes = static_cast<double>(after.force_passes - before.force_passes);
+  // The rung's own counters (Simulation::counters). Neighbour-list rungs: entries per particle (a full list counts
+  // each pair twice), rebuilds per step (each iteration's load() is one more build, not counted), and bytes per
+  // particle. Every running total (<what>_total: Evict's re-grids and eviction-list lengths, force passes) as its
+  // growth per timed step, <what>_per_step.
+  const Counters after = sim->counters();
+  const auto count = [](const Counters& c, const char* name) {
+    const auto it = c.find(name);
+    return it == c.end() ? 0.0 : it->second;
+  };
+  const double passes = count(after, "force_passes_total") - count(before, "force_passes_total");
+  const auto per_particle = [&](const char* name) { return count(after, name) / static_cast<double>(w.start.n); };
+  if (after.count("rebuilds_total") > 0 && passes > 0) {
     // Builds not made by the rung's own skin rule: each iteration's load() and the candidate count's above.
     const double loads = static_cast<double>(bench.iterations()) + 1;
-    bench.counters["listed_per_particle"] = static_cast<double>(after.listed) / static_cast<double>(w.start.n);
-    if (after.slots > 0)
-      bench.counters["slots_per_particle"] = static_cast<double>(after.slots) / static_cast<double>(w.start.n);
-    if (after.slots > 0 && after.wide_slots)
-      bench.counters["wide_slot_fraction"] = static_cast<double>(*after.wide_slots) / static_cast<double>(after.slots);
-    bench.counters["rebuilds_per_step"] = (static_cast<double>(after.rebuilds - before.rebuilds) - loads) / passes;
-    bench.counters["bytes_per_particle"] = static_cast<double>(after.bytes) / static_cast<double>(w.start.n);
-    bench.counters["list_bytes_per_particle"] = static_cast<double>(after.list_bytes) / static_cast<double>(w.start.n);
+    bench.counters["listed_per_particle"] = per_particle("listed");
+    if (count(after, "slots") > 0) bench.counters["slots_per_particle"] = per_particle("slots");
+    if (count(after, "slots") > 0 && after.count("wide_slots") > 0)
+      bench.counters["wide_slot_fraction"] = count(after, "wide_slots") / count(after, "slots");
+    bench.counters["rebuilds_per_step"] =
+        (count(after, "rebuilds_total") - count(before, "rebuilds_total") - loads) / passes;
+    bench.counters["bytes_per_particle"] = per_particle("bytes");
+    bench.counters["list_bytes_per_particle"] = per_particle("list_bytes");
   }
-  // The rung's own tallies (Simulation::tallies: Evict's re-grids and eviction-list lengths), per timed step.
-  const std::vector<std::pair<std::string, double>> tallies_after = sim->tallies();
-  for (std::size_t t = 0; t < tallies_after.size() && t < tallies_before.size(); ++t)
-    bench.counters[tallies_after[t].first + "_per_step"] = (tallies_after[t].second - tallies_before[t].second) / steps;
+  constexpr std::string_view kTotal = "_total";
+  for (const auto& [name, value] : after) {
+    if (name == "rebuilds_total" || name.size() <= kTotal.size() ||
+        name.compare(name.size() - kTotal.size(), kTotal.size(), kTotal) != 0)
+      continue;
+    bench.counters[name.substr(0, name.size() - kTotal.size()) + "_per_step"] =
+        (value - count(before, name.c_str())) / steps;
+  }
   if (errors.baseline_acceleration >= 0) bench.counters["naive_f64_acceleration_error"] = errors.baseline_acceleration;
   bench.counters["density_error"] = errors.density;
   bench.counters["acceleration_error"] = errors.acceleration;

@@ -20,8 +20,8 @@
 #include "bench/provenance.hpp"
 #include "common/registry.hpp"
 #include "common/scene.hpp"
-#include "common/struct_grid.hpp"
-#include "common/workload.hpp"
+#include "variants/grids/struct_grid.hpp"
+#include "bench/workload.hpp"
 #include "variants/ptrmath_build.hpp"
 
 namespace {

@@ -102,7 +102,7 @@ def main():
         sys.exit(f"no executable {exe}; VARIANT must be one of: {' '.join(names)}")
     if steps < 1:
         sys.exit("STEPS must be >= 1")
-    dt = f"{1e-4 * min(1.0, float(h) / 1e-2):.9g}"  # the sweep's rule (common/workload.hpp)
+    dt = f"{1e-4 * min(1.0, float(h) / 1e-2):.9g}"  # the sweep's rule (bench/workload.hpp)
     os.makedirs(out_dir, exist_ok=True)
     stem = f"{out_dir}/{rung}-h{h}"
     print(f"cachegrind: {rung} at h = {h}, {steps} steps (two runs under valgrind)", file=sys.stderr)

@@ -18,7 +18,7 @@ import sys
 from ab_tables import finish, medians, provenance
 from readme_table import add_pages_argument
 
-BYTES_PER_PARTICLE = 36  # the grid rungs' particle_t (common/particle.hpp): NoState keeps two grids of them
+BYTES_PER_PARTICLE = 36  # the grid rungs' particle_t (variants/grids/particle.hpp): NoState keeps two grids of them
 
 
 def die(message):

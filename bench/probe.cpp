@@ -3,7 +3,7 @@
 // of 7 passes; and a copy pass. Bytes counted as the arrays read and written (the write-allocate read of a is
 // not counted, as STREAM does not).
 //
-// Then what the SIMD rungs' pair kernels pay to fetch a neighbour's fields (common/simd_kernels.cpp), on an
+// Then what the SIMD rungs' pair kernels pay to fetch a neighbour's fields (variants/lists/simd_kernels.cpp), on an
 // array that fits the core's caches (16,900 records of 16 bytes, the neighbours of each lane within 128 slots of
 // it, as a sorted list's are): ns per float fetched by the vector gather instruction (Highway's GatherIndex,
 // this machine's best target), and ns per 16-byte record fetched by one vector load. Best of 7 passes each.
@@ -88,8 +88,12 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     if (std::strncmp(argv[i], "--core=", 7) == 0) {
       core = std::atoi(argv[i] + 7);
+    } else if (std::strcmp(argv[i], "--target") == 0) {
+      // The Highway target this machine dispatches to (tests/rung_bytes.sh keys the rungs' hashes by it).
+      std::printf("%s\n", HWY_DYNAMIC_DISPATCH(probe::TargetName)());
+      return 0;
     } else {
-      std::fprintf(stderr, "usage: %s [--core=K]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--core=K | --target]\n", argv[0]);
       return 2;
     }
   }

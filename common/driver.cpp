@@ -84,7 +84,12 @@ std::string to_json(const RunSummary& s, const Params& p) {
     out << (i ? "," : "") << json_string(kPhaseNames[i]) << ":" << json_number(s.phases.seconds[i]);
   }
   out << "},\"check\":" << json_string(s.failure ? "failed" : "ok");
-  if (!s.extra_json.empty()) out << "," << s.extra_json;
+  if (!s.counters.empty()) {
+    out << ",\"counters\":{";
+    bool first = true;
+    for (const auto& [name, value] : s.counters) out << (first ? "" : ",") << json_string(name) << ":" << json_number(value), first = false;
+    out << "}";
+  }
   if (s.failure) {
     out << ",\"failure\":{\"step\":" << s.failure->step << ",\"time\":" << json_number(s.failure->time)
         << ",\"particle\":" << s.failure->particle << ",\"field\":" << json_string(s.failure->field)
@@ -182,7 +187,7 @@ RunSummary run_simulation(const Params& params, const RungInfo& info, RungFactor
       write_state_csv(params.final_state, observed, params);
     }
   }
-  summary.extra_json = sim->extra_json();
+  summary.counters = sim->counters();
   if (writer) writer->close();  // every frame was flushed as written; a failed run keeps them whole
   return summary;
 }

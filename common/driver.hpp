@@ -35,7 +35,7 @@ struct RunSummary {
   PhaseTimes phases;
   std::optional<CheckFailure> failure;
   double mass = 0;
-  std::string extra_json;  // the rung's own members for --json (Simulation::extra_json)
+  Counters counters;  // the rung's own, at the end of the run (Simulation::counters), for --json
 };
 
 std::string to_json(const RunSummary& summary, const Params& params);

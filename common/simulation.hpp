@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -16,9 +17,11 @@
 #include "params.hpp"
 #include "state.hpp"
 #include "timer.hpp"
-#include "verlet_skin.hpp"
 
 namespace sph {
+
+/// A rung's named counters (Simulation::counters), in name order.
+using Counters = std::map<std::string, double>;
 
 template <class Real>
 class Simulation {
@@ -52,17 +55,13 @@ class Simulation {
   /// once, within h or not): the benchmark's work counter, asked outside the timed loop. 0: not reported.
   [[nodiscard]] virtual double candidate_pairs() { return 0; }
 
-  /// Neighbour-list rungs: list length, rebuilds and memory (common/verlet_skin.hpp); others report zeros.
-  [[nodiscard]] virtual ListStats list_stats() const { return {}; }
-
-  /// Running totals of what a rung does beyond the common phases, since construction (load does not reset
-  /// them), as (name, total): Evict's re-grids and eviction-list lengths summed over force passes. sph_bench
-  /// records each one's growth over a timed window, per step, as the counter <name>_per_step.
-  [[nodiscard]] virtual std::vector<std::pair<std::string, double>> tallies() const { return {}; }
-
-  /// More for --json, as object members without braces ("ranks":2,...): the MPI rung's decomposition and its
-  /// traffic. Called once, at the end of a run, by every process (it may be collective).
-  [[nodiscard]] virtual std::string extra_json() const { return {}; }
+  /// The rung's own counters beyond the common phases, by name, for the benchmark and --json ("counters"):
+  /// running totals since construction, named <what>_total (list rebuilds, force passes, Evict's re-grids; load
+  /// does not reset them; sph_bench records each one's growth over its timed window as <what>_per_step), and
+  /// figures of the state now (list entries, bytes, the MPI rung's decomposition). One map for every family, so
+  /// that the interface does not grow a hook per family. Called outside the timed loop; collective for a rung
+  /// that spans processes (every process calls it, in the same order).
+  [[nodiscard]] virtual Counters counters() const { return {}; }
 };
 
 /// One time step as the driver runs it: forces, leapfrog and walls, then the state check (timed as its

@@ -19,7 +19,7 @@ add_executable(sph_tests
   test_stability.cpp
   test_reference.cpp
   test_sphview.cpp)
-target_link_libraries(sph_tests PRIVATE sph_all_rungs sph_core GTest::gtest GTest::gtest_main)
+target_link_libraries(sph_tests PRIVATE sph_all_rungs sph_tools sph_core GTest::gtest GTest::gtest_main)
 target_compile_definitions(sph_tests PRIVATE
   SPH_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
   SPH_REFERENCE_OUTPUT="${CMAKE_SOURCE_DIR}/../shared/reference/run.out")
@@ -43,6 +43,15 @@ add_test(NAME MpiRanks.TheTwinsBytesAtAnyRankCountFailuresAndBadInput
 # slice, and one CI run saw three runs that take 1.2 s alone pass their 120 s timeout.
 set_tests_properties(MpiRanks.TheTwinsBytesAtAnyRankCountFailuresAndBadInput PROPERTIES TIMEOUT 900
                      ENVIRONMENT "OMP_WAIT_POLICY=passive" RESOURCE_LOCK mpirun RUN_SERIAL TRUE)
+# Every rung's output bytes against tests/rung_bytes/<SIMD target>.sha256 (issue 24: what backs the pages' "no bit
+# changed"). Plain build only: sanitizers change no bit, and under them the 16,900-particle runs would take minutes.
+# RUN_SERIAL: it starts 3-thread and 4-rank runs, which beside another test on two cores only take longer.
+if(NOT SPH_SANITIZE)
+add_test(NAME RungBytes.EveryRungWritesItsRecordedFile
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/rung_bytes.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
+set_tests_properties(RungBytes.EveryRungWritesItsRecordedFile PROPERTIES TIMEOUT 900 RESOURCE_LOCK mpirun RUN_SERIAL TRUE
+                     ENVIRONMENT "OMP_WAIT_POLICY=passive")
+endif()
 add_test(NAME Docs.FrontPageTableLinksAndMarkersAgreeWithTheResults
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/front_page.sh ${CMAKE_SOURCE_DIR})
 # The pipelines end to end at tiny sizes: bench script -> CSV and tables in a page -> plots script -> figures.

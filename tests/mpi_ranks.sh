@@ -55,7 +55,7 @@ for spec in "1 2" "2 1" "2 2" "3 1" "4 1"; do
   [ "$rc" -eq 0 ] || fail "default dam at $1 ranks x $2 threads: exit $rc: $(tail -3 "$work/dam_r$1_t$2.err")"
   same_bytes twin "dam_r$1_t$2" "default dam, $1 ranks x $2 threads: IdOrder's bytes"
 done
-[ "$(json_field "$work/dam_r4_t1.json" 'd["ranks"]')" = 4 ] || fail "the JSON does not say 4 ranks"
+[ "$(json_field "$work/dam_r4_t1.json" 'd["counters"]["ranks"]')" = 4 ] || fail "the JSON does not say 4 ranks"
 
 # --- a flow that crosses slab edges every few steps (h = 0.02, 1,900 particles, 2,000 steps) --------------------
 flow=(-s 0.02 -F 50 -f 40)
@@ -65,8 +65,8 @@ for spec in "2 2" "3 1" "4 1"; do
   run "flow_r$1" "$1" "$2" "${flow[@]}"
   [ "$rc" -eq 0 ] || fail "flow at $1 ranks: exit $rc"
   same_bytes flow "flow_r$1" "dam at h = 0.02, $1 ranks: IdOrder's bytes"
-  migrated=$(json_field "$work/flow_r$1.json" 'd["decomposition"]["migrated"]')
-  rebuilds=$(json_field "$work/flow_r$1.json" 'd["decomposition"]["rebuilds"]')
+  migrated=$(json_field "$work/flow_r$1.json" 'd["counters"]["migrated_total"]')
+  rebuilds=$(json_field "$work/flow_r$1.json" 'd["counters"]["rebuilds_total"]')
   [ "$migrated" -gt 0 ] && [ "$rebuilds" -gt 20 ] ||
     fail "flow at $1 ranks: expected particles to migrate at many rebuilds, got $migrated over $rebuilds"
 done
@@ -76,9 +76,9 @@ done
 run empty_middle 4 1 "${flow[@]}" --slabs 0.3,0.3,0.6
 [ "$rc" -eq 0 ] || fail "an empty middle slab: exit $rc: $(tail -3 "$work/empty_middle.err")"
 same_bytes flow empty_middle "4 ranks, rank 1 with no column: IdOrder's bytes"
-[ "$(json_field "$work/empty_middle.json" 'd["decomposition"]["first_columns"][1] == d["decomposition"]["first_columns"][2]')" = True ] ||
+[ "$(json_field "$work/empty_middle.json" 'd["counters"]["first_column_1"] == d["counters"]["first_column_2"]')" = True ] ||
   fail "--slabs 0.3,0.3,0.6 did not leave rank 1 without columns"
-[ "$(json_field "$work/empty_middle.json" 'd["decomposition"]["migrated_past_a_slab"]')" -gt 0 ] ||
+[ "$(json_field "$work/empty_middle.json" 'd["counters"]["migrated_past_a_slab_total"]')" -gt 0 ] ||
   fail "no particle was carried past the empty slab"
 run empty_right 4 1 "${flow[@]}" --slabs 0.2,0.9,0.95
 [ "$rc" -eq 0 ] || fail "empty right slabs: exit $rc"

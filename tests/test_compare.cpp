@@ -7,7 +7,7 @@
 #include <limits>
 #include <sstream>
 
-#include "common/compare.hpp"
+#include "tools/lib/compare.hpp"
 #include "common/sphview.hpp"
 #include "support.hpp"
 

@@ -1,4 +1,4 @@
-// The space-filling curves (common/curve.hpp) and the box-size option (--box-scale): the Hilbert curve is
+// The space-filling curves (variants/curves/curve.hpp) and the box-size option (--box-scale): the Hilbert curve is
 // a path of edge-adjacent cells and Z-order is not (so the adjacency check can fail), every grid's ranks
 // are a permutation in curve order, and a scaled box side reaches the rungs.
 #include <gtest/gtest.h>
@@ -7,9 +7,9 @@
 #include <cstdlib>
 #include <set>
 
-#include "common/curve.hpp"
-#include "common/hilbert_grid.hpp"
-#include "common/morton_grid.hpp"
+#include "variants/curves/curve.hpp"
+#include "variants/curves/hilbert_grid.hpp"
+#include "variants/curves/morton_grid.hpp"
 #include "common/params.hpp"
 #include "support.hpp"
 

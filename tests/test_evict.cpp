@@ -206,13 +206,12 @@ TEST(Evict, ReGridsEveryKStepsAndCountsItsList) {
     sim.load(initial_state<float>(p));
     PhaseTimes times;
     for (int step = 0; step < 30; ++step) ASSERT_FALSE(timed_step(sim, step == 0, p.dt, times));
-    const auto tallies = sim.tallies();
-    std::map<std::string, double> t(tallies.begin(), tallies.end());
-    EXPECT_EQ(t["force_passes"], 30);
+    Counters t = sim.counters();
+    EXPECT_EQ(t["force_passes_total"], 30);
     // the first pass follows the load; the pass after every K-th step re-grids
-    EXPECT_EQ(t["regrids"], every == 1 ? 29 : 2) << "K = " << every;
+    EXPECT_EQ(t["regrids_total"], every == 1 ? 29 : 2) << "K = " << every;
     if (every == 1) {
-      EXPECT_EQ(t["evicted"], 0);
+      EXPECT_EQ(t["evicted_total"], 0);
     }
   }
 }
@@ -244,7 +243,8 @@ TEST(Evict, ParametersAreRangeChecked) {
   const CommandResult run =
       run_command(bin("sph-evict") + " -F 3 -f 10 --no-output --json --evict-every 4 --evict-margin 0.1");
   EXPECT_EQ(run.exit_status, 0) << run.output;
-  EXPECT_NE(run.output.find("\"evict_every\":4,\"evict_margin\":0.1,\"regrids\":5,"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("\"counters\":{\"evict_every\":4,\"evict_margin\":0.1"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("\"regrids_total\":5"), std::string::npos) << run.output;
 }
 
 }  // namespace

@@ -1,4 +1,4 @@
-// The KdTree rung's partition (common/kdtree.hpp, variants/kdtree.cpp) beyond the registry suites: leaves
+// The KdTree rung's partition (variants/kdtree.hpp, variants/kdtree.cpp) beyond the registry suites: leaves
 // never exceed their capacity and split the particles evenly, crowded and degenerate states (a tiny corner,
 // one x for all, particles exactly on the split coordinates, coincident particles) still give the
 // brute-force pair set at every leaf size from 1 to one leaf, and the neighbour-leaf test's rounding margin
@@ -11,8 +11,8 @@
 #include <numeric>
 #include <random>
 
-#include "common/kdtree.hpp"
-#include "common/struct_grid.hpp"
+#include "variants/kdtree.hpp"
+#include "variants/grids/struct_grid.hpp"
 #include "common/validate.hpp"
 #include "support.hpp"
 

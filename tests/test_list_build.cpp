@@ -1,4 +1,4 @@
-// SIMD's list build (ChunkedRuns::collect_full_vectorised, common/simd_kernels.cpp's simd_select_near) against
+// SIMD's list build (ChunkedRuns::collect_full_vectorised, variants/lists/simd_kernels.cpp's simd_select_near) against
 // the scalar build (ChunkedRuns::collect with keep = t != s, Gather's): every particle's run must hold the same
 // slots in the same order, since the SIMD rungs' sums run in list order and their bits are claimed unchanged.
 // The states push the vector build's edges: crowded boxes whose candidate ranges span several vectors, ranges
@@ -9,7 +9,11 @@
 #include <random>
 #include <vector>
 
-#include "variants/soa_lists.hpp"
+#include "variants/lists/boxes.hpp"
+#include "variants/lists/candidates.hpp"
+#include "variants/lists/sell.hpp"
+#include "variants/lists/serial.hpp"
+#include "variants/simdpar.hpp"
 
 namespace sph::test {
 namespace {
@@ -21,7 +25,7 @@ struct BuildFixture {
   std::vector<std::int32_t> column, row;
   float r2;
 
-  // Sorts the positions by box rank (as SoaListRung::rebuild does) and keeps what a Traversal is given.
+  // Sorts the positions by box rank (as ListRung::rebuild does) and keeps what a Traversal is given.
   BuildFixture(const std::vector<float>& xs, const std::vector<float>& ys, float radius,
                BoxOrder box_order = BoxOrder::z_order)
       : boxes(radius, box_order), r2(radius * radius) {
@@ -56,8 +60,8 @@ BuildFixture random_square(unsigned seed, int count) {
 void expect_same_runs(const BuildFixture& f, const char* what) {
   ChunkedRuns scalar, vectorised;
   const std::size_t chunk = 16 * kSimdGroup;
-  scalar.collect<false>(f.input(), chunk, [](std::size_t s, std::uint32_t t) { return t != s; });
-  vectorised.collect_full_vectorised<false>(f.input(), chunk);
+  scalar.collect<Serial>(f.input(), chunk, [](std::size_t s, std::uint32_t t) { return t != s; });
+  vectorised.collect_full_vectorised<Serial>(f.input(), chunk);
   std::size_t entries = 0;
   for (std::size_t s = 0; s < f.particles.n; ++s) {
     ASSERT_EQ(scalar.length[s], vectorised.length[s]) << what << ": slot " << s;
@@ -70,7 +74,7 @@ void expect_same_runs(const BuildFixture& f, const char* what) {
   }
   // The threaded build hands the same chunks to the threads: the same runs again.
   ChunkedRuns threaded;
-  threaded.collect_full_vectorised<true>(f.input(), chunk);
+  threaded.collect_full_vectorised<Threads>(f.input(), chunk);
   for (std::size_t s = 0; s < f.particles.n; ++s) {
     ASSERT_EQ(threaded.length[s], vectorised.length[s]) << what << ": slot " << s;
     for (std::int32_t k = 0; k < threaded.length[s]; ++k) ASSERT_EQ(threaded.run(s)[k], vectorised.run(s)[k]);
@@ -116,10 +120,10 @@ TEST(ListBuild, VectorisedBuildGivesTheScalarBuildsListsInOrder) {
 TEST(ListBuild, EquivalenceCheckRejectsADifferentBuild) {
   const BuildFixture f = random_square(3, 500);
   ChunkedRuns wide, narrow;
-  wide.collect_full_vectorised<false>(f.input(), 16 * kSimdGroup);
+  wide.collect_full_vectorised<Serial>(f.input(), 16 * kSimdGroup);
   ListBuildInput smaller = f.input();
   smaller.r2_list = 0.9f * f.r2;
-  narrow.collect<false>(smaller, 16 * kSimdGroup, [](std::size_t s, std::uint32_t t) { return t != s; });
+  narrow.collect<Serial>(smaller, 16 * kSimdGroup, [](std::size_t s, std::uint32_t t) { return t != s; });
   bool differs = false;
   for (std::size_t s = 0; s < f.particles.n && !differs; ++s) differs = wide.length[s] != narrow.length[s];
   EXPECT_TRUE(differs);
@@ -153,7 +157,7 @@ TEST(ListBuild, NarrowAndWideGroupsGiveTheSameListsAndSums) {
   const std::size_t n = f.particles.n, padded = f.particles.padded(), chunk = 4 * kSimdGroup;
   for (std::size_t s = 0; s < n; ++s) f.particles.vx[s] = unit(rng) - 0.5f, f.particles.vy[s] = unit(rng) - 0.5f;
   ChunkedRuns runs;
-  runs.collect_full_vectorised<false>(f.input(), chunk);
+  runs.collect_full_vectorised<Serial>(f.input(), chunk);
   std::vector<float> records(4 * padded);
   fill_records(f.particles.x.data(), f.particles.y.data(), f.particles.vx.data(), f.particles.vy.data(), 0, padded,
                records.data());
@@ -166,7 +170,7 @@ TEST(ListBuild, NarrowAndWideGroupsGiveTheSameListsAndSums) {
   };
   auto sums = [&](std::int32_t reach, std::size_t& wide) {
     SellLists lists;
-    lay_out_sell<false>(runs, n, padded, chunk, lists, reach);
+    lay_out_sell<Serial>(runs, n, padded, chunk, lists, reach);
     EXPECT_TRUE(lists_hold_runs(lists, runs, n)) << "reach " << reach;
     wide = wide_groups(lists);
     Sums out{std::vector<float>(padded), std::vector<float>(padded), std::vector<float>(padded)};
@@ -197,9 +201,9 @@ TEST(ListBuild, NarrowAndWideGroupsGiveTheSameListsAndSums) {
 TEST(ListBuild, LayoutCheckRejectsAWrongEntry) {
   const BuildFixture f = random_square(5, 300);
   ChunkedRuns runs;
-  runs.collect_full_vectorised<false>(f.input(), 4 * kSimdGroup);
+  runs.collect_full_vectorised<Serial>(f.input(), 4 * kSimdGroup);
   SellLists lists;
-  lay_out_sell<false>(runs, f.particles.n, f.particles.padded(), 4 * kSimdGroup, lists);
+  lay_out_sell<Serial>(runs, f.particles.n, f.particles.padded(), 4 * kSimdGroup, lists);
   ASSERT_TRUE(lists_hold_runs(lists, runs, f.particles.n));
   std::size_t s = 0;
   while (runs.length[s] == 0) ++s;
@@ -265,7 +269,7 @@ TEST(ListBuild, RowOrderKeepsEveryNeighbourWithinThreeBoxRowsOfSlots) {
   for (BoxOrder order : {BoxOrder::rows, BoxOrder::z_order}) {
     const BuildFixture f(x, y, 0.02f, order);
     ChunkedRuns runs;
-    runs.collect_full_vectorised<false>(f.input(), 16 * kSimdGroup);
+    runs.collect_full_vectorised<Serial>(f.input(), 16 * kSimdGroup);
     const auto [reach, three_rows] = reach_and_three_rows(f, runs);
     if (order == BoxOrder::rows) {
       EXPECT_LE(reach, three_rows);

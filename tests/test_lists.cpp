@@ -1,4 +1,4 @@
-// The neighbour-list rungs' skin rule (common/verlet_skin.hpp) under its worst case, and the f64 gate
+// The neighbour-list rungs' skin rule (variants/lists/skin.hpp) under its worst case, and the f64 gate
 // (common/validate.hpp) against inputs it must reject. Every registered rung runs the skin cases: for the
 // rungs without lists they are one more neighbour-set test.
 #include <gtest/gtest.h>
@@ -113,13 +113,14 @@ TEST(ListsScenario, ListsAreRebuiltOnlyWhenTheSkinRuleFires) {
     sim->load(still);
     PhaseTimes times;
     for (int step = 0; step < 20; ++step) ASSERT_FALSE(timed_step(*sim, step == 0, p.dt, times));
-    const ListStats at_rest = sim->list_stats();
-    if (at_rest.force_passes == 0) continue;  // not a list rung
-    EXPECT_EQ(at_rest.rebuilds, 1) << entry.info->ident;
+    const Counters at_rest = sim->counters();
+    if (at_rest.count("rebuilds_total") == 0) continue;  // not a list rung
+    EXPECT_EQ(at_rest.at("rebuilds_total"), 1) << entry.info->ident;
+    EXPECT_EQ(at_rest.at("force_passes_total"), 20) << entry.info->ident;
     auto moving = make_rung<float>(entry, p);
     moving->load(racing_pairs(p, 0.149));
     for (int step = 0; step < 20; ++step) ASSERT_FALSE(timed_step(*moving, step == 0, p.dt, times));
-    EXPECT_EQ(moving->list_stats().rebuilds, 1 + 9) << entry.info->ident;
+    EXPECT_EQ(moving->counters().at("rebuilds_total"), 1 + 9) << entry.info->ident;
   }
 }
 

@@ -1,4 +1,4 @@
-// The MPI rung in-process, on one rank (no MPI library; common/ranks.hpp's OneRank): IdOrder's bits, the state
+// The MPI rung in-process, on one rank (no MPI library; variants/mpi/ranks.hpp's OneRank): IdOrder's bits, the state
 // round trip, its --slabs parser. Its runs at 1-4 ranks under mpirun are tests/mpi_ranks.sh.
 #include <gtest/gtest.h>
 
@@ -42,8 +42,8 @@ TEST(MpiRung, OneRankInProcessWritesIdOrdersBits) {
   mpi->positions(b);
   ASSERT_EQ(a.size(), b.size());
   EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(float)), 0);
-  EXPECT_GT(mpi->list_stats().rebuilds, 10);
-  EXPECT_EQ(mpi->list_stats().rebuilds, twin->list_stats().rebuilds);
+  EXPECT_GT(mpi->counters().at("rebuilds_total"), 10);
+  EXPECT_EQ(mpi->counters().at("rebuilds_total"), twin->counters().at("rebuilds_total"));
   // And the comparison can fail: SimdPar, lists in memory order, does not give these bits.
   auto other = make_rung<float>(rung_entry("simdpar"), p);
   other->load(start);
@@ -65,9 +65,10 @@ TEST(MpiRung, StoreGivesBackTheLoadedStateInOriginalOrder) {
   EXPECT_EQ(back.v, start.v);
   EXPECT_EQ(back.vh, start.vh);
   EXPECT_EQ(back.rho, start.rho);
-  const std::string json = mpi->extra_json();
-  EXPECT_NE(json.find("\"ranks\":1"), std::string::npos) << json;
-  EXPECT_NE(json.find("\"ghosts\":0"), std::string::npos) << json;
+  const Counters counters = mpi->counters();
+  EXPECT_EQ(counters.at("ranks"), 1);
+  EXPECT_EQ(counters.at("ghosts"), 0);
+  EXPECT_EQ(counters.at("first_column_0"), 0);
 }
 
 }  // namespace

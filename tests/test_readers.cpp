@@ -16,7 +16,7 @@
 #include <random>
 #include <sstream>
 
-#include "common/compare.hpp"
+#include "tools/lib/compare.hpp"
 #include "common/sphview.hpp"
 #include "support.hpp"
 

@@ -21,7 +21,7 @@
 #include "common/reference.hpp"
 #include "common/sphview.hpp"
 #include "common/validate.hpp"
-#include "common/workload.hpp"
+#include "bench/workload.hpp"
 #include "support.hpp"
 
 namespace sph::test {

@@ -1,8 +1,8 @@
-// sph-compare: how far apart two SPHView01 runs of the same scene are, frame by frame (common/compare.hpp
+// sph-compare: how far apart two SPHView01 runs of the same scene are, frame by frame (tools/lib/compare.hpp
 // has the metrics). Everything that can be refused is checked before anything is written: the options,
 // both files, the observables files, the CSV output path. Exit status 2 for any such refusal, as the
 // simulator does for bad input.
-#include "common/compare.hpp"
+#include "tools/lib/compare.hpp"
 
 #include <cmath>
 #include <filesystem>

@@ -2,7 +2,7 @@
 //
 // Delta against Naive: the density and acceleration loops no longer test all pairs. Every step builds
 // a grid of boxes of side >= h + epsilon (common/grid.hpp), numbered column-major (Eq. 2), and each box
-// meets only itself and its higher-index neighbours (Fig. 1, common/box_pairs.hpp). What the report's
+// meets only itself and its higher-index neighbours (Fig. 1, variants/grids/box_pairs.hpp). What the report's
 // first version paid for, and so do we, every step:
 //   - the grid is allocated anew with dynamic memory: every box is a small state of its own, with one
 //     array per field sized to its particle count (about 6 allocations per box, 361 boxes at h = 0.05);
@@ -18,7 +18,7 @@
 
 #include <vector>
 
-#include "common/soa_grid.hpp"
+#include "variants/grids/soa_grid.hpp"
 #include "common/state_rung.hpp"
 
 namespace sph {

@@ -2,7 +2,7 @@
 //
 // Delta against PtrMath: after the forces, leapfrog and the walls update the particles where they are,
 // in the grid, and only then is the whole grid copied back to the state vector, which the check and the
-// frames still read. The integration arithmetic is the same per particle (common/particle.hpp); only its
+// frames still read. The integration arithmetic is the same per particle (variants/grids/particle.hpp); only its
 // memory order changes, from the state's array passes to one pass over the box-sorted particle_t array.
 // The report took this step to prepare parallelism: a thread can integrate the boxes it just computed.
 //

@@ -6,7 +6,7 @@
 // Between re-grids a box's slots are split in two: its live particles first (live_[b] of them), then the
 // ones evicted from it since the last re-grid. An eviction swaps the particle with the last live one of its
 // box and shortens the live prefix by one, so evicted particles never move again until the re-grid and the
-// eviction list (queue_) holds their slots. The half-shell (common/box_pairs.hpp) runs over the live
+// eviction list (queue_) holds their slots. The half-shell (variants/grids/box_pairs.hpp) runs over the live
 // prefixes only (LiveBoxes); the list is then checked by every box, as the report proposes.
 //
 // Why no pair within h is missed. Boxes have side s >= h (1 + M) + epsilon (GridGeometry with margin M,
@@ -40,7 +40,6 @@
 
 #include <cstdint>
 #include <limits>
-#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -55,7 +54,7 @@ namespace sph {
 ///  double_reach: the margin test lets particles wander M h (not M h / 2) out of their boxes, one margin too far.
 enum class EvictFault { none, skip_queue, never_evict, double_reach };
 
-/// The Boxes view (common/box_pairs.hpp) of a ParticleGrid that shows only each box's live prefix.
+/// The Boxes view (variants/grids/box_pairs.hpp) of a ParticleGrid that shows only each box's live prefix.
 template <class P>
 struct LiveBoxes : ContiguousBoxes<P> {
   const std::uint32_t* live;
@@ -122,19 +121,13 @@ class EvictRung final : public NoStateStorage<Real, GridGeometry> {
     return out;
   }
 
-  [[nodiscard]] std::vector<std::pair<std::string, double>> tallies() const override {
-    return {{"force_passes", static_cast<double>(force_passes_)},
-            {"regrids", static_cast<double>(regrids_)},
-            {"evictions", static_cast<double>(evictions_)},
-            {"evicted", listed_total_}};
-  }
-
-  [[nodiscard]] std::string extra_json() const override {
-    std::ostringstream out;
-    out << "\"evict_every\":" << every_ << ",\"evict_margin\":" << this->params_.evict_margin
-        << ",\"regrids\":" << regrids_ << ",\"evictions\":" << evictions_
-        << ",\"mean_eviction_list\":" << (force_passes_ ? listed_total_ / static_cast<double>(force_passes_) : 0.0);
-    return out.str();
+  [[nodiscard]] Counters counters() const override {
+    return {{"evict_every", static_cast<double>(every_)},
+            {"evict_margin", static_cast<double>(this->params_.evict_margin)},
+            {"force_passes_total", static_cast<double>(force_passes_)},
+            {"regrids_total", static_cast<double>(regrids_)},
+            {"evictions_total", static_cast<double>(evictions_)},
+            {"evicted_total", listed_total_}};
   }
 
   /// The eviction list's length now (tests).

@@ -10,13 +10,13 @@
 // the naive gate like the other rungs that keep the starter's arithmetic.
 //
 // Expect: serial, slower than SoA or equal (twice the kernels, fewer stores); the base that SIMD vectorises.
-// Measured (results/limit.csv at 3b09b9a): 0.70x SoA at 67,600 and 0.66x at 1.08e6, the price of the doubled
-// pair work before it is vectorised.
 
-#include "variants/soa_lists.hpp"
+#include "variants/lists/full_lists.hpp"
+#include "variants/lists/list_rung.hpp"
+#include "variants/lists/serial.hpp"
 
 namespace sph {
-using Gather = SoaListRung<FullListTraversal, false>;
+using Gather = ListRung<FullListTraversal, Serial>;
 }  // namespace sph
 
 SPH_RUNG_FLOAT_TYPE(gather, sph::Gather)

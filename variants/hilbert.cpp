@@ -1,7 +1,7 @@
 // Hilbert (after the report: section IX, "quadtrees or Hilbert curves to bring neighboring data into
 // contiguous memory locations"): NoState with its boxes stored along a Hilbert curve.
 //
-// Delta against Morton: box (c, r) is stored at its rank along a Hilbert curve (common/curve.hpp), read
+// Delta against Morton: box (c, r) is stored at its rank along a Hilbert curve (variants/curves/curve.hpp), read
 // from a table built once, instead of at its Z-order interleave. Two things change. The curve: Z-order
 // jumps between quadrants (box 2^k - 1 and box 2^k of a column can be half the square apart), Hilbert
 // never does (consecutive boxes always share an edge), so the boxes a column's traversal touches are
@@ -15,7 +15,7 @@
 // level (Table I's 4 MB LL: about 110,000 particles), and Cachegrind's miss counts against NoState's are
 // the direct measure (docs/ladder.md, "Curves at sizes past the caches").
 
-#include "common/hilbert_grid.hpp"
+#include "variants/curves/hilbert_grid.hpp"
 #include "variants/nostate.hpp"
 
 namespace sph {

@@ -3,7 +3,7 @@
 //
 // Delta against Hilbert: the density and force passes visit the boxes in their order along the curve
 // (rank 0, 1, 2, ... in memory order), each box with its usual half-shell (itself and its neighbours of
-// higher column-major position, common/box_pairs.hpp's visit_box), instead of column by column. The
+// higher column-major position, variants/grids/box_pairs.hpp's visit_box), instead of column by column. The
 // storage, the reshuffle and the set of candidate pairs are Hilbert's; every pair is still met once, in
 // another order, so the results agree with NoState's to rounding.
 //
@@ -15,7 +15,7 @@
 // NoState depends on whether a patch's neighbours (the higher neighbours of a box can sit far along the curve
 // at a quadrant's edge) cost less than NoState's two streamed columns.
 
-#include "common/hilbert_grid.hpp"
+#include "variants/curves/hilbert_grid.hpp"
 #include "variants/nostate.hpp"
 
 namespace sph {

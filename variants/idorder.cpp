@@ -1,7 +1,7 @@
 // IdOrder (after the report): SimdPar with every neighbour list sorted by the neighbours' original indices.
 //
 // Delta against SimdPar: after the rebuild's candidate pass, each particle's run of neighbours is sorted by
-// original index (sort_runs_by_identity, variants/soa_lists.hpp) before the sliced-ELLPACK layout. A lane's
+// original index (ByIdentity, variants/idorder.hpp) before the sliced-ELLPACK layout. A lane's
 // density and force sums then add the same terms in the same order however the particles are arranged in
 // memory, so a rung that holds them in another order (the MPI rung's slabs, variants/mpi.cpp) can give the same
 // bits: this rung is its single-process twin. The rounding is SimdPar's, in another summation order, so it is
@@ -10,10 +10,13 @@
 // Expect: the sort costs a few per cent of a rebuild (runs of about 6-12 entries at the default skin), and the
 // walk of a list is no longer in memory order, so the pair passes gather a little less locally.
 
-#include "variants/soa_lists.hpp"
+#include "variants/idorder.hpp"
+#include "variants/lists/list_rung.hpp"
+#include "variants/lists/sell.hpp"
+#include "variants/simdpar.hpp"
 
 namespace sph {
-using IdOrder = SoaListRung<SellTraversalT<true>, true>;
+using IdOrder = ListRung<SellTraversal<ByIdentity>, Threads>;
 }  // namespace sph
 
 SPH_RUNG_FLOAT_TYPE(idorder, sph::IdOrder)

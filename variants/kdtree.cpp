@@ -2,16 +2,16 @@
 // grid of h-boxes replaced by the leaves of a k-d tree rebuilt from the particles at every step.
 //
 // Delta against NoState: instead of the counting sort into a fixed grid, every step builds a k-d tree over
-// the particles (common/kdtree.hpp): recursive median splits along the longer side of each node's bounding
+// the particles (variants/kdtree.hpp): recursive median splits along the longer side of each node's bounding
 // box, down to leaves of at most L = --leaf-size particles (between about L / 2 and L each, whatever the
 // distribution). The particles are stored contiguously leaf by leaf in the tree's depth-first order (NoState's
 // two swapped particle arrays, the leaves as its boxes), each leaf's rectangle is the bounding box of its
 // particles, and each leaf meets the leaves of higher index whose rectangles come within h + 1e-6 of its own
 // (one pruned descent of the tree per leaf). The pair loops are NoState's half-shell with leaves for boxes:
 // pairs inside a leaf (i < j), then with each higher neighbour leaf, each pair once, updating both, through
-// the shared kernels (common/box_pairs.hpp). A k-d tree rather than a quadtree: a median split always halves
+// the shared kernels (variants/grids/box_pairs.hpp). A k-d tree rather than a quadtree: a median split always halves
 // the count, so crowded corners and coincident particles cannot make leaves overflow or the tree deep
-// (common/kdtree.hpp says more).
+// (variants/kdtree.hpp says more).
 //
 // What it costs: the tree is rebuilt from scratch every step, as NoState re-bins every step (the faithful
 // version of section IX's idea, with no reuse between steps): O(n log(n / L)) for the splits (nth_element
@@ -34,7 +34,7 @@
 // faster at small leaves (fewer candidates, storage along a k-d curve); results equal to NoState's to
 // rounding (another summation order).
 
-#include "common/kdtree.hpp"
+#include "variants/kdtree.hpp"
 
 #include "variants/nostate.hpp"
 

@@ -17,7 +17,7 @@
 //
 // It is also the worked example of README.md's "Adding a rung": one file, one registry line.
 
-#include "common/morton_grid.hpp"
+#include "variants/curves/morton_grid.hpp"
 #include "variants/nostate.hpp"
 
 namespace sph {

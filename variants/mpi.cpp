@@ -16,7 +16,7 @@
 //
 // So 1, 2, 3 or 4 ranks, with any thread count inside a rank, write the same bytes as IdOrder
 // (tests/mpi_ranks.sh). In-process (the registry, the ladder tests, the benchmark) it runs on one rank
-// with no MPI library (common/ranks.hpp); sph-mpi is the same class over MPI_COMM_WORLD.
+// with no MPI library (variants/mpi/ranks.hpp); sph-mpi is the same class over MPI_COMM_WORLD.
 //
 // Expect: at one rank, IdOrder's speed less the cost of keeping own and ghost apart; at two ranks on two
 // cores, close to IdOrder on two threads (the halo is a few per cent of the particles at 16,900 and fewer
@@ -30,9 +30,11 @@
 #include <limits>
 #include <string>
 
-#include "common/json.hpp"
 #include "variants/loadbal.hpp"
-#include "variants/soa_lists.hpp"
+#include "variants/idorder.hpp"
+#include "variants/lists/sell.hpp"
+#include "variants/lists/skin.hpp"
+#include "variants/simdpar.hpp"
 
 namespace sph {
 
@@ -211,7 +213,10 @@ class SlabRung final : public Simulation<float> {
     return out;
   }
 
-  [[nodiscard]] ListStats list_stats() const override {
+  /// Collective: the lists (SimdPar's counters, summed over the ranks), the decomposition and its traffic (ghosts,
+  /// bytes, migrations, summed), the imbalance from the most particles any rank owns, and each rank's first
+  /// column.
+  [[nodiscard]] Counters counters() const override {
     ListStats stats = stats_;
     stats.listed = real_entries_;
     std::size_t bytes = 0;
@@ -220,25 +225,28 @@ class SlabRung final : public Simulation<float> {
     bytes += (ids_.capacity() + box_start_.capacity() + members_.capacity()) * sizeof(std::uint32_t);
     stats.list_bytes = lists_.bytes() + runs_.bytes();
     stats.bytes = bytes + stats.list_bytes;
-    return stats;
-  }
-
-  /// Collective: the decomposition and its traffic, summed over the ranks (ghosts, bytes, migrations); the
-  /// imbalance from the most particles any rank owns.
-  [[nodiscard]] std::string extra_json() const override {
-    std::vector<long long> sums{static_cast<long long>(ghosts_), halo_bytes_, migrate_bytes_, migrated_, migrated_far_};
+    std::vector<long long> sums{static_cast<long long>(ghosts_), halo_bytes_, migrate_bytes_, migrated_, migrated_far_,
+                                static_cast<long long>(stats.listed), static_cast<long long>(stats.bytes),
+                                static_cast<long long>(stats.list_bytes)};
     ranks_.sum(sums);
     std::vector<double> most{static_cast<double>(owned_)};
     ranks_.max(most);
+    stats.listed = static_cast<std::size_t>(sums[5]);
+    stats.bytes = static_cast<std::size_t>(sums[6]);
+    stats.list_bytes = static_cast<std::size_t>(sums[7]);
+    Counters c = stats.counters();
     const double mean = static_cast<double>(total_) / ranks_.size();
-    std::string out = "\"ranks\":" + std::to_string(ranks_.size()) + ",\"decomposition\":{";
-    out += "\"ghosts\":" + std::to_string(sums[0]) + ",\"halo_bytes\":" + std::to_string(sums[1]) +
-           ",\"migrate_bytes\":" + std::to_string(sums[2]) + ",\"migrated\":" + std::to_string(sums[3]) +
-           ",\"migrated_past_a_slab\":" + std::to_string(sums[4]) + ",\"rebuilds\":" + std::to_string(stats_.rebuilds) +
-           ",\"repartitions\":" + std::to_string(repartitions_) +
-           ",\"imbalance\":" + json_number(mean > 0 ? most[0] / mean : 1) + ",\"first_columns\":[";
-    for (std::size_t q = 0; q < first_column_.size(); ++q) out += (q ? "," : "") + std::to_string(first_column_[q]);
-    return out + "]}";
+    c["ranks"] = ranks_.size();
+    c["ghosts"] = static_cast<double>(sums[0]);
+    c["halo_bytes_total"] = static_cast<double>(sums[1]);
+    c["migrate_bytes_total"] = static_cast<double>(sums[2]);
+    c["migrated_total"] = static_cast<double>(sums[3]);
+    c["migrated_past_a_slab_total"] = static_cast<double>(sums[4]);
+    c["repartitions_total"] = static_cast<double>(repartitions_);
+    c["imbalance"] = mean > 0 ? most[0] / mean : 1;
+    for (std::size_t q = 0; q < first_column_.size(); ++q)
+      c["first_column_" + std::to_string(q)] = static_cast<double>(first_column_[q]);
+    return c;
   }
 
  private:
@@ -437,7 +445,7 @@ class SlabRung final : public Simulation<float> {
     runs_.highest.resize(padded_ / kSimdGroup);
     for (std::size_t g = 0; g < padded_ / kSimdGroup; ++g) runs_.reset_span(g);
 #pragma omp parallel
-    for_chunks<true>(owned_, chunk, [&](std::size_t lo, std::size_t hi) {
+    Threads::for_chunks(owned_, chunk, [&](std::size_t lo, std::size_t hi) {
       std::vector<std::uint32_t>& buffer = runs_.buffers[lo / chunk];
       std::size_t used = 0;
       for (std::size_t s = lo; s < hi; ++s) {
@@ -467,8 +475,8 @@ class SlabRung final : public Simulation<float> {
         runs_.widen_spans(s, s + 1, nearest, farthest);
       }
     });
-    sort_runs_by_identity<true>(runs_, ids_.data(), owned_, chunk);
-    real_entries_ = lay_out_sell<true>(runs_, owned_, padded_, chunk, lists_);
+    ByIdentity::arrange<Threads>(runs_, ids_.data(), owned_, chunk);
+    real_entries_ = lay_out_sell<Threads>(runs_, owned_, padded_, chunk, lists_);
   }
 
   void rebuild(PhaseStopwatch& watch) {

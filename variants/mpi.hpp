@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "common/ranks.hpp"
+#include "variants/mpi/ranks.hpp"
 #include "common/simulation.hpp"
 
 namespace sph {

@@ -20,7 +20,7 @@ inline void fit_grid_to_particles(Grid& grid, std::size_t n, Position&& position
   if constexpr (requires { grid.fit(n, position); }) grid.fit(n, position);
 }
 
-/// A partition built from the particles themselves (KdTree, common/kdtree.hpp) rather than a grid that bins
+/// A partition built from the particles themselves (KdTree, variants/kdtree.hpp) rather than a grid that bins
 /// each particle by its position: build(n, position) decides where every particle goes, order()[k] is the
 /// particle stored in slot k and leaf_start() the boxes' (its leaves') slot offsets.
 template <class Grid>

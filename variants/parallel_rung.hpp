@@ -3,7 +3,7 @@
 // Each rung's own file picks its policies and says why; this header is what they share.
 //
 // Race freedom, by construction, for every policy pair: the half-shell traversal of column c writes only
-// to columns c and c+1 (common/box_pairs.hpp). Density and acceleration therefore run in two phases,
+// to columns c and c+1 (variants/grids/box_pairs.hpp). Density and acceleration therefore run in two phases,
 // every even column, a barrier, then every odd column (report VII-A): within a phase no two columns that
 // run concurrently touch the same column, whatever thread gets which column. Zeroing, gravity and
 // leapfrog touch only a column's own particles. Rebinning and the state check run on one thread (the
@@ -25,7 +25,7 @@
 #include <utility>
 #include <vector>
 
-#include "common/particle.hpp"
+#include "variants/grids/particle.hpp"
 #include "common/simulation.hpp"
 #include "variants/ptrmath_build.hpp"
 

@@ -5,8 +5,8 @@
 
 #include <vector>
 
-#include "common/particle.hpp"
-#include "common/struct_grid.hpp"
+#include "variants/grids/particle.hpp"
+#include "variants/grids/struct_grid.hpp"
 
 namespace sph {
 

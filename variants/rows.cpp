@@ -1,6 +1,6 @@
 // Rows (after the report): SimdPar with its boxes numbered row by row instead of along a Z-order curve.
 //
-// Delta against SimdPar: one line, the box order (BoxOrder::rows, variants/soa_lists.hpp). The rebuild sorts the
+// Delta against SimdPar: one line, the box order (BoxOrder::rows, variants/lists/boxes.hpp). The rebuild sorts the
 // particles box row by box row, left to right within a row, so the 3 x 3 boxes around a particle are three runs of
 // consecutive slots one box row apart, and a pass over the sorted particles reads its neighbours' records from a
 // window of about three box rows around it: in the dam in motion at 1.08e6 particles a box row (1.3 h) holds about
@@ -15,17 +15,13 @@
 // Expect: SimdPar's rate where the records fit the cache anyway (16,900 to 67,600 particles), and much faster
 // pair passes at 270,400 and beyond. Cost: the window grows with the domain's width, so a domain a few times wider
 // in particles would outgrow L2 again; a space-filling curve's locality has no such width.
-// Measured (results/limit.csv, make sweep SWEEP=large at 9593836): one thread 54.2 / 56.5 / 53.4 / 62.6 M
-// particle-steps/s at 16,900 / 67,600 / 270,400 / 1.08e6 against SIMD's 54.8 / 58.1 / 52.2 / 38.4 (density 6.7 ->
-// 2.9 and force 10.6 -> 5.3 ns per particle-step at 1.08e6; 1.22 ns per list slot there, 1.16 at 16,900); on 2
-// threads 98% / 98% / 103% / 115% of the capacity (at b39e716, before the rebuild's rework: 83% / 92% / 100% / 97%).
-// Paired with SimdPar on one thread (results/rows_ab/): 0.99 of its time at 16,900, 0.78 at 270,400, 0.74 at 1.08e6.
-// The work-precision diagram gives it SIMD's errors (results/accuracy_limit_t0.03.csv).
 
-#include "variants/soa_lists.hpp"
+#include "variants/lists/list_rung.hpp"
+#include "variants/lists/sell.hpp"
+#include "variants/simdpar.hpp"
 
 namespace sph {
-using Rows = SoaListRung<SellTraversal, true, BoxOrder::rows>;
+using Rows = ListRung<SellTraversal<MemoryOrder>, Threads, BoxOrder::rows>;
 }  // namespace sph
 
 SPH_RUNG_FLOAT_TYPE(rows, sph::Rows)

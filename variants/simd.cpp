@@ -1,7 +1,7 @@
 // SIMD (after the report): Gather's full lists vectorised with Google Highway.
 //
 // Delta against Gather: the lists are stored in slices of 16 consecutive particles, column by column
-// (sliced ELLPACK, common/simd_kernels.hpp; 16-bit offsets from the slice's first slot where they fit), so that a
+// (sliced ELLPACK, variants/lists/simd_kernels.hpp; 16-bit offsets from the slice's first slot where they fit), so that a
 // vector of particles takes its k-th neighbours' (x, y, vx, vy) records with one load each; the pair kernels run 16
 // particles at a time on AVX-512 (8 on AVX2), chosen at run time. The list build tests a box's candidates a vector at a
 // time (the same lists as Gather's scalar build, in the same order). The arithmetic changes: float square root, one
@@ -12,17 +12,13 @@
 //
 // Expect: the pair passes 4-8x faster than Gather's; integrate and the rebuild unchanged, so they become
 // the larger share of the step.
-// Measured (results/limit.csv, make sweep SWEEP=large at 9593836, one thread on the faster core): 5.2x Gather at
-// 67,600 (force 3.6 -> 0.38 ms per step), 7.3x NoState; 55 M particle-steps/s at 16,900, 58 at 67,600, 52 at
-// 270,400, 38 at 1.08e6 (where the Z-order sort leaves the neighbours' records out of cache: Rows, rows.cpp). Record
-// loads instead of gathers, the vectorised list build and the 16-bit list entries changed no bit (sph-simd writes the
-// same file as at 8b7a341), so the work-precision diagram (results/accuracy_limit_t0.03.csv, at 3b09b9a) still holds:
-// errors equal float NoState's.
 
-#include "variants/soa_lists.hpp"
+#include "variants/lists/list_rung.hpp"
+#include "variants/lists/sell.hpp"
+#include "variants/lists/serial.hpp"
 
 namespace sph {
-using Simd = SoaListRung<SellTraversal, false>;
+using Simd = ListRung<SellTraversal<MemoryOrder>, Serial>;
 }  // namespace sph
 
 SPH_RUNG_FLOAT_TYPE(simd, sph::Simd)

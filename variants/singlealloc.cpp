@@ -18,7 +18,7 @@
 #include <vector>
 
 #include "common/memory.hpp"
-#include "common/soa_grid.hpp"
+#include "variants/grids/soa_grid.hpp"
 #include "common/state_rung.hpp"
 
 namespace sph {

@@ -2,7 +2,7 @@
 //
 // Delta against SingleAlloc: the grid is no longer boxes x n slots of separate field arrays but a single
 // array of n 36-byte particle_t records {rho, x, y, vxh, vyh, vx, vy, ax, ay}, grouped by box, with an
-// array of per-box offsets saying where each box begins (common/struct_grid.hpp). Building it is a
+// array of per-box offsets saying where each box begins (variants/grids/struct_grid.hpp). Building it is a
 // counting sort: a counting pass, a prefix sum, then an assignment pass that writes each field through
 // nested indexing, boxes[boxEnd[box]].field = state[particle] (Code Block 4). Memory is O(n) again. The
 // state vector, the copies in and out and leapfrog on the state remain.
@@ -13,9 +13,9 @@
 
 #include <vector>
 
-#include "common/particle.hpp"
+#include "variants/grids/particle.hpp"
 #include "common/state_rung.hpp"
-#include "common/struct_grid.hpp"
+#include "variants/grids/struct_grid.hpp"
 
 namespace sph {
 

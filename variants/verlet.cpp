@@ -1,7 +1,7 @@
 // Verlet (after the report): NoState with per-particle neighbour lists kept across steps.
 //
 // Delta against NoState: the particles are re-sorted into boxes only when the lists are rebuilt, and the
-// pair loops no longer search boxes. At a rebuild the boxes are R = h (1 + skin) wide (common/verlet_skin.hpp)
+// pair loops no longer search boxes. At a rebuild the boxes are R = h (1 + skin) wide (variants/lists/skin.hpp)
 // and the half-shell traversal records, for every slot s, the slots t > s closer than R: a compact list
 // (CSR: offsets per slot, one array of neighbours), each pair once. Density and force then walk the lists,
 // evaluating each listed pair with the shared kernels exactly as NoState does (the pair test r2 < h2
@@ -26,7 +26,7 @@
 #include <vector>
 
 #include "common/simulation.hpp"
-#include "common/verlet_skin.hpp"
+#include "variants/lists/skin.hpp"
 #include "variants/ptrmath_build.hpp"
 
 namespace sph {
@@ -129,14 +129,14 @@ class Verlet final : public Simulation<Real> {
     return out;
   }
 
-  [[nodiscard]] ListStats list_stats() const override {
+  [[nodiscard]] Counters counters() const override {
     ListStats stats = stats_;
     stats.listed = neighbours_.size();
     stats.bytes = 2 * current_.particles.size() * (sizeof(P) + sizeof(std::uint32_t)) +
                   built_at_.size() * sizeof(built_at_[0]) + offsets_.size() * sizeof(std::uint32_t) +
                   neighbours_.capacity() * sizeof(std::uint32_t) + current_.box_start.size() * sizeof(std::uint32_t);
     stats.list_bytes = (offsets_.size() + neighbours_.capacity()) * sizeof(std::uint32_t);
-    return stats;
+    return stats.counters();
   }
 
  private:

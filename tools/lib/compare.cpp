@@ -1,4 +1,4 @@
-#include "compare.hpp"
+#include "tools/lib/compare.hpp"
 
 #include <algorithm>
 #include <cerrno>
@@ -12,9 +12,9 @@
 #include <set>
 #include <sstream>
 
-#include "json.hpp"
-#include "observables.hpp"
-#include "scene.hpp"
+#include "common/json.hpp"
+#include "common/observables.hpp"
+#include "common/scene.hpp"
 
 namespace sph {
 

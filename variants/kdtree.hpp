@@ -34,8 +34,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "grid.hpp"
-#include "params.hpp"
+#include "common/grid.hpp"
+#include "common/params.hpp"
 
 namespace sph {
 

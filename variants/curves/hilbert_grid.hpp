@@ -7,9 +7,9 @@
 #include <utility>
 #include <vector>
 
-#include "box_pairs.hpp"
-#include "curve.hpp"
-#include "grid.hpp"
+#include "variants/grids/box_pairs.hpp"
+#include "variants/curves/curve.hpp"
+#include "common/grid.hpp"
 
 namespace sph {
 
@@ -33,7 +33,7 @@ class HilbertGeometry : public RenumberedGrid {
 };
 
 /// HilbertGeometry whose pair passes visit the boxes in curve order (rank 0, 1, ...), each with its half-shell
-/// (common/box_pairs.hpp, visit_box), instead of column by column: the serial passes (visit_all) call
+/// (variants/grids/box_pairs.hpp, visit_box), instead of column by column: the serial passes (visit_all) call
 /// visit_pairs. The candidate pairs are the same; only the order in which boxes are met changes.
 class HilbertWalkGeometry : public HilbertGeometry {
  public:

@@ -5,9 +5,9 @@
 #include <cstddef>
 #include <optional>
 
-#include "check.hpp"
-#include "integrate.hpp"
-#include "state.hpp"
+#include "common/check.hpp"
+#include "common/integrate.hpp"
+#include "common/state.hpp"
 
 namespace sph {
 

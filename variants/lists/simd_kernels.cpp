@@ -1,7 +1,7 @@
 // Highway's per-target compilation: foreach_target.h re-includes this file once per target, each time
 // with HWY_NAMESPACE naming that target; HWY_EXPORT / HWY_DYNAMIC_DISPATCH pick one at run time.
 #undef HWY_TARGET_INCLUDE
-#define HWY_TARGET_INCLUDE "common/simd_kernels.cpp"
+#define HWY_TARGET_INCLUDE "variants/lists/simd_kernels.cpp"
 #include "hwy/foreach_target.h"  // IWYU pragma: keep
 // clang-format off: foreach_target.h must come before highway.h
 #include "hwy/highway.h"
@@ -11,7 +11,7 @@
 #include <limits>
 
 #include "common/integrate.hpp"
-#include "common/simd_kernels.hpp"
+#include "variants/lists/simd_kernels.hpp"
 
 HWY_BEFORE_NAMESPACE();
 namespace sph {

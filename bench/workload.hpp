@@ -4,7 +4,7 @@
 
 #include <algorithm>
 
-#include "params.hpp"
+#include "common/params.hpp"
 
 namespace sph {
 

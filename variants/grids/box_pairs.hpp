@@ -22,8 +22,8 @@
 #include <utility>
 #include <vector>
 
-#include "grid.hpp"
-#include "kernels.hpp"
+#include "common/grid.hpp"
+#include "common/kernels.hpp"
 
 namespace sph {
 
@@ -96,7 +96,7 @@ inline void collect_pair(const A& pi, const B& pj, std::uint32_t a, std::uint32_
 }
 
 /// Every box's half-shell pairs: the grid's columns left to right, or, for a partition that is not a grid
-/// of columns (KdTree's leaves, common/kdtree.hpp), its own visit_pairs(boxes, self, pair) with the same
+/// of columns (KdTree's leaves, variants/kdtree.hpp), its own visit_pairs(boxes, self, pair) with the same
 /// contract (self once per particle, pair once per candidate pair).
 template <class Grid, class Boxes, class Self, class Pair>
 inline void visit_all(const Grid& grid, const Boxes& boxes, Self&& self, Pair&& pair) {

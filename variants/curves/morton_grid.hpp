@@ -1,11 +1,11 @@
 // GridGeometry's boxes numbered along a Z-order (Morton) curve: the box numbering of the Morton rung
-// (variants/morton.cpp), and the sort order of the neighbour-list family (variants/soa_lists.hpp).
+// (variants/morton.cpp).
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
 
-#include "grid.hpp"
+#include "common/grid.hpp"
 
 namespace sph {
 

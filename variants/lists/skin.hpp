@@ -1,4 +1,5 @@
-// The Verlet-list skin rule shared by the neighbour-list rungs (variants/verlet.cpp, variants/soa_lists.hpp).
+// The Verlet-list skin rule shared by the neighbour-list rungs (variants/verlet.cpp and the structure-of-arrays
+// family, variants/lists/), and what they report of their lists.
 //
 // A list built at time t0 holds every pair closer than R = h (1 + skin). While no particle has moved more
 // than skin h / 2 since t0, no pair can have come within h without being listed: by the triangle
@@ -15,7 +16,8 @@
 #include <cstddef>
 #include <optional>
 
-#include "params.hpp"
+#include "common/params.hpp"
+#include "common/simulation.hpp"
 
 namespace sph {
 
@@ -39,7 +41,8 @@ struct SkinRule {
   }
 };
 
-/// What a neighbour-list rung reports of its traversal (the benchmark records it per point).
+/// What a neighbour-list rung reports of its traversal, as Simulation::counters (the benchmark records each
+/// per point: entries and bytes per particle, rebuilds per step).
 struct ListStats {
   std::size_t listed = 0;  // entries in the lists now (a half list holds each pair once, a full list twice)
   std::size_t slots = 0;   // entries the pair kernels walk: listed, plus sliced ELLPACK's padding (0: not reported)
@@ -48,6 +51,17 @@ struct ListStats {
   long long force_passes = 0;             // compute_forces calls since construction
   std::size_t bytes = 0;                  // the rung's memory for particles, sort buffers and lists
   std::size_t list_bytes = 0;             // of which the lists and their build buffers
+
+  [[nodiscard]] Counters counters() const {
+    Counters c{{"listed", static_cast<double>(listed)},
+               {"rebuilds_total", static_cast<double>(rebuilds)},
+               {"force_passes_total", static_cast<double>(force_passes)},
+               {"bytes", static_cast<double>(bytes)},
+               {"list_bytes", static_cast<double>(list_bytes)}};
+    if (slots > 0) c["slots"] = static_cast<double>(slots);
+    if (wide_slots) c["wide_slots"] = static_cast<double>(*wide_slots);
+    return c;
+  }
 };
 
 }  // namespace sph

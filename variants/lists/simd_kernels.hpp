@@ -29,7 +29,7 @@
 #include <limits>
 #include <vector>
 
-#include "check.hpp"
+#include "common/check.hpp"
 
 namespace sph {
 

@@ -1,0 +1,61 @@
+// Compressed sparse row lists (variants/lists/): one array of neighbours and each particle's offset into it, copied
+// from the candidate pass's runs (variants/lists/candidates.hpp). SoA keeps each pair once (half lists), Gather
+// twice (full lists); Keep says which candidates a particle's list takes.
+#pragma once
+
+#include <algorithm>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "variants/lists/candidates.hpp"
+
+namespace sph {
+
+/// CSR lists from the runs: offsets (n + 1) and one array of neighbours.
+template <class Exec, class Keep>
+inline void build_csr(const ListBuildInput& in, std::size_t chunk, Keep&& keep, ChunkedRuns& runs,
+                      std::vector<std::uint32_t>& offsets, std::vector<std::uint32_t>& neighbours,
+                      typename Exec::Partition* split = nullptr) {
+  const std::size_t n = in.particles.n;
+  runs.collect<Exec>(in, chunk, keep, split);
+  offsets.resize(n + 1);
+  offsets[0] = 0;
+  for (std::size_t s = 0; s < n; ++s) offsets[s + 1] = offsets[s] + static_cast<std::uint32_t>(runs.length[s]);
+  neighbours.resize(offsets[n]);
+  Exec::region(Exec::team(), [&] {
+    Exec::for_chunks(n, chunk, [&](std::size_t lo, std::size_t hi) {
+      for (std::size_t s = lo; s < hi; ++s) std::copy_n(runs.run(s), runs.length[s], neighbours.data() + offsets[s]);
+    });
+  });
+}
+
+/// CSR lists (offsets per particle, one array of neighbours), built from the runs of one candidate pass;
+/// Keep decides which candidates a particle's list takes.
+template <class Keep>
+struct CsrLists {
+  ChunkedRuns runs;
+  std::vector<std::uint32_t> offsets, neighbours;
+
+  template <class Exec>
+  void build(const ListBuildInput& in, std::size_t chunk, typename Exec::Partition* split) {
+    build_csr<Exec>(in, chunk, Keep{}, runs, offsets, neighbours, split);
+  }
+  template <class Visit>
+  void for_each_listed(Visit&& visit) const {
+    for (std::size_t s = 0; s + 1 < offsets.size(); ++s)
+      for (std::uint32_t k = offsets[s]; k < offsets[s + 1]; ++k) visit(s, neighbours[k]);
+  }
+  [[nodiscard]] std::size_t listed() const { return neighbours.size(); }
+  [[nodiscard]] std::size_t slots() const { return neighbours.size(); }
+  [[nodiscard]] std::size_t bytes() const { return (offsets.capacity() + neighbours.capacity()) * 4 + runs.bytes(); }
+};
+
+struct LaterSlots {  // half lists: each pair once, under its smaller slot
+  bool operator()(std::size_t s, std::uint32_t t) const { return t > s; }
+};
+struct OtherSlots {  // full lists: each pair under both of its particles
+  bool operator()(std::size_t s, std::uint32_t t) const { return t != s; }
+};
+
+}  // namespace sph
