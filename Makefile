@@ -3,6 +3,8 @@ BUILD      ?= build
 JOBS       ?= $(shell nproc)
 CMAKE_ARGS ?=
 PYTHON     ?= /usr/bin/python3
+# the studies are the modules of bench/study/: $(STUDY).limit ... runs `python3 -m study.limit ...`
+STUDY       = PYTHONPATH=$(CURDIR)/bench $(PYTHON) -m study
 VIEW_DIR   ?= $(BUILD)/view
 
 ## Where a measuring target writes (view, sweep, bench, accuracy, validation, stability, bench-*, cachegrind*, movie):
@@ -124,7 +126,7 @@ sweep: all deps-plots
 	  --benchmark_min_time=$(LIMIT_MIN_TIME) \
 	  --benchmark_enable_random_interleaving=true --benchmark_context=repetitions=$(LIMIT_REPS) \
 	  --benchmark_out=$(LIMIT_OUT).json --benchmark_out_format=json
-	$(PYTHON) bench/limit.py $(LIMIT_OUT).json --probe $(LIMIT_OUT)_probe.json --cores $(LIMIT_OUT)_cores.json \
+	$(STUDY).limit $(LIMIT_OUT).json --probe $(LIMIT_OUT)_probe.json --cores $(LIMIT_OUT)_cores.json \
 	  --csv $(LIMIT_OUT).csv --readme $(PAGES)
 	$(PYTHON) plots/limit.py $(LIMIT_OUT).csv --registry $(OUT)/registry.tsv -o $(FIG)/limit.png
 	$(if $(strip $(CURATE)),$(MAKE) --no-print-directory headline)
@@ -139,7 +141,7 @@ sweep: all deps-plots view
 	  --benchmark_min_time=$(SWEEP_MIN_TIME) \
 	  --benchmark_enable_random_interleaving=true --benchmark_context=repetitions=$(SWEEP_REPS) \
 	  --benchmark_out=$(SWEEP_OUT).json --benchmark_out_format=json
-	$(PYTHON) bench/summarise.py $(SWEEP_OUT).json --csv $(SWEEP_OUT).csv --readme $(PAGES) \
+	$(STUDY).summarise $(SWEEP_OUT).json --csv $(SWEEP_OUT).csv --readme $(PAGES) \
 	  --registry $(OUT)/registry.tsv
 	$(PYTHON) plots/ladder.py $(SWEEP_OUT).csv --registry $(OUT)/registry.tsv --to $(FIG)
 	$(if $(strip $(CURATE)),$(MAKE) --no-print-directory headline)
@@ -151,7 +153,7 @@ endif
 ##               checks that README.md agrees, as the test suite does)
 HEADLINE_RUNS ?= results/sweep.csv results/sweep_0578e61.csv results/limit.csv results/sweep_657c0e6.csv results/sweep_80ae805.csv results/sweep_e8fdada.csv
 headline:
-	$(PYTHON) bench/headline.py --registry results/registry.tsv --runs $(HEADLINE_RUNS) --readme README.md \
+	$(STUDY).headline --registry results/registry.tsv --runs $(HEADLINE_RUNS) --readme README.md \
 	  $(if $(strip $(CHECK)),--check)
 
 ## make bench: the same Google Benchmark harness at BENCH_SIZES, JSON and CSV only (OUT/bench_ladder.*)
@@ -164,7 +166,7 @@ bench: all deps-plots
 	  --benchmark_report_aggregates_only=true --benchmark_min_time=0.2 --benchmark_enable_random_interleaving=true \
 	  --benchmark_context=repetitions=$(BENCH_REPS) \
 	  --benchmark_out=$(BENCH_OUT).json --benchmark_out_format=json
-	$(PYTHON) bench/summarise.py $(BENCH_OUT).json --csv $(BENCH_OUT).csv --registry $(OUT)/registry.tsv
+	$(STUDY).summarise $(BENCH_OUT).json --csv $(BENCH_OUT).csv --registry $(OUT)/registry.tsv
 	@echo "$@: data in $(BENCH_OUT).{json,csv} (no tables or figures)"
 
 ## make accuracy: speed against error (work-precision diagram) for every rung, float and double, three time
@@ -175,10 +177,10 @@ ACC_RUNGS ?= all
 ACC_MAX_RUN_S ?= 20
 accuracy: all deps-plots
 	$(prepare)
-	$(PYTHON) bench/accuracy.py $(BUILD) --sizes $(ACC_SIZES) --rungs $(ACC_RUNGS) --max-run-seconds $(ACC_MAX_RUN_S) \
+	$(STUDY).accuracy $(BUILD) --sizes $(ACC_SIZES) --rungs $(ACC_RUNGS) --max-run-seconds $(ACC_MAX_RUN_S) \
 	  --registry $(OUT)/registry.tsv --csv $(OUT)/accuracy.csv --readme $(PAGES)
 	$(PYTHON) plots/work_precision.py $(OUT)/accuracy.csv --registry $(OUT)/registry.tsv -o $(FIG)/work_precision.png
-	$(PYTHON) bench/accuracy.py $(BUILD) --sizes $(ACC_SIZES) --rungs $(ACC_RUNGS) --max-run-seconds $(ACC_MAX_RUN_S) \
+	$(STUDY).accuracy $(BUILD) --sizes $(ACC_SIZES) --rungs $(ACC_RUNGS) --max-run-seconds $(ACC_MAX_RUN_S) \
 	  --registry $(OUT)/registry.tsv --t-eval 0.03 --csv $(OUT)/accuracy_t0.03.csv
 	$(PYTHON) plots/work_precision.py $(OUT)/accuracy_t0.03.csv --registry $(OUT)/registry.tsv \
 	  -o $(FIG)/work_precision_t0.03.png
@@ -188,7 +190,7 @@ accuracy: all deps-plots
 ##                  OUT/validation_*.csv, FIG/validation_*.png, the validation table
 validation: all deps-plots
 	$(prepare)
-	$(PYTHON) bench/validation.py $(BUILD) --results $(OUT) --readme $(PAGES)
+	$(STUDY).validation $(BUILD) --results $(OUT) --readme $(PAGES)
 	$(PYTHON) plots/validation.py $(OUT) --to $(FIG)
 	@echo "$@: $(tables), figures $(FIG)/validation_*.png, data in $(OUT)/validation_*.csv"
 
@@ -197,7 +199,7 @@ validation: all deps-plots
 SPACING_RATIOS ?= 1.3,1.5,2,3
 spacing: all deps-plots
 	$(prepare)
-	$(PYTHON) bench/spacing.py $(BUILD) --ratios $(SPACING_RATIOS) --csv $(OUT)/spacing.csv --readme $(PAGES)
+	$(STUDY).spacing $(BUILD) --ratios $(SPACING_RATIOS) --csv $(OUT)/spacing.csv --readme $(PAGES)
 	@echo "$@: $(tables), data in $(OUT)/spacing.csv"
 
 ## make convergence: error in observables that chaos does not drown (dam-mm front, centre of mass, energies; still
@@ -216,7 +218,7 @@ CONVERGENCE_STILL_T  ?= 2
 CONVERGENCE_ARGS     ?=
 convergence: all deps-plots
 	$(prepare)
-	$(PYTHON) bench/convergence.py $(BUILD) --hs $(CONVERGENCE_HS) --ref-h $(CONVERGENCE_REF_H) \
+	$(STUDY).convergence $(BUILD) --hs $(CONVERGENCE_HS) --ref-h $(CONVERGENCE_REF_H) \
 	  --members $(CONVERGENCE_MEMBERS) --t-end $(CONVERGENCE_T) --rungs $(CONVERGENCE_RUNGS) \
 	  --still-hs $(CONVERGENCE_STILL_HS) --still-seconds $(CONVERGENCE_STILL_T) $(CONVERGENCE_ARGS) \
 	  --registry $(OUT)/registry.tsv --csv $(OUT)/convergence.csv --readme $(PAGES)
@@ -235,7 +237,7 @@ MPI_REPS           ?= 3
 MPI_PARTICLE_STEPS ?= 2e7
 sweep-mpi: all deps-plots
 	$(prepare)
-	$(PYTHON) bench/mpi.py $(BUILD) --sizes $(MPI_SIZES) --weak-h $(MPI_WEAK_H) --ranks $(MPI_RANKS) --reps $(MPI_REPS) \
+	$(STUDY).mpi $(BUILD) --sizes $(MPI_SIZES) --weak-h $(MPI_WEAK_H) --ranks $(MPI_RANKS) --reps $(MPI_REPS) \
 	  --particle-steps $(MPI_PARTICLE_STEPS) --csv $(OUT)/mpi.csv --readme $(PAGES)
 	$(PYTHON) plots/mpi.py $(OUT)/mpi.csv -o $(FIG)/mpi.png
 	@echo "$@: $(tables), figure $(FIG)/mpi.png, data in $(OUT)/mpi.csv and $(OUT)/mpi_model.csv"
@@ -248,14 +250,14 @@ BALANCE_TIMES   ?= 0.1,0.3
 BALANCE_THREADS ?= 2,4,8,16,64
 bench-balance: all
 	$(prepare)
-	$(PYTHON) bench/balance.py $(BUILD) --sizes $(BALANCE_SIZES) --times $(BALANCE_TIMES) --threads $(BALANCE_THREADS) \
+	$(STUDY).balance $(BUILD) --sizes $(BALANCE_SIZES) --times $(BALANCE_TIMES) --threads $(BALANCE_THREADS) \
 	  --csv $(OUT)/balance.csv --readme $(PAGES)
 	@echo "$@: $(tables), data in $(OUT)/balance.csv"
 
 ## make stability: the largest stable c0*dt/h per scene and rung; OUT/stability.csv, the stability table
 stability: all deps-plots
 	$(prepare)
-	$(PYTHON) bench/stability.py $(BUILD) --registry $(OUT)/registry.tsv --csv $(OUT)/stability.csv --readme $(PAGES)
+	$(STUDY).stability $(BUILD) --registry $(OUT)/registry.tsv --csv $(OUT)/stability.csv --readme $(PAGES)
 	@echo "$@: $(tables), data in $(OUT)/stability.csv"
 
 ## make bench-skin: the neighbour-list skin against time per step (Verlet and SIMD at 67,600 particles);
@@ -267,7 +269,7 @@ bench-skin: all
 	  --pin-core=fastest --benchmark_repetitions=5 --benchmark_report_aggregates_only=true --benchmark_min_time=0.2 \
 	  --benchmark_enable_random_interleaving=true --benchmark_out=$(OUT)/skin_$$s.json \
 	  --benchmark_out_format=json || exit 1; done
-	$(PYTHON) bench/skin.py $(foreach s,$(SKINS),$(OUT)/skin_$(s).json) --csv $(OUT)/skin.csv --readme $(PAGES)
+	$(STUDY).skin $(foreach s,$(SKINS),$(OUT)/skin_$(s).json) --csv $(OUT)/skin.csv --readme $(PAGES)
 	@echo "$@: $(tables), data in $(OUT)/skin*.{json,csv}"
 
 ## make bench-physics: what viscosity and walls cost when compiled in: OUT/physics_cost.{json,csv}, the physics table
@@ -276,7 +278,7 @@ bench-physics: all
 	$(BUILD)/bin/sph_bench_physics --benchmark_repetitions=9 --benchmark_report_aggregates_only=true \
 	  --benchmark_enable_random_interleaving=true --benchmark_min_time=0.2 \
 	  --benchmark_context=repetitions=9 --benchmark_out=$(OUT)/physics_cost.json --benchmark_out_format=json
-	$(PYTHON) bench/ab_tables.py physics $(OUT)/physics_cost.json --csv $(OUT)/physics_cost.csv --readme $(PAGES)
+	$(STUDY).ab_tables physics $(OUT)/physics_cost.json --csv $(OUT)/physics_cost.csv --readme $(PAGES)
 	@echo "$@: $(tables), data in $(OUT)/physics_cost.{json,csv}"
 
 ## make bench-bbox: BBox against NoState on a small fluid body (dam-mm) and on the dam: OUT/bbox_*.json,
@@ -287,7 +289,7 @@ bench-bbox: all
 	  --benchmark_repetitions=7 --benchmark_report_aggregates_only=true --benchmark_min_time=0.2 \
 	  --benchmark_enable_random_interleaving=true --benchmark_context=repetitions=7 --benchmark_context=scene=$$s \
 	  --benchmark_out=$(OUT)/bbox_$$s.json --benchmark_out_format=json || exit 1; done
-	$(PYTHON) bench/ab_tables.py bbox $(OUT)/bbox_dam-mm.json $(OUT)/bbox_dam.json --csv $(OUT)/bbox.csv \
+	$(STUDY).ab_tables bbox $(OUT)/bbox_dam-mm.json $(OUT)/bbox_dam.json --csv $(OUT)/bbox.csv \
 	  --readme $(PAGES)
 	@echo "$@: $(tables), data in $(OUT)/bbox*.{json,csv}"
 
@@ -305,7 +307,7 @@ cachegrind-curves: all
 	$(prepare)
 	rm -f $(OUT)/curves_cachegrind/summary.csv
 	for h in $(CURVE_CG_SIZES); do for r in $(subst $(comma), ,$(CURVE_RUNGS)); do \
-	  $(PYTHON) bench/cachegrind.py $(BUILD) $$r $$h $(CURVE_CG_STEPS) --out $(OUT)/curves_cachegrind || exit 1; done; done
+	  $(STUDY).cachegrind $(BUILD) $$r $$h $(CURVE_CG_STEPS) --out $(OUT)/curves_cachegrind || exit 1; done; done
 	@echo "$@: data in $(OUT)/curves_cachegrind/summary.csv (make bench-curves puts it in the curves table)"
 
 bench-curves: all
@@ -314,7 +316,7 @@ bench-curves: all
 	  --warm-rung=simdpar --warm-seconds=0.02 --benchmark_repetitions=$(CURVE_REPS) \
 	  --benchmark_report_aggregates_only=true --benchmark_min_time=0.2 --benchmark_enable_random_interleaving=true \
 	  --benchmark_context=repetitions=$(CURVE_REPS) --benchmark_out=$(OUT)/curves.json --benchmark_out_format=json
-	$(PYTHON) bench/curves.py $(OUT)/curves.json --cachegrind $(OUT)/curves_cachegrind/summary.csv \
+	$(STUDY).curves $(OUT)/curves.json --cachegrind $(OUT)/curves_cachegrind/summary.csv \
 	  --csv $(OUT)/curves.csv --readme $(PAGES)
 	@echo "$@: $(tables), data in $(OUT)/curves.{json,csv}"
 
@@ -331,7 +333,7 @@ bench-boxsize: all deps-plots
 	  --pin-core=fastest --warm-rung=simdpar --window=40 --benchmark_repetitions=$(BOX_REPS) --benchmark_report_aggregates_only=true \
 	  --benchmark_min_time=0.2 --benchmark_enable_random_interleaving=true --benchmark_context=repetitions=$(BOX_REPS) \
 	  --benchmark_out=$(OUT)/boxsize_$$s.json --benchmark_out_format=json || exit 1; done
-	$(PYTHON) bench/boxsize.py $(foreach s,$(BOX_SCALES),$(OUT)/boxsize_$(s).json) --csv $(OUT)/boxsize.csv \
+	$(STUDY).boxsize $(foreach s,$(BOX_SCALES),$(OUT)/boxsize_$(s).json) --csv $(OUT)/boxsize.csv \
 	  --readme $(PAGES)
 	$(PYTHON) plots/boxsize.py $(OUT)/boxsize.csv --registry $(OUT)/registry.tsv -o $(FIG)/boxsize.png
 	@echo "$@: $(tables), figure $(FIG)/boxsize.png, data in $(OUT)/boxsize*.{json,csv}"
@@ -354,7 +356,7 @@ bench-kdtree: all
 	for L in $(KD_LEAF_SIZES); do $(BUILD)/bin/sph_bench --scene=dam --rungs=nostate,kdtree --sizes=$(KD_LEAF_H) \
 	  --leaf-size=$$L $(kd_bench) --benchmark_context=scene=dam --benchmark_out=$(OUT)/kdtree_leaf_$$L.json \
 	  || exit 1; done
-	$(PYTHON) bench/ab_tables.py kdtree $(OUT)/kdtree_dam.json $(OUT)/kdtree_dam-mm.json \
+	$(STUDY).ab_tables kdtree $(OUT)/kdtree_dam.json $(OUT)/kdtree_dam-mm.json \
 	  $(foreach L,$(KD_LEAF_SIZES),$(OUT)/kdtree_leaf_$(L).json) --csv $(OUT)/kdtree.csv --readme $(PAGES)
 	@echo "$@: $(tables), data in $(OUT)/kdtree*.{json,csv}"
 
@@ -372,7 +374,7 @@ EVICT_SLOWEST ?= 4
 EVICT_WARM_S  ?= 0.1
 bench-evict: all deps-plots
 	$(prepare)
-	$(PYTHON) bench/evict.py $(BUILD) --sizes $(EVICT_SIZES) --every $(EVICT_EVERY) --margins $(EVICT_MARGINS) \
+	$(STUDY).evict $(BUILD) --sizes $(EVICT_SIZES) --every $(EVICT_EVERY) --margins $(EVICT_MARGINS) \
 	  --reps $(EVICT_REPS) --window $(EVICT_WINDOW) --slowest $(EVICT_SLOWEST) --warm-seconds $(EVICT_WARM_S) \
 	  --out $(OUT) --csv $(OUT)/evict.csv --readme $(PAGES)
 	$(PYTHON) plots/evict.py $(OUT)/evict.csv -o $(FIG)/evict.png
@@ -385,15 +387,15 @@ VARIANT ?= nostate
 H       ?= 0.01
 STEPS   ?= 10
 cachegrind: all
-	$(PYTHON) bench/cachegrind.py $(BUILD) $(VARIANT) $(H) $(STEPS) --out $(OUT)/cachegrind
+	$(STUDY).cachegrind $(BUILD) $(VARIANT) $(H) $(STEPS) --out $(OUT)/cachegrind
 	@echo "$@: data in $(OUT)/cachegrind/"
 
 cachegrind-all: all deps-plots
 	$(prepare)
 	rm -f $(OUT)/cachegrind/summary.csv
 	for r in $$(cut -f1 $(OUT)/registry.tsv | grep -v '^#'); do \
-	  $(PYTHON) bench/cachegrind.py $(BUILD) $$r $(H) $(STEPS) --out $(OUT)/cachegrind || exit 1; done
-	$(PYTHON) bench/cachegrind.py --table $(OUT)/cachegrind/summary.csv --readme $(PAGES)
+	  $(STUDY).cachegrind $(BUILD) $$r $(H) $(STEPS) --out $(OUT)/cachegrind || exit 1; done
+	$(STUDY).cachegrind --table $(OUT)/cachegrind/summary.csv --readme $(PAGES)
 	$(PYTHON) plots/cachegrind.py $(OUT)/cachegrind/summary.csv --registry $(OUT)/registry.tsv -o $(FIG)/cachegrind.png
 	@echo "$@: $(tables), figure $(FIG)/cachegrind.png, data in $(OUT)/cachegrind/"
 

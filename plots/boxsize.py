@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The box-size figure from bench/boxsize.py's CSV: nothing is run.
+"""The box-size figure from study.boxsize's CSV: nothing is run.
 
     plots/boxsize.py results/boxsize.csv [--registry results/registry.tsv] -o plots/boxsize.png
 

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Cachegrind's miss rates per rung from a summary (bench/cachegrind.py): nothing is run.
+"""Cachegrind's miss rates per rung from a summary (study.cachegrind): nothing is run.
 
     plots/cachegrind.py results/cachegrind/summary.csv [--registry results/registry.tsv] -o plots/cachegrind.png
 

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The convergence study's figures from its CSV (bench/convergence.py --csv): nothing is run.
+"""The convergence study's figures from its CSV (study.convergence --csv): nothing is run.
 
     plots/convergence.py results/convergence.csv [--registry results/registry.tsv] -o plots/convergence.png
                          [--order-output plots/convergence_order.png]
@@ -16,9 +16,7 @@ convergence_order.png: the same errors against h (log-log) with the fitted C h^p
 one panel in dt at fixed h.
 """
 import argparse
-import importlib.util
 import math
-import os
 
 import requires
 
@@ -27,13 +25,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.ticker import NullFormatter  # noqa: E402
 
 import style  # noqa: E402
+from study.convergence.measures import MEASURES  # noqa: E402  (the study's one list of measures and names)
 
-# The measures and their names: bench/convergence.py's one list (loaded by path: this file is convergence.py too).
-_spec = importlib.util.spec_from_file_location(
-    "bench_convergence", os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "bench", "convergence.py"))
-_bench = importlib.util.module_from_spec(_spec)
-_spec.loader.exec_module(_bench)
-MEASURES = _bench.MEASURES
 REQUIRED = ("kind", "study", "scene", "rung", "precision", "h", "dt", "status", "observable", "target", "error",
             "error_lo", "error_hi", "noise_floor", "s_per_sim_s", "order", "order_se", "order_lo", "order_hi",
             "fit_log_c", "members", "ref_rung", "ref_h", "commit", "date")

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Evict's time per step against its re-grid period K, one line per box margin M, beside NoState (bench/evict.py's
+"""Evict's time per step against its re-grid period K, one line per box margin M, beside NoState (study.evict's
 CSV): nothing is run.
 
     plots/evict.py results/evict.csv -o plots/evict.png

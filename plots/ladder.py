@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The ladder's figures from a sweep's CSV (bench/summarise.py --csv): nothing is run.
+"""The ladder's figures from a sweep's CSV (study.summarise --csv): nothing is run.
 
     plots/ladder.py results/sweep.csv [--registry results/registry.tsv] --to plots
 
@@ -213,7 +213,7 @@ def phases_figure(L, out):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("csv", help="a sweep's CSV (bench/summarise.py --csv)")
+    ap.add_argument("csv", help="a sweep's CSV (study.summarise --csv)")
     ap.add_argument("--registry", help="the rung registry TSV (default: registry.tsv beside the CSV)")
     ap.add_argument("--to", default="plots", help="folder for the figures (default plots)")
     args = ap.parse_args()

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The limit study's figure from its CSV (bench/limit.py --csv): nothing is run.
+"""The limit study's figure from its CSV (study.limit --csv): nothing is run.
 
     plots/limit.py results/limit.csv [--registry results/registry.tsv] -o plots/limit.png
 

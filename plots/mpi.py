@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The MPI rung's figure from its CSVs (bench/mpi.py --csv, and the _model.csv beside it): nothing is run.
+"""The MPI rung's figure from its CSVs (study.mpi --csv, and the _model.csv beside it): nothing is run.
 
     plots/mpi.py results/mpi.csv [--model results/mpi_model.csv] -o plots/mpi.png
 

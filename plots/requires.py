@@ -1,4 +1,6 @@
-"""Find a Python that has the plotting packages, before anything imports them.
+"""Find a Python that has the plotting packages, before anything imports them, and put the study package
+(bench/study/) on the path: the figures read the rung registry, the experiments and the convergence measures
+from it (`from study import registry`).
 
     import requires
     requires.modules("numpy", "matplotlib")   # first thing in every plots/ script
@@ -14,6 +16,9 @@ import sys
 SYSTEM_PYTHON = "/usr/bin/python3"
 DEBIAN = {"numpy": "python3-numpy", "matplotlib": "python3-matplotlib", "PIL": "python3-pil"}
 _GUARD = "SPH_PLOTS_REEXEC"  # set for the re-run, so that it cannot loop
+BENCH = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "bench")
+if BENCH not in sys.path:
+    sys.path.append(BENCH)
 
 
 def missing(names):

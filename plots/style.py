@@ -4,7 +4,7 @@ The rung's place in the registry (results/registry.tsv, written by `make sweep` 
 fixes both: colour from tab10, darker for the second ten rungs and lighter for the third, marker from
 MARKERS, so no two rungs share colour and marker. Serial rungs are drawn with solid lines, parallel ones
 dashed; rungs after the report (their registry section is not one of the report's) have hollow markers.
-Import it after requires.modules("numpy", "matplotlib").
+Import it after requires.modules("numpy", "matplotlib") (requires also puts the study package on the path).
 """
 import csv
 import os
@@ -16,9 +16,7 @@ matplotlib.use("Agg")
 import matplotlib.colors as mcolors  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.lines import Line2D  # noqa: E402
-
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "bench"))
-import registry  # noqa: E402  (bench/registry.py: the one reader of the registry TSV)
+from study import registry  # noqa: E402  (the one reader of the registry TSV)
 
 MARKERS = ["o", "s", "^", "D", "v", "P", "X", "<", ">", "h", "p"]
 DPI = 110

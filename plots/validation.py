@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The validation figures from a results folder (bench/validation.py --results): nothing is run.
+"""The validation figures from a results folder (study.validation --results): nothing is run.
 
     plots/validation.py results --to plots
     plots/validation.py results/validation_simdpar --to plots/validation_simdpar
@@ -22,7 +22,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 import style  # noqa: E402
 
-from experiments import KOSHIZUKA_OKA, MARTIN_MOYCE  # noqa: E402  (bench/experiments.py, on the path by style)
+from study.experiments import KOSHIZUKA_OKA, MARTIN_MOYCE  # noqa: E402
 
 RHO0_G = 1000.0 * 9.8
 

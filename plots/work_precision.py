@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The work-precision diagram from an accuracy CSV (bench/accuracy.py --csv): nothing is run.
+"""The work-precision diagram from an accuracy CSV (study.accuracy --csv): nothing is run.
 
     plots/work_precision.py results/accuracy.csv [--registry results/registry.tsv] -o plots/work_precision.png
 

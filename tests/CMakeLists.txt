@@ -45,7 +45,7 @@ set_tests_properties(MpiRanks.TheTwinsBytesAtAnyRankCountFailuresAndBadInput PRO
                      ENVIRONMENT "OMP_WAIT_POLICY=passive" RESOURCE_LOCK mpirun RUN_SERIAL TRUE)
 add_test(NAME Docs.FrontPageTableLinksAndMarkersAgreeWithTheResults
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/front_page.sh ${CMAKE_SOURCE_DIR})
-# The pipelines end to end at tiny sizes: bench script -> CSV and tables in a page -> plots script -> figures.
+# The pipelines end to end at tiny sizes: study -> CSV and tables in a page -> plots script -> figures.
 add_test(NAME BenchPipeline.JsonCsvTablesAndFigures
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench_pipeline.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
 set_tests_properties(BenchPipeline.JsonCsvTablesAndFigures PROPERTIES TIMEOUT 300 RESOURCE_LOCK mpirun
@@ -54,16 +54,16 @@ add_test(NAME StudyPipeline.AccuracyStabilityValidationTables
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/study_pipeline.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
 set_tests_properties(StudyPipeline.AccuracyStabilityValidationTables PROPERTIES TIMEOUT 600
                      ENVIRONMENT "OMP_WAIT_POLICY=passive;PYTHONDONTWRITEBYTECODE=1")
-# Every table a bench script writes has its marker pair in exactly one curated page (README.md, docs/*.md).
+# Every table a study writes has its marker pair in exactly one curated page (README.md, docs/*.md).
 add_test(NAME Pages.EachTableInExactlyOnePage
-         COMMAND bash -c "cd \"${CMAKE_SOURCE_DIR}\" && /usr/bin/python3 bench/readme_table.py README.md docs/*.md")
+         COMMAND bash -c "cd \"${CMAKE_SOURCE_DIR}\" && PYTHONPATH=bench /usr/bin/python3 -m study.pages README.md docs/*.md")
 set_tests_properties(Pages.EachTableInExactlyOnePage PROPERTIES ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1")
 
 # Cachegrind on the plain executable, tiny: per-step numbers, the summary row and the annotate report, the table
 # and the figure. Not in the sanitizer build: Valgrind cannot run AddressSanitizer binaries.
 if(NOT SPH_SANITIZE)
 add_test(NAME Cachegrind.OneRungTiny
-         COMMAND bash -c "d=$(mktemp -d) && trap 'rm -rf \"$d\"' EXIT && cd \"$d\" && /usr/bin/python3 ${CMAKE_SOURCE_DIR}/bench/cachegrind.py ${CMAKE_BINARY_DIR} nostate 0.1 2 --out results/cachegrind && grep -q '^nostate,49,0.1,' results/cachegrind/summary.csv && test -s results/cachegrind/nostate-h0.1.long.cg && test ! -e results/cachegrind/nostate-h0.1.short.cg && test -s results/cachegrind/nostate-h0.1.annotate.txt && ! /usr/bin/python3 ${CMAKE_SOURCE_DIR}/bench/cachegrind.py ${CMAKE_BINARY_DIR} no-such-rung 0.1 2 --out results/cachegrind && /usr/bin/python3 ${CMAKE_SOURCE_DIR}/bench/cachegrind.py --table results/cachegrind/summary.csv --readme run/README.md && grep -q '| `nostate` | 49 |' run/README.md && /usr/bin/python3 ${CMAKE_SOURCE_DIR}/plots/cachegrind.py results/cachegrind/summary.csv -o run/plots/cachegrind.png && test -s run/plots/cachegrind.png")
+         COMMAND bash -c "d=$(mktemp -d) && trap 'rm -rf \"$d\"' EXIT && cd \"$d\" && export PYTHONPATH=${CMAKE_SOURCE_DIR}/bench && /usr/bin/python3 -m study.cachegrind ${CMAKE_BINARY_DIR} nostate 0.1 2 --out results/cachegrind && grep -q '^nostate,49,0.1,' results/cachegrind/summary.csv && test -s results/cachegrind/nostate-h0.1.long.cg && test ! -e results/cachegrind/nostate-h0.1.short.cg && test -s results/cachegrind/nostate-h0.1.annotate.txt && ! /usr/bin/python3 -m study.cachegrind ${CMAKE_BINARY_DIR} no-such-rung 0.1 2 --out results/cachegrind && /usr/bin/python3 -m study.cachegrind --table results/cachegrind/summary.csv --readme run/README.md && grep -q '| `nostate` | 49 |' run/README.md && /usr/bin/python3 ${CMAKE_SOURCE_DIR}/plots/cachegrind.py results/cachegrind/summary.csv -o run/plots/cachegrind.png && test -s run/plots/cachegrind.png")
 set_tests_properties(Cachegrind.OneRungTiny PROPERTIES TIMEOUT 300 ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1")
 # make sweep (default and SWEEP=large, tiny) writes under OUT and leaves the curated files alone; make plots draws
 # every figure from the committed results; the movie; bad SPHView01 files refused. Plain build only: it calls make.

@@ -7,6 +7,7 @@ build=$1
 src=$2
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
+study() { PYTHONPATH="$src/bench" /usr/bin/python3 -m "study.$1" "${@:2}"; }  # study NAME ARGS: python3 -m study.NAME
 
 "$build/bin/sph-naive" --list > "$work/registry.tsv"
 "$build/bin/sph_bench" --sizes=0.1,0.07 --rungs=naive,singlealloc,nostate,loadbal,static --window=2 --progress \
@@ -17,7 +18,7 @@ grep -q '"git_commit"' "$work/bench.json"
 grep -q '"flags"' "$work/bench.json"
 
 # tables into a run page (created), figures from the CSV only
-/usr/bin/python3 "$src/bench/summarise.py" "$work/bench.json" --csv "$work/bench.csv" --readme "$work/README.md" \
+study summarise "$work/bench.json" --csv "$work/bench.csv" --readme "$work/README.md" \
   --registry "$work/registry.tsv"
 /usr/bin/python3 "$src/plots/ladder.py" "$work/bench.csv" --registry "$work/registry.tsv" --to "$work/plots" > /dev/null
 head -1 "$work/README.md" | grep -q "^<!-- run page written by make" || { echo "no run page header"; exit 1; }
@@ -27,17 +28,17 @@ grep -q "^## Serial ladder" "$work/README.md" && grep -q "<!-- parallel-table:en
 printf 'before\n<!-- ladder-table:begin (a note) -->\nold table\n<!-- ladder-table:end -->\nafter\n' > "$work/page.md"
 printf '<!-- parallel-table:begin -->\n<!-- parallel-table:end -->\n' > "$work/other.md"
 cp "$work/other.md" "$work/other.before"
-/usr/bin/python3 "$src/bench/summarise.py" "$work/bench.json" --csv "$work/c.csv" --readme "$work/page.md" \
+study summarise "$work/bench.json" --csv "$work/c.csv" --readme "$work/page.md" \
   "$work/other.md" --registry "$work/registry.tsv" 2> /dev/null
 grep -q '| `nostate` |' "$work/page.md" && ! grep -q "old table" "$work/page.md" || { echo "not spliced"; exit 1; }
 head -2 "$work/page.md" | grep -q "^<!-- ladder-table:begin (a note) -->" && tail -1 "$work/page.md" | grep -q "^after" \
   || { echo "splice damaged the page"; cat "$work/page.md"; exit 1; }
 grep -q '| `loadbal` |' "$work/other.md" || { echo "parallel table not in the second page"; exit 1; }
 cp "$work/page.md" "$work/twice.md"
-if /usr/bin/python3 "$src/bench/summarise.py" "$work/bench.json" --csv "$work/c.csv" --readme "$work/page.md" \
+if study summarise "$work/bench.json" --csv "$work/c.csv" --readme "$work/page.md" \
    "$work/twice.md" --registry "$work/registry.tsv" 2> "$work/err.txt"; then echo "two holders accepted"; exit 1; fi
 grep -q "more than one page" "$work/err.txt" || { cat "$work/err.txt"; exit 1; }
-if /usr/bin/python3 "$src/bench/summarise.py" "$work/bench.json" --csv "$work/c.csv" --readme "$work/other.before" \
+if study summarise "$work/bench.json" --csv "$work/c.csv" --readme "$work/other.before" \
    2> "$work/err.txt"; then echo "a page without the ladder markers accepted"; exit 1; fi
 grep -q "no page holds the markers <!-- ladder-table:begin" "$work/err.txt" || { cat "$work/err.txt"; exit 1; }
 
@@ -50,7 +51,7 @@ grep -q '| `nostate` |' "$work/README.md" || { echo "README table lacks nostate"
 # a point over the affordability limit is skipped with its reason, never timed or extrapolated
 "$build/bin/sph_bench" --sizes=0.1 --rungs=naive --max-step-seconds=1e-9 --benchmark_min_time=0.01 \
   --benchmark_out="$work/skip.json" --benchmark_out_format=json > /dev/null
-/usr/bin/python3 "$src/bench/summarise.py" "$work/skip.json" --csv "$work/skip.csv"
+study summarise "$work/skip.json" --csv "$work/skip.csv"
 grep -q "^naive,.*,skipped,,.*not extrapolated" "$work/skip.csv" || { echo "skip not recorded"; cat "$work/skip.csv"; exit 1; }
 
 for fig in scaling phases fig2_serial_time fig3_speedup_naive fig4_speedup_singlealloc fig5_parallel_speedup_nostate \
@@ -67,7 +68,7 @@ SPH_CALIBRATION_OUT="$work/cores.json" "$build/bin/sph_bench" --sizes=0.1,0.07 -
 grep -q "one-thread rate per core" "$work/limit.log" || { echo "no calibration"; cat "$work/limit.log"; exit 1; }
 grep -q '"core_rates_before"' "$work/limit.json" && grep -q '"simd_target"' "$work/limit.json"
 grep -q '"core_rates_after"' "$work/cores.json"
-/usr/bin/python3 "$src/bench/limit.py" "$work/limit.json" --probe "$work/probe.json" --cores "$work/cores.json" \
+study limit "$work/limit.json" --probe "$work/probe.json" --cores "$work/cores.json" \
   --csv "$work/limit.csv" --readme "$work/README.md" 2> /dev/null
 /usr/bin/python3 "$src/plots/limit.py" "$work/limit.csv" --registry "$work/registry.tsv" -o "$work/plots/limit.png" \
   > /dev/null
@@ -88,7 +89,7 @@ for s in 0.2 0.5; do
     --benchmark_repetitions=2 --benchmark_report_aggregates_only=true \
     --benchmark_out="$work/skin_$s.json" --benchmark_out_format=json > /dev/null
 done
-/usr/bin/python3 "$src/bench/skin.py" "$work/skin_0.2.json" "$work/skin_0.5.json" --csv "$work/skin.csv" \
+study skin "$work/skin_0.2.json" "$work/skin_0.5.json" --csv "$work/skin.csv" \
   --readme "$work/README.md" 2> /dev/null
 grep -q '| `simd` | 0.5 |' "$work/README.md" || { echo "no skin row"; cat "$work/README.md"; exit 1; }
 
@@ -100,7 +101,7 @@ for L in 1 4; do
     --benchmark_context=scene=dam-mm --benchmark_out="$work/kdtree_$L.json" --benchmark_out_format=json > /dev/null
 done
 grep -q '"leaf_size": "4"' "$work/kdtree_4.json" || { echo "no leaf_size context"; exit 1; }
-/usr/bin/python3 "$src/bench/ab_tables.py" kdtree "$work/kdtree_1.json" "$work/kdtree_4.json" --csv "$work/kdtree.csv" \
+study ab_tables kdtree "$work/kdtree_1.json" "$work/kdtree_4.json" --csv "$work/kdtree.csv" \
   --readme "$work/README.md" > /dev/null
 grep -q '| dam-mm | 4 | 0.07 | [0-9]* | `kdtree` |' "$work/README.md" && grep -q '| `bbox` |' "$work/README.md" ||
   { echo "no kdtree rows"; cat "$work/README.md"; exit 1; }
@@ -109,26 +110,26 @@ awk -F, 'NR > 1 && $2 == 1 && $5 == "kdtree" { kd = $11 } NR > 1 && $2 == 1 && $
 
 # Interleaved rounds of two builds (here: the two leaf sizes' files stand in for before and after): one row per rung,
 # size and thread count both sides share, with the rates' ratio; a call without --after is refused.
-/usr/bin/python3 "$src/bench/ab_tables.py" rounds "$work/kdtree_1.json" --after "$work/kdtree_4.json" --name kd-ab \
+study ab_tables rounds "$work/kdtree_1.json" --after "$work/kdtree_4.json" --name kd-ab \
   --csv "$work/kd_ab.csv" > "$work/kd_ab.md"
 grep -q '^| [0-9,]*, nostate, 1 | [0-9.]* | [0-9.]* | x[0-9.]* |' "$work/kd_ab.md" ||
   { echo "no rounds row"; cat "$work/kd_ab.md"; exit 1; }
 [ "$(awk -F, 'NR > 1' "$work/kd_ab.csv" | wc -l)" = 3 ] || { echo "rounds: not 3 rows"; cat "$work/kd_ab.csv"; exit 1; }
-if /usr/bin/python3 "$src/bench/ab_tables.py" rounds "$work/kdtree_1.json" --name kd-ab > /dev/null 2>&1; then
+if study ab_tables rounds "$work/kdtree_1.json" --name kd-ab > /dev/null 2>&1; then
   echo "rounds without --after accepted"; exit 1
 fi
 # With calibrated files (the limit study's) the rounds carry each parallel point's % of capacity, and repeated runs
 # of one build give each run's and their median; files without the calibration are refused by repeats.
-/usr/bin/python3 "$src/bench/ab_tables.py" rounds "$work/limit.json" --after "$work/limit.json" --name lim-ab \
+study ab_tables rounds "$work/limit.json" --after "$work/limit.json" --name lim-ab \
   > "$work/lim_ab.md"
 grep -q '^| [0-9,]*, simdpar, 2 | [0-9.]* | [0-9.]* | x1.00 | [0-9]* -> [0-9]* |' "$work/lim_ab.md" ||
   { echo "rounds: no % of capacity on a parallel row"; cat "$work/lim_ab.md"; exit 1; }
-/usr/bin/python3 "$src/bench/ab_tables.py" repeats "$work/limit.json" "$work/limit.json" --name lim-rep \
+study ab_tables repeats "$work/limit.json" "$work/limit.json" --name lim-rep \
   --csv "$work/lim_rep.csv" > "$work/lim_rep.md"
 grep -q '^| [0-9,]*, simdpar, 2 | 2 | \([0-9]*\) / \1 | \1% | \1-\1% |' "$work/lim_rep.md" ||
   { echo "repeats: no row with both runs, their median and range"; cat "$work/lim_rep.md"; exit 1; }
 [ "$(awk -F, 'NR > 1' "$work/lim_rep.csv" | wc -l)" = 2 ] || { echo "repeats: not 2 rows"; cat "$work/lim_rep.csv"; exit 1; }
-if /usr/bin/python3 "$src/bench/ab_tables.py" repeats "$work/kdtree_1.json" --name kd-rep > /dev/null 2>&1; then
+if study ab_tables repeats "$work/kdtree_1.json" --name kd-rep > /dev/null 2>&1; then
   echo "repeats without a calibration accepted"; exit 1
 fi
 
@@ -144,9 +145,9 @@ done
 
 # The MPI sweep at tiny sizes (one rep): CSV rows for both studies, the model, both tables, the figure; bad options
 # refused with exit 2 before any run.
-/usr/bin/python3 "$src/bench/mpi.py" "$build" --sizes 0.05,0.04 --weak-h 0.05 --ranks 1,2 --reps 1 \
+study mpi "$build" --sizes 0.05,0.04 --weak-h 0.05 --ranks 1,2 --reps 1 \
   --particle-steps 2e4 --csv "$work/mpi.csv" --readme "$work/README.md" 2> "$work/mpi.log" ||
-  { echo "bench/mpi.py failed"; cat "$work/mpi.log"; exit 1; }
+  { echo "study.mpi failed"; cat "$work/mpi.log"; exit 1; }
 grep -q "^strong,mpi,2,1," "$work/mpi.csv" && grep -q "^weak,mpi,2,1," "$work/mpi.csv" ||
   { echo "no 2-rank rows"; cat "$work/mpi.csv"; exit 1; }
 grep -q "^strong,twin,1,2," "$work/mpi.csv" || { echo "no twin row"; exit 1; }
@@ -154,21 +155,21 @@ grep -q "^strong,twin,1,2," "$work/mpi.csv" || { echo "no twin row"; exit 1; }
 grep -q "mpi-table:begin" "$work/README.md" && grep -q "mpi-model-table:begin" "$work/README.md" &&
   grep -q "| 2 ranks x 1 thread |" "$work/README.md" || { echo "no MPI tables"; exit 1; }
 /usr/bin/python3 "$src/plots/mpi.py" "$work/mpi.csv" -o "$work/plots/mpi.png" > /dev/null && [ -s "$work/plots/mpi.png" ]
-/usr/bin/python3 "$src/bench/mpi.py" "$build" --from-csv "$work/mpi.csv" --readme "$work/again.md" 2> /dev/null
+study mpi "$build" --from-csv "$work/mpi.csv" --readme "$work/again.md" 2> /dev/null
 grep -q "In this run:" "$work/again.md" && grep -q "| 2 ranks x 1 thread |" "$work/again.md" ||
-  { echo "bench/mpi.py --from-csv did not rebuild the tables"; exit 1; }
+  { echo "study.mpi --from-csv did not rebuild the tables"; exit 1; }
 for bad in "--ranks 2,3" "--sizes 0.5" "--reps 0" "--sizes x"; do
   # shellcheck disable=SC2086
   code=0
-  /usr/bin/python3 "$src/bench/mpi.py" "$build" $bad --csv "$work/bad.csv" > /dev/null 2>&1 ||
+  study mpi "$build" $bad --csv "$work/bad.csv" > /dev/null 2>&1 ||
     code=$?
-  [ "$code" -eq 2 ] || { echo "bench/mpi.py $bad: exit $code, expected 2"; exit 1; }
+  [ "$code" -eq 2 ] || { echo "study.mpi $bad: exit $code, expected 2"; exit 1; }
 done
 [ ! -e "$work/bad.csv" ] || { echo "a refused sweep wrote its CSV"; exit 1; }
 
 # Load balancing by work at a tiny size: both partitions' imbalance at each thread count, the table.
-/usr/bin/python3 "$src/bench/balance.py" "$build" --sizes 0.05 --times 0.01 --threads 2,8 --repeats 1 \
-  --csv "$work/balance.csv" --readme "$work/README.md" 2> /dev/null || { echo "bench/balance.py failed"; exit 1; }
+study balance "$build" --sizes 0.05 --times 0.01 --threads 2,8 --repeats 1 \
+  --csv "$work/balance.csv" --readme "$work/README.md" 2> /dev/null || { echo "study.balance failed"; exit 1; }
 [ "$(grep -c '^0.05,169,0.01,' "$work/balance.csv")" -eq 2 ] || { echo "balance: expected 2 rows"; cat "$work/balance.csv"; exit 1; }
 awk -F, 'NR > 1 && !($6 >= 1 && $7 >= 1 && $8 >= 1) { exit 1 }' "$work/balance.csv" || { echo "an imbalance below 1"; exit 1; }
 grep -q "| 169 | 0.01 |" "$work/README.md" || { echo "no balance table"; exit 1; }
@@ -184,13 +185,13 @@ if "$build/bin/sph_balance" --threads=0 > /dev/null 2>&1; then echo "sph_balance
 n=$(/usr/bin/python3 -c "import json, sys; print(int(json.load(open(sys.argv[1]))['benchmarks'][0]['n']))" "$work/curves.json")
 printf 'rung,n,h,instructions_per_particle_step,d1_misses_per_particle_step,ll_misses_per_particle_step,d1_miss_rate,ll_miss_rate,steps,cache_geometry,git_commit\n' > "$work/cg.csv"
 printf 'nostate,%s,0.07,1000,5,0.5,0.02,0.001,1,test,abc\nhilbert,%s,0.07,1000,5,0.25,0.02,0.001,1,test,abc\n' "$n" "$n" >> "$work/cg.csv"
-/usr/bin/python3 "$src/bench/curves.py" "$work/curves.json" --cachegrind "$work/cg.csv" --csv "$work/curves.csv" \
+study curves "$work/curves.json" --cachegrind "$work/cg.csv" --csv "$work/curves.csv" \
   --readme "$work/README.md" > /dev/null
 grep -q '| `hilbert` | .* | 0.50 |$' "$work/README.md" || { echo "curves: no LL ratio for hilbert"; sed -n '/curves-table/,$p' "$work/README.md"; exit 1; }
 grep -q '| `morton` | .* | - | - | - | - |$' "$work/README.md" || { echo "curves: morton without Cachegrind not '-'"; exit 1; }
-if /usr/bin/python3 "$src/bench/curves.py" "$work/missing.json" 2> "$work/err.txt"; then echo "curves: a missing JSON accepted"; exit 1; fi
+if study curves "$work/missing.json" 2> "$work/err.txt"; then echo "curves: a missing JSON accepted"; exit 1; fi
 head -c 300 "$work/curves.json" > "$work/truncated.json"  # a run cut off mid-write: one line, no traceback
-if /usr/bin/python3 "$src/bench/curves.py" "$work/truncated.json" 2> "$work/err.txt"; then echo "curves: a truncated JSON accepted"; exit 1; fi
+if study curves "$work/truncated.json" 2> "$work/err.txt"; then echo "curves: a truncated JSON accepted"; exit 1; fi
 grep -q "is not a readable Google Benchmark JSON" "$work/err.txt" && ! grep -q Traceback "$work/err.txt" ||
   { echo "curves: no clear message for a truncated JSON"; cat "$work/err.txt"; exit 1; }
 # The box-size study: two scales; the list rung's column names its list build; a run without s = 1 is refused.
@@ -199,22 +200,22 @@ for s in 1 2; do
     --benchmark_min_time=0.01 --benchmark_repetitions=2 --benchmark_report_aggregates_only=true \
     --benchmark_out="$work/box_$s.json" --benchmark_out_format=json > /dev/null 2>&1
 done
-/usr/bin/python3 "$src/bench/boxsize.py" "$work/box_1.json" "$work/box_2.json" --csv "$work/box.csv" \
+study boxsize "$work/box_1.json" "$work/box_2.json" --csv "$work/box.csv" \
   --readme "$work/README.md" > /dev/null
 grep -q '| `nostate` | .* | \*\*1.00\*\* | .* | 1 | candidates' "$work/README.md" ||
   grep -q '| `nostate` | .* | 2 | candidates' "$work/README.md" || { echo "boxsize: no nostate row"; exit 1; }
 grep -q '| `simd` | .* | list build ' "$work/README.md" || { echo "boxsize: simd row lacks its list build"; exit 1; }
 /usr/bin/python3 "$src/plots/boxsize.py" "$work/box.csv" -o "$work/plots/boxsize.png" > /dev/null
 [ -s "$work/plots/boxsize.png" ] || { echo "no boxsize.png"; exit 1; }
-if /usr/bin/python3 "$src/bench/boxsize.py" "$work/box_2.json" 2> "$work/err.txt"; then echo "boxsize: no s = 1 accepted"; exit 1; fi
+if study boxsize "$work/box_2.json" 2> "$work/err.txt"; then echo "boxsize: no s = 1 accepted"; exit 1; fi
 grep -q "box-scale=1" "$work/err.txt" || { cat "$work/err.txt"; exit 1; }
 if "$build/bin/sph_bench" --box-scale=0.5 > /dev/null 2> "$work/err.txt"; then echo "sph_bench --box-scale=0.5 accepted"; exit 1; fi
 grep -q -- "--box-scale" "$work/err.txt" || { cat "$work/err.txt"; exit 1; }
 # The eviction-queue study at a tiny size: one sph_bench run per (K, M), the CSV with Evict's tallies, the table
 # and the figure; then a run whose --slowest limit stops it after K = 1, so the larger K is a "not run" row.
-/usr/bin/python3 "$src/bench/evict.py" "$build" --sizes 0.1 --every 1,2 --margins 0.2 --reps 1 --window 2 \
+study evict "$build" --sizes 0.1 --every 1,2 --margins 0.2 --reps 1 --window 2 \
   --warm-seconds 0.01 --out "$work/evict" --csv "$work/evict.csv" --readme "$work/README.md" 2> /dev/null ||
-  { echo "bench/evict.py failed"; exit 1; }
+  { echo "study.evict failed"; exit 1; }
 [ -s "$work/evict/evict_K1_M0.2.json" ] && [ -s "$work/evict/evict_K2_M0.2.json" ] || { echo "no evict JSON"; exit 1; }
 grep -q '"evict_every": "2"' "$work/evict/evict_K2_M0.2.json" || { echo "sph_bench did not take --evict-every"; exit 1; }
 # a window of 2 steps after an untimed load: K = 1 re-grids at the second step (0.5 per step), K = 2 not at all
@@ -224,13 +225,13 @@ grep -q "^0.1,[0-9]*,0.2,2," "$work/evict.csv" || { echo "no K = 2 row"; cat "$w
 grep -q "| 0.1 | [0-9]* | 0.2 | 2 |" "$work/README.md" || { echo "no evict table"; exit 1; }
 /usr/bin/python3 "$src/plots/evict.py" "$work/evict.csv" -o "$work/plots/evict.png" > /dev/null
 [ -s "$work/plots/evict.png" ] || { echo "missing evict.png"; exit 1; }
-/usr/bin/python3 "$src/bench/evict.py" "$build" --sizes 0.1 --every 1,2 --margins 0.2 --reps 1 --window 2 \
+study evict "$build" --sizes 0.1 --every 1,2 --margins 0.2 --reps 1 --window 2 \
   --warm-seconds 0.01 --slowest 1e-3 --out "$work/evict_stop" --csv "$work/evict_stop.csv" 2> /dev/null > "$work/stop.md"
 [ ! -e "$work/evict_stop/evict_K2_M0.2.json" ] && grep -q "| 2 | not run: at K = 1 Evict" "$work/stop.md" ||
   { echo "--slowest did not stop the larger K"; cat "$work/stop.md"; exit 1; }
 code=0
-/usr/bin/python3 "$src/bench/evict.py" "$build" --every 3 --window 100 --out "$work/evict_bad" --csv "$work/evict_bad.csv" \
+study evict "$build" --every 3 --window 100 --out "$work/evict_bad" --csv "$work/evict_bad.csv" \
   > /dev/null 2>&1 || code=$?
 [ "$code" -eq 2 ] && [ ! -e "$work/evict_bad" ] && [ ! -e "$work/evict_bad.csv" ] ||
-  { echo "bench/evict.py: a K that does not divide the window must be refused (exit 2) before any run"; exit 1; }
+  { echo "study.evict: a K that does not divide the window must be refused (exit 2) before any run"; exit 1; }
 echo "bench pipeline ok"

@@ -12,7 +12,7 @@ cd "$src"
 # the runs the front page reads are the Makefile's (HEADLINE_RUNS), so the test checks what make writes
 runs=$(sed -n 's/^HEADLINE_RUNS *?= *//p' Makefile)
 [ -n "$runs" ] || { echo "no HEADLINE_RUNS in the Makefile"; exit 1; }
-headline=(/usr/bin/python3 bench/headline.py --registry results/registry.tsv --runs $runs)
+headline=(env PYTHONPATH="$PWD/bench" /usr/bin/python3 -m study.headline --registry results/registry.tsv --runs $runs)
 
 "${headline[@]}" --readme README.md --check
 # the check must fail on a page whose table is not the results': change one figure
@@ -34,8 +34,8 @@ for page in README.md docs/*.md; do
     [ -e "$dir/$target" ] || { echo "$page links to $target, which does not exist"; exit 1; }
   done
 done
-# the scripts the pages tell a reader to run directly can be run directly
-for script in plots/*.py bench/*.py; do
+# the scripts the pages tell a reader to run directly (the figures; the studies run as modules) can be run directly
+for script in plots/*.py; do
   head -1 "$script" | grep -q '^#!' || continue
   [ -x "$script" ] || { echo "$script has a #! line but is not executable"; exit 1; }
 done

@@ -19,7 +19,7 @@ NOT_FROM_RESULTS="balance stability validation spacing"
 # after the table was written; evict: the curated table's date is its first run's, the table-only mode's the first
 # file's by name
 OLDER_TEXT="ladder parallel narrow-ab evict"
-study() { /usr/bin/python3 "$src/bench/$1.py" "${@:2}"; }
+study() { PYTHONPATH="$src/bench" /usr/bin/python3 -m "study.$1" "${@:2}"; }
 
 # regenerate PAGES_DIR: every block that results/ gives, written into the pages under PAGES_DIR
 regenerate() {

@@ -7,6 +7,7 @@ set -euo pipefail
 build=$1
 src=$2
 py=/usr/bin/python3
+study() { PYTHONPATH="$src/bench" $py -m "study.$1" "${@:2}"; }  # study NAME ARGS: python3 -m study.NAME
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 fail() { echo "FAIL: $*"; exit 1; }
@@ -21,9 +22,9 @@ for m in accuracy validation stability physics bbox spacing convergence converge
 done > "$work/README.md"
 
 # accuracy: two rungs, one size, a short horizon
-$py "$src/bench/accuracy.py" "$build" --sizes 0.1 --rungs naive,nostate --members 2 --repeats 1 --t-eval 0.02 \
+study accuracy "$build" --sizes 0.1 --rungs naive,nostate --members 2 --repeats 1 --t-eval 0.02 \
   "${reg[@]}" --csv "$work/results/accuracy.csv" --readme "$work/README.md" 2> "$work/acc.log" \
-  || { cat "$work/acc.log"; fail "accuracy.py"; }
+  || { cat "$work/acc.log"; fail "study.accuracy"; }
 $py "$src/plots/work_precision.py" "$work/results/accuracy.csv" -o "$work/plots/wp.png" > /dev/null \
   || fail "plots/work_precision.py"
 rows=$(grep -c '^n' "$work/results/accuracy.csv" || true)
@@ -31,27 +32,27 @@ rows=$(grep -c '^n' "$work/results/accuracy.csv" || true)
 grep -q ',ok,' "$work/results/accuracy.csv" || fail "no ok row"
 test -s "$work/plots/wp.png" || fail "no work-precision figure"
 grep -q "noise floor" "$work/README.md" || fail "accuracy table not written"
-grep -q "after accuracy" "$work/README.md" || fail "accuracy.py damaged the README around its table"
-$py "$src/bench/accuracy.py" "$build" --from-csv "$work/results/accuracy.csv" --readme "$work/run/README.md" \
-  2> /dev/null || fail "accuracy.py --from-csv"
+grep -q "after accuracy" "$work/README.md" || fail "study.accuracy damaged the README around its table"
+study accuracy "$build" --from-csv "$work/results/accuracy.csv" --readme "$work/run/README.md" \
+  2> /dev/null || fail "study.accuracy --from-csv"
 grep -q "noise floor" "$work/run/README.md" || fail "no table in the run page from --from-csv"
-! $py "$src/bench/accuracy.py" "$build" --rungs no-such-rung "${reg[@]}" --csv "$work/x.csv" 2> "$work/err.log" \
-  || fail "accuracy.py accepted an unknown rung"
+! study accuracy "$build" --rungs no-such-rung "${reg[@]}" --csv "$work/x.csv" 2> "$work/err.log" \
+  || fail "study.accuracy accepted an unknown rung"
 grep -q "unknown rung" "$work/err.log" || fail "no message for an unknown rung"
 
 # stability: two rungs, the dam, a coarse grid that crosses the limit
-$py "$src/bench/stability.py" "$build" --rungs naive,nostate --fine-rungs nostate --scenes dam --sizes 0.1,0.07 --seconds 0.2 \
+study stability "$build" --rungs naive,nostate --fine-rungs nostate --scenes dam --sizes 0.1,0.07 --seconds 0.2 \
   --grid 0.3:2.7:0.8 "${reg[@]}" --csv "$work/results/stability.csv" --readme "$work/README.md" 2> "$work/stab.log" \
-  || { cat "$work/stab.log"; fail "stability.py"; }
+  || { cat "$work/stab.log"; fail "study.stability"; }
 grep -q ',stable,' "$work/results/stability.csv" || fail "no stable trial"
 grep -q ',unstable,' "$work/results/stability.csv" || fail "no unstable trial at c0 dt/h = 2.7"
 grep -q '| nostate |' "$work/README.md" || fail "stability table not written"
-! $py "$src/bench/stability.py" "$build" --grid nonsense 2> /dev/null || fail "stability.py accepted --grid nonsense"
+! study stability "$build" --grid nonsense 2> /dev/null || fail "study.stability accepted --grid nonsense"
 
 # validation: coarse, short
-$py "$src/bench/validation.py" "$build" --rung nostate --mm-sizes 0.05 --still-sizes 0.05 --still-seconds 0.3 \
+study validation "$build" --rung nostate --mm-sizes 0.05 --still-sizes 0.05 --still-seconds 0.3 \
 --members 2 --results "$work/results" --readme "$work/README.md" 2> "$work/val.log" \
-  || { cat "$work/val.log"; fail "validation.py"; }
+  || { cat "$work/val.log"; fail "study.validation"; }
 for f in validation_dam_mm_front validation_still_series validation_still_particles; do
   test -s "$work/results/$f.csv" || fail "no $f.csv"
 done
@@ -63,22 +64,22 @@ grep -q 'pressure slope' "$work/README.md" || fail "validation table not written
 
 # the kernel-to-spacing ratio: two ratios, coarse and short; more neighbours at the larger one, and a ratio
 # outside the simulator's range refused before anything runs
-$py "$src/bench/spacing.py" "$build" --ratios 1.3,2 --mm-sizes 0.1 --still-sizes 0.05 --members 1 \
+study spacing "$build" --ratios 1.3,2 --mm-sizes 0.1 --still-sizes 0.05 --members 1 \
   --still-seconds 0.05 --bench-h 0.1 --csv "$work/results/spacing.csv" --readme "$work/README.md" \
-  2> "$work/spacing.log" || { cat "$work/spacing.log"; fail "spacing.py"; }
+  2> "$work/spacing.log" || { cat "$work/spacing.log"; fail "study.spacing"; }
 grep -q '<!-- spacing-table:begin' "$work/README.md" || fail "spacing table not written"
 awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) col[$i] = i; next }
          $col["bench_rung"] == "simdpar" { nb[$1 + 0] = $col["neighbours_per_particle"] }
          END { exit !(nb[2] > nb[1.3]) }' "$work/results/spacing.csv" \
   || fail "no more neighbours at R = 2 than at 1.3"
-! $py "$src/bench/spacing.py" "$build" --ratios 5 --csv "$work/x.csv" 2> /dev/null || fail "spacing.py accepted R = 5"
+! study spacing "$build" --ratios 5 --csv "$work/x.csv" 2> /dev/null || fail "study.spacing accepted R = 5"
 
 # side by side: the physics benchmark, tiny, into its table
 "$build/bin/sph_bench_physics" --sizes=0.05 --benchmark_min_time=0.01 --benchmark_repetitions=2 \
   --benchmark_report_aggregates_only=true --benchmark_out="$work/physics.json" --benchmark_out_format=json \
   > /dev/null || fail "sph_bench_physics"
-$py "$src/bench/ab_tables.py" physics "$work/physics.json" --csv "$work/results/physics.csv" \
-  --readme "$work/README.md" > /dev/null 2>&1 || fail "ab_tables.py physics"
+study ab_tables physics "$work/physics.json" --csv "$work/results/physics.csv" \
+  --readme "$work/README.md" > /dev/null 2>&1 || fail "study.ab_tables physics"
 grep -q 'viscous / inviscid' "$work/README.md" || fail "physics table not written"
 ! "$build/bin/sph_bench_physics" --sizes=abc > /dev/null 2>&1 || fail "sph_bench_physics accepted --sizes=abc"
 for m in accuracy validation stability physics bbox spacing convergence convergence-errors convergence-orders; do
@@ -90,9 +91,9 @@ done
 conv=(--hs 0.05,0.04,0.03 --ref-h 0.02 --members 2 --ref-members 2 --t-end 0.1 --dt-h 0.05 --dts 2.5e-4,1.25e-4,6.25e-5
       --ref-dt 3.125e-5 --still-hs 0.05,0.04,0.03 --still-ref-h 0.02 --still-seconds 0.05 --still-members 2
       --still-ref-members 2 --still-rungs nostate,nostate-f64 --bootstrap 20 "${reg[@]}")
-$py "$src/bench/convergence.py" "$build" "${conv[@]}" --rungs nostate,nostate-f64 --ref-rung nostate \
+study convergence "$build" "${conv[@]}" --rungs nostate,nostate-f64 --ref-rung nostate \
   --csv "$work/results/convergence.csv" --readme "$work/README.md" 2> "$work/conv.log" \
-  || { cat "$work/conv.log"; fail "convergence.py"; }
+  || { cat "$work/conv.log"; fail "study.convergence"; }
 csv="$work/results/convergence.csv"
 head -1 "$csv" | grep -q '^kind,study,scene,rung,precision,.*,error,error_lo,error_hi,noise_floor,.*,order,order_se,' \
   || fail "convergence.csv lacks its columns: $(head -1 "$csv")"
@@ -124,16 +125,16 @@ grep -Eq 'Still water (approaches|does not converge to) hydrostatics' "$work/REA
   || fail "no convergence findings"
 $py "$src/plots/convergence.py" "$csv" -o "$work/plots/convergence.png" > /dev/null || fail "plots/convergence.py"
 test -s "$work/plots/convergence.png" && test -s "$work/plots/convergence_order.png" || fail "no convergence figures"
-$py "$src/bench/convergence.py" --from-csv "$csv" --readme "$work/run/README.md" 2> /dev/null \
-  || fail "convergence.py --from-csv"
+study convergence --from-csv "$csv" --readme "$work/run/README.md" 2> /dev/null \
+  || fail "study.convergence --from-csv"
 grep -q '<!-- convergence-orders-table:begin' "$work/run/README.md" || fail "no tables in the run page from --from-csv"
 refused() {  # refused WHAT ARGS...: exit 2 and one line on stderr, nothing written
   local what=$1; shift
-  set +e; $py "$src/bench/convergence.py" "$build" "${conv[@]}" "$@" --csv "$work/bad.csv" 2> "$work/bad.log"; local rc=$?
+  set +e; study convergence "$build" "${conv[@]}" "$@" --csv "$work/bad.csv" 2> "$work/bad.log"; local rc=$?
   set -e
-  [ "$rc" -eq 2 ] || fail "convergence.py accepted $what (exit $rc)"
-  [ "$(wc -l < "$work/bad.log")" -eq 1 ] || { cat "$work/bad.log"; fail "convergence.py: not one line for $what"; }
-  [ ! -e "$work/bad.csv" ] || fail "convergence.py wrote a CSV for $what"
+  [ "$rc" -eq 2 ] || fail "study.convergence accepted $what (exit $rc)"
+  [ "$(wc -l < "$work/bad.log")" -eq 1 ] || { cat "$work/bad.log"; fail "study.convergence: not one line for $what"; }
+  [ ! -e "$work/bad.csv" ] || fail "study.convergence wrote a CSV for $what"
 }
 refused "an unknown rung" --rungs nostate,no-such-rung
 grep -q "unknown rung 'no-such-rung'" "$work/bad.log" || fail "no message naming the unknown rung"

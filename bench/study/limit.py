@@ -1,7 +1,6 @@
-#!/usr/bin/env python3
 """The limit study: the neighbour-list family against NoState and ParBin, from `make sweep SWEEP=large`.
 
-    bench/limit.py results/limit.json --probe results/limit_probe.json --cores results/limit_cores.json \
+    python3 -m study.limit results/limit.json --probe results/limit_probe.json --cores results/limit_cores.json \
         --csv results/limit.csv --readme build/results/README.md
 
 Reads sph_bench's JSON (medians), the bandwidth probe (build/bin/sph_probe, one JSON object per line, one
@@ -12,29 +11,27 @@ of the run, and the limit table (marker limit-table) into the --readme pages. pl
 figure from the CSV: every rung's rate against n with the targets (50 and 100 M particle-steps/s per core)
 and the memory-bandwidth roof of the SIMD rungs' data layout.
 """
-import argparse
-import csv
 import json
-import re
 import sys
 
-from readme_table import add_pages_argument, splice
+from study import cli, csvfiles, gbench
+from study.pages import add_pages_argument, splice
 
 PHASES = ["bin", "lists", "density", "force", "integrate", "check"]
-NAME = re.compile(r"^(?P<rung>[a-z0-9_]+)/h:(?P<h>[0-9.e-]+)/threads:(?P<threads>\d+)/real_time(?:_median)?$")  # one repetition: no median
 TARGET = 50e6
 
 
 def load(path):
-    with open(path) as f:
-        data = json.load(f)
+    """(context, {(rung, threads, n): the median entry}, {name: why skipped}); a run of one repetition has no
+    median, its one entry stands for it."""
+    data = gbench.read(path, "limit")
     points, skipped = {}, {}
     for b in data.get("benchmarks", []):
         if b.get("error_occurred"):
             skipped[b["name"]] = b.get("error_message", "")
             continue
-        m = NAME.match(b["name"])
-        if m:
+        m = gbench.POINT.match(b["name"])
+        if m and m["stat"] in (None, "median"):
             points[(m["rung"], int(m["threads"]), int(b["n"]))] = b
     return data.get("context", {}), points, skipped
 
@@ -166,7 +163,7 @@ def target_lines(lines, points, sizes, ctx):
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap = cli.parser(__doc__)
     ap.add_argument("json")
     ap.add_argument("--probe", required=True)
     ap.add_argument("--cores", required=True)
@@ -230,10 +227,7 @@ def main():
             if k in b:
                 row[k] = f"{b[k]:.4g}"
         rows.append(row)
-    with open(args.csv, "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=cols)
-        w.writeheader()
-        w.writerows(rows)
+    csvfiles.write(args.csv, rows, cols)
     print(f"wrote {args.csv}")
 
     # The table: M particle-steps/s per rung and n (one thread on the faster core; parallel rungs also on
@@ -290,10 +284,9 @@ def main():
         lines.append("")
         lines.append("Skipped: " + "; ".join(f"{k}: {v}" for k, v in skipped.items()))
     if args.readme:
-        splice(args.readme, "limit", "\n".join(lines), "The limit study (make sweep SWEEP=large)", "bench/limit.py")
+        splice(args.readme, "limit", "\n".join(lines), "The limit study (make sweep SWEEP=large)", "study.limit")
         splice(args.readme, "limit-targets", "\n".join(target_lines(lines, points, sizes, ctx)),
-               "The limit study against its targets", "bench/limit.py")
-
+               "The limit study against its targets", "study.limit")
 
 
 if __name__ == "__main__":

@@ -1,9 +1,8 @@
-#!/usr/bin/env python3
 """Validation against experiment and hydrostatics: `make validation`.
 
-    bench/validation.py BUILD [--rung parbin] [--mm-sizes 0.02,0.01,0.005] [--still-sizes 0.02,0.01]
-                              [--still-seconds 2] [--spacing-ratio 1.3] [--results build/results]
-                              [--readme PAGE ...]
+    python3 -m study.validation BUILD [--rung parbin] [--mm-sizes 0.02,0.01,0.005] [--still-sizes 0.02,0.01]
+                                      [--still-seconds 2] [--spacing-ratio 1.3] [--results build/results]
+                                      [--readme PAGE ...]
 
 dam-mm (a 0.25 x 0.5 column): the front x_max / a against T = t sqrt(2 g / a), with the Martin & Moyce
 (1952) and Koshizuka & Oka (1996) tables of SPEC section 9; error at each tabulated T from 0.8 to 2.6.
@@ -19,40 +18,22 @@ against T), validation_still_series.csv (kinetic energy against t) and validatio
 (every particle's y and p at the end); and the validation table (marker validation-table) into the
 --readme pages. plots/validation.py draws the figures from these files.
 """
-import argparse
-import csv
 import math
 import os
 import struct
-import subprocess
 import sys
 import tempfile
 
-from experiments import KOSHIZUKA_OKA, MARTIN_MOYCE
-from readme_table import add_pages_argument, commit_and_date, splice
+from study import cli, csvfiles, provenance, runner
+from study.experiments import KOSHIZUKA_OKA, MARTIN_MOYCE
+from study.pages import add_pages_argument, splice
 
 A = 0.25  # column width
 G = 9.8
 RHO0 = 1000.0
 K = 1e3
 STILL_DEPTH = 0.4
-
-
-def log(msg):
-    print(f"validation: {msg}", file=sys.stderr, flush=True)
-
-
-def simulate(build, rung, args):
-    exe = os.path.join(build, "bin", f"sph-{rung}")
-    r = subprocess.run([exe, "--no-output"] + args, capture_output=True, text=True)
-    if r.returncode != 0:
-        sys.exit(f"validation: error: {rung} {' '.join(args)} failed: {r.stderr.strip()}")
-    return r.stdout
-
-
-def read_csv(path):
-    with open(path) as f:
-        return list(csv.DictReader(f))
+log = cli.logger("validation")
 
 
 def interpolate(ts, zs, t):
@@ -93,7 +74,8 @@ def front_against_experiments(h, T, fronts):
 
 def dam_mm(build, rung, sizes, members, tmp, spacing_ratio=1.3):
     """The front of an ensemble per h: the unperturbed run and members - 1 runs perturbed by 1e-6 of the
-    spacing. The front is one leading particle, which chaos moves: the mean is what is compared."""
+    spacing. The front is one leading particle, which chaos moves: the mean is what is compared. A run that fails
+    raises runner.RunFailed."""
     time_scale = math.sqrt(2 * G / A)
     runs, rows = {}, []
     for h in sizes:
@@ -105,9 +87,10 @@ def dam_mm(build, rung, sizes, members, tmp, spacing_ratio=1.3):
             obs = os.path.join(tmp, f"mm-{h}-{seed}.csv")
             log(f"dam-mm h = {h}: {rung}, dt = {dt:g}, {frames} frames, member {seed + 1} of {members}")
             perturb = ["--perturb", "1e-6", "--seed", str(seed)] if seed else []
-            simulate(build, rung, ["--scene", "dam-mm", "-s", repr(h), "-t", repr(dt), "-f", str(steps_per_frame),
-                                   "-F", str(frames), "--observables", obs] + perturb + ratio_args(spacing_ratio))
-            data = read_csv(obs)
+            runner.simulate(build, rung, ["--scene", "dam-mm", "-s", repr(h), "-t", repr(dt), "-f",
+                                          str(steps_per_frame), "-F", str(frames), "--observables", obs]
+                            + perturb + ratio_args(spacing_ratio))
+            data = csvfiles.read(obs)
             T = [float(r["t"]) * time_scale for r in data]
             fronts.append([float(r["x_max"]) / A for r in data])
         mean, against = front_against_experiments(h, T, fronts)
@@ -155,6 +138,7 @@ def still_profile(h, series, particles, spacing_ratio=1.3):
 
 
 def still(build, rung, sizes, seconds, tmp, spacing_ratio=1.3):
+    """still_profile of one run per h (runner.RunFailed if one fails)."""
     runs = {}
     for h in sizes:
         dt = step_for(h)
@@ -162,10 +146,10 @@ def still(build, rung, sizes, seconds, tmp, spacing_ratio=1.3):
         frames = int(seconds / (steps_per_frame * dt)) + 1
         obs, final = os.path.join(tmp, f"still-{h}.csv"), os.path.join(tmp, f"still-final-{h}.csv")
         log(f"still h = {h}: {rung}, dt = {dt:g}, {frames} frames")
-        simulate(build, rung, ["--scene", "still", "-s", repr(h), "-t", repr(dt), "-f", str(steps_per_frame),
-                               "-F", str(frames), "--observables", obs, "--final-state", final]
-                 + ratio_args(spacing_ratio))
-        runs[h] = still_profile(h, read_csv(obs), read_csv(final), spacing_ratio)
+        runner.simulate(build, rung, ["--scene", "still", "-s", repr(h), "-t", repr(dt), "-f", str(steps_per_frame),
+                                      "-F", str(frames), "--observables", obs, "--final-state", final]
+                        + ratio_args(spacing_ratio))
+        runs[h] = still_profile(h, csvfiles.read(obs), csvfiles.read(final), spacing_ratio)
         r = runs[h]
         log(f"still h = {h}: slope {r['slope_ratio']:.2f} rho0 g, mean |error| {r['mean_abs_error']:.2f} rho0 g H, "
             f"KE peak {r['peak'][1]:.3g} at t = {r['peak'][0]:.2f}, end {r['ke_end']:.3g}")
@@ -173,11 +157,8 @@ def still(build, rung, sizes, seconds, tmp, spacing_ratio=1.3):
 
 
 def write_csv(path, rows, extra=()):
-    with open(path, "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=list(rows[0].keys()) + [k for k, _ in extra])
-        w.writeheader()
-        for r in rows:
-            w.writerow({**r, **dict(extra)})
+    """rows with the columns `extra` (name, value pairs: the rung and the provenance) added to every one."""
+    csvfiles.write(path, [{**r, **dict(extra)} for r in rows])
 
 
 def write_series(results, mm_runs, still_runs, rung, stamp):
@@ -209,12 +190,12 @@ def readme_table(mm_rows, still_runs, rung, stamp):
         lines.append(f"| {h} | {r['n']} | {r['peak'][1]:.3g} J ({r['peak'][0]:.2f} s) | {r['ke_end']:.3g} J | "
                      f"{r['slope_ratio']:.2f} | {r['offset']:.0f} | {r['mean_abs_error']:.2f} | "
                      f"{r['rho_rel_rms_end']:.2%} |")
-    lines += ["", f"Measured by `make validation` (bench/validation.py) with sph-{rung}, {stamp}."]
+    lines += ["", f"Measured by `make validation` (study.validation) with sph-{rung}, {stamp}."]
     return "\n".join(lines)
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap = cli.parser(__doc__)
     ap.add_argument("build")
     ap.add_argument("--rung", default="parbin")
     ap.add_argument("--mm-sizes", default="0.02,0.01,0.005")
@@ -230,13 +211,15 @@ def main():
         still_sizes = [float(s) for s in args.still_sizes.split(",")]
     except ValueError as e:
         sys.exit(f"validation: error: sizes are comma-separated numbers ({e})")
-    if not os.access(os.path.join(args.build, "bin", f"sph-{args.rung}"), os.X_OK):
+    if runner.missing(args.build, [f"sph-{args.rung}"]):
         sys.exit(f"validation: error: {args.build}/bin/sph-{args.rung} not found (build first, or see --list)")
-    commit, date = commit_and_date()
-    stamp = f"commit `{commit or 'unknown'}`, {date}"
+    stamp = provenance.stamp()
     with tempfile.TemporaryDirectory(prefix="sph-validation-") as tmp:
-        mm_runs, mm_rows = dam_mm(args.build, args.rung, mm_sizes, max(1, args.members), tmp, args.spacing_ratio)
-        still_runs = still(args.build, args.rung, still_sizes, args.still_seconds, tmp, args.spacing_ratio)
+        try:
+            mm_runs, mm_rows = dam_mm(args.build, args.rung, mm_sizes, max(1, args.members), tmp, args.spacing_ratio)
+            still_runs = still(args.build, args.rung, still_sizes, args.still_seconds, tmp, args.spacing_ratio)
+        except runner.RunFailed as e:
+            sys.exit(f"validation: error: {e}")
     os.makedirs(args.results, exist_ok=True)
     extra = (("rung", args.rung), ("provenance", stamp))
     write_csv(os.path.join(args.results, "validation_dam_mm.csv"), mm_rows, extra)
@@ -247,7 +230,7 @@ def main():
     log(f"wrote the validation CSVs in {args.results}")
     if args.readme:
         splice(args.readme, "validation", readme_table(mm_rows, still_runs, args.rung, stamp),
-               "Validation against experiment and hydrostatics (make validation)", "bench/validation.py")
+               "Validation against experiment and hydrostatics (make validation)", "study.validation")
 
 
 if __name__ == "__main__":

@@ -1,63 +1,22 @@
-#!/usr/bin/env python3
 """Turn a Google Benchmark JSON file from build/bin/sph_bench into a CSV and the ladder tables.
 
-    bench/summarise.py build/results/sweep.json --csv build/results/sweep.csv \
+    python3 -m study.summarise build/results/sweep.json --csv build/results/sweep.csv \
         --readme build/results/README.md --registry build/results/registry.tsv
 
 Writes one CSV row per rung x n x threads x statistic (median, mean, stddev, cv) with the provenance
 of the run (commit, compiler, flags, host, CPU, cores, date), and the ladder and parallel tables
-(markers ladder-table and parallel-table) into the --readme pages (bench/readme_table.py). Skipped
+(markers ladder-table and parallel-table) into the --readme pages (study.pages). Skipped
 points (a rung refusing a size) are kept as rows with their reason, never extrapolated. The figures
 are drawn from the CSV by plots/ladder.py.
 """
-import argparse
 import csv
-import json
-import re
 import sys
-from collections import defaultdict
 
-import registry
-from readme_table import add_pages_argument, splice
+from study import cli, gbench, registry
+from study.gbench import statistic
+from study.pages import add_pages_argument, splice
 
 PHASES = ["bin", "lists", "density", "force", "integrate", "check"]
-NAME = re.compile(r"^(?P<rung>[a-z0-9_]+)/h:(?P<h>[0-9.e-]+)/threads:(?P<threads>\d+)/real_time(?:_(?P<stat>\w+))?$")
-
-
-def load(path):
-    with open(path) as f:
-        data = json.load(f)
-    ctx = data.get("context", {})
-    points = defaultdict(dict)  # (rung, h, threads) -> stat -> record
-    for b in data.get("benchmarks", []):
-        m = NAME.match(b["name"])
-        if not m:
-            continue
-        key = (m["rung"], float(m["h"]), int(m["threads"]))
-        if b.get("error_occurred"):
-            points[key]["skipped"] = b
-            continue
-        stat = b.get("aggregate_name") or "single"
-        if b.get("run_type") == "iteration" and stat == "single":
-            points[key].setdefault("runs", []).append(b)
-        else:
-            points[key][stat] = b
-    return ctx, points
-
-
-def statistic(rec, name):
-    """The median aggregate if present, else the median of the repetitions."""
-    if name in rec:
-        return rec[name]
-    runs = rec.get("runs", [])
-    if not runs:
-        return None
-    runs = sorted(runs, key=lambda r: r["real_time"])
-    return runs[len(runs) // 2]
-
-
-def ms_per_step(b):
-    return b["real_time"] / b["steps_per_iteration"]  # real_time is per iteration, in ms
 
 
 def write_csv(path, ctx, points, order):
@@ -102,20 +61,8 @@ def write_csv(path, ctx, points, order):
                 w.writerow(row)
 
 
-def medians(points):
-    """(rung, threads) -> sorted [(n, ms_per_step, record)] of the median statistic."""
-    out = defaultdict(list)
-    for (rung, h, threads), rec in points.items():
-        b = statistic(rec, "median")
-        if b is not None and "skipped" not in rec:
-            out[(rung, threads)].append((int(b["n"]), ms_per_step(b), b))
-    for v in out.values():
-        v.sort()
-    return out
-
-
 def table(ctx, points, order):
-    med = medians(points)
+    med = gbench.medians_by_size(points)
     sizes = sorted({n for v in med.values() for n, _, _ in v})
     skipped = {(r, t): rec["skipped"].get("error_message", "") for (r, h, t), rec in points.items() if "skipped" in rec}
     naive = {n: ms for n, ms, _ in med.get(("naive", 1), [])}
@@ -149,7 +96,7 @@ def table(ctx, points, order):
 def parallel_table(ctx, points, order, parallel):
     """ms/step at the highest thread count measured, with speedups over NoState (1 thread) and over
     the rung itself at 1 thread, per n."""
-    med = medians(points)
+    med = gbench.medians_by_size(points)
     top = max((t for (r, t) in med if r in parallel), default=1)
     sizes = sorted({n for (r, t), v in med.items() if r in parallel for n, _, _ in v})
     nostate = {n: ms for n, ms, _ in med.get(("nostate", 1), [])}
@@ -199,7 +146,7 @@ def capacity_ratio(ctx):
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap = cli.parser(__doc__)
     ap.add_argument("json", help="Google Benchmark JSON output of sph_bench")
     ap.add_argument("--csv", required=True, help="CSV to write")
     add_pages_argument(ap)
@@ -209,14 +156,14 @@ def main():
     rungs = registry.read(args.registry) if args.registry else []
     order = {r["ident"]: i for i, r in enumerate(rungs)}
     serial = {r["ident"] for r in rungs if r["kind"] == "serial"}
-    ctx, points = load(args.json)
+    ctx, points = gbench.points(args.json, "summarise")
     if not points:
         sys.exit(f"{args.json}: no sph_bench results in it")
     serial = serial or {r for r, _, _ in points}
     write_csv(args.csv, ctx, points, order)
     print(f"wrote {args.csv}")
     if args.readme:
-        by = "bench/summarise.py"
+        by = "study.summarise"
         splice(args.readme, "ladder", table(ctx, {k: v for k, v in points.items() if k[0] in serial}, order),
                "Serial ladder: ms per step (make sweep)", by)
         parallel = {r for r, _, _ in points} - serial

@@ -1,43 +1,35 @@
-#!/usr/bin/env python3
 """The curves table: NoState, Morton and Hilbert at sizes past the caches, times beside Cachegrind counts.
 
-    bench/curves.py OUT/curves.json [--cachegrind OUT/curves_cachegrind/summary.csv] [--csv OUT/curves.csv]
-                    [--readme PAGE ...]
+    python3 -m study.curves OUT/curves.json [--cachegrind OUT/curves_cachegrind/summary.csv] [--csv OUT/curves.csv]
+                            [--readme PAGE ...]
 
 curves.json is `make bench-curves` (sph_bench, one thread, medians of interleaved repetitions on the dam
-warmed by SimdPar); the Cachegrind summary is `make cachegrind-curves` (bench/cachegrind.py with the
+warmed by SimdPar); the Cachegrind summary is `make cachegrind-curves` (study.cachegrind with the
 report's Table I caches, set-up subtracted; the run starts from the dam at rest). Rows are matched by
 rung and particle count; a size with no Cachegrind row shows "-" there. Writes the `curves` table and a
 generated "In this run" paragraph: each curve against NoState at each size, in time and in LL misses.
 """
-import argparse
-import csv
 import os
 import sys
 
-from ab_tables import finish, medians, provenance
-from readme_table import add_pages_argument
+from study import cli, csvfiles, gbench
+from study.ab_tables import finish
+from study.pages import add_pages_argument
+from study.provenance import of_run as provenance
 
 BYTES_PER_PARTICLE = 36  # the grid rungs' particle_t (common/particle.hpp): NoState keeps two grids of them
-
-
-def die(message):
-    sys.exit(f"curves: error: {message}")
+die = cli.failer("curves")
 
 
 def cachegrind_rows(path):
     """(rung, n) -> the latest summary row; {} when there is no file."""
     if not path or not os.path.exists(path):
         return {}
-    rows = {}
-    with open(path) as f:
-        for row in csv.DictReader(f):
-            rows[(row["rung"], int(row["n"]))] = row
-    return rows
+    return {(row["rung"], int(row["n"])): row for row in csvfiles.read(path)}
 
 
 def collect(json_path, cg_path):
-    ctx, med = medians(json_path)
+    ctx, med = gbench.median_aggregates(json_path, "curves")
     cg = cachegrind_rows(cg_path)
     rows = []
     for name, b in med.items():
@@ -45,10 +37,9 @@ def collect(json_path, cg_path):
         if threads != "threads:1":
             continue
         n = int(b["n"])
-        steps = b["steps_per_iteration"]
         row = {"rung": rung, "h": float(size.split(":")[1]), "n": n,
                "particle_mb": 2 * n * BYTES_PER_PARTICLE / 1e6,
-               "ms_per_step": b["real_time"] / steps,
+               "ms_per_step": gbench.ms_per_step(b),
                "bin_ms": 1e3 * b.get("s_per_step_bin", float("nan")),
                "density_ms": 1e3 * b.get("s_per_step_density", float("nan")),
                "force_ms": 1e3 * b.get("s_per_step_force", float("nan")),
@@ -111,7 +102,7 @@ def lines_for(ctx, rows, cg, cg_path):
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap = cli.parser(__doc__)
     ap.add_argument("json", help="sph_bench JSON of make bench-curves")
     ap.add_argument("--cachegrind", help="summary.csv of make cachegrind-curves (optional)")
     ap.add_argument("--csv")
@@ -124,7 +115,8 @@ def main():
         print(f"curves: no Cachegrind rows in {args.cachegrind} (run make cachegrind-curves); the table shows '-'",
               file=sys.stderr)
     finish(args, rows, lines_for(ctx, rows, cg, args.cachegrind), "curves", "Curves past the caches (make bench-curves)",
-           "bench/curves.py")
+           "study.curves")
+
 
 if __name__ == "__main__":
     main()

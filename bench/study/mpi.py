@@ -1,8 +1,8 @@
-#!/usr/bin/env python3
 """Strong and weak scaling of the MPI rung, and a cost model for a cluster: `make sweep-mpi`.
 
-    bench/mpi.py BUILD [--sizes 0.0025,0.00125,0.000625] [--ranks 1,2,3,4] [--weak-h 0.0025]
-                       [--particle-steps 2e7] [--reps 3] [--csv build/results/mpi.csv] [--readme PAGE ...]
+    python3 -m study.mpi BUILD [--sizes 0.0025,0.00125,0.000625] [--ranks 1,2,3,4] [--weak-h 0.0025]
+                               [--particle-steps 2e7] [--reps 3] [--csv build/results/mpi.csv] [--readme PAGE ...]
+    python3 -m study.mpi BUILD --from-csv results/mpi.csv --readme PAGE ...   # the tables again, no runs
 
 Every point runs `mpirun -np R sph-mpi` with one OpenMP thread per rank (pure MPI), on the dam break from
 its initial lattice, dt = 1e-4 min(1, h / 0.01) (the ladder's scaling of the step), for about
@@ -20,20 +20,16 @@ slower rank), migrate (at list rebuilds) and output; and the decomposition: ghos
 This VM has 2 cores: beyond 2 ranks the ranks share cores (oversubscribed); those rows say so.
 Medians of --reps runs, interleaved (every configuration once, then again).
 """
-import argparse
-import csv
-import json
 import math
 import os
 import platform
 import shutil
 import statistics
 import subprocess
-import sys
 import tempfile
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from readme_table import add_pages_argument, commit_and_date, splice  # noqa: E402
+from study import cli, csvfiles, provenance, runner
+from study.pages import add_pages_argument, splice
 
 COMPUTE = ["bin", "lists", "density", "force", "integrate", "check"]
 GHOST_BYTES_PER_STEP = 20  # a ghost's x, y, vx, vy before the density pass and rho before the force pass
@@ -42,15 +38,8 @@ LATENCY_S = 1.5e-6
 BANDWIDTH_B_PER_S = 12.5e9
 MODEL_RANKS = [8, 16, 32, 64, 128, 256]
 MODEL_N_PER_RANK = [1e4, 1e5, 1e6]
-
-
-def log(msg):
-    print(f"mpi: {msg}", file=sys.stderr, flush=True)
-
-
-def die(msg):
-    print(f"mpi: error: {msg}", file=sys.stderr)
-    sys.exit(2)
+log = cli.logger("mpi")
+die = cli.failer("mpi", 2)
 
 
 def floats(text, what):
@@ -79,7 +68,7 @@ def run(cmd, env):
         die(f"{' '.join(cmd)} failed (exit {r.returncode}): " + (err if len(err) < 1500 else err[:900] + " ... "
                                                                    + err[-500:]))
     try:
-        return json.loads(r.stdout.strip().splitlines()[-1])
+        return runner.summary(r.stdout)
     except (ValueError, IndexError):
         die(f"{' '.join(cmd)} printed no JSON summary: {r.stdout[-300:]}")
 
@@ -90,16 +79,16 @@ def point(build, kind, ranks, threads, h, steps, out, mpirun):
     args = ["-s", f"{h:g}", "-t", f"{dt_for(h):g}", "-F", str(steps), "-f", "2", "-o", out, "--json"]
     env = dict(os.environ, OMP_NUM_THREADS=str(threads), OMP_WAIT_POLICY="passive")
     if kind in ("twin", "simdpar"):
-        return run([os.path.join(build, "bin", "sph-idorder" if kind == "twin" else "sph-simdpar")] + args, env)
+        return run([runner.exe(build, "sph-idorder" if kind == "twin" else "sph-simdpar")] + args, env)
     cmd = mpirun + ["-np", str(ranks), "-x", f"OMP_NUM_THREADS={threads}", "-x", "OMP_WAIT_POLICY=passive"]
     if ranks * threads > (os.cpu_count() or 1):
         cmd += ["--oversubscribe", "--bind-to", "none", "--mca", "mpi_yield_when_idle", "1"]
     elif threads > 1:
         cmd += ["--bind-to", "none"]  # a rank's threads need more than the one core Open MPI would bind it to
-    return run(cmd + [os.path.join(build, "bin", "sph-mpi")] + args, env)
+    return run(cmd + [runner.exe(build, "sph-mpi")] + args, env)
 
 
-def summarise(runs):
+def median_run(runs):
     """The median run's split (by wall time) and its decomposition."""
     runs = sorted(runs, key=lambda s: s["wall_s"])
     m = runs[len(runs) // 2]
@@ -254,8 +243,7 @@ def retable(args):
     """--from-csv: the tables of a recorded sweep, with its own provenance."""
     def read(path):
         try:
-            with open(path, newline="") as f:
-                return list(csv.DictReader(f))
+            return csvfiles.read(path)
         except OSError as e:
             die(f"{path}: {e.strerror}")
     rows, model_rows = read(args.from_csv), read(args.from_csv.replace(".csv", "_model.csv"))
@@ -281,12 +269,12 @@ def retable(args):
     scaling, projection = tables(rows, model_rows, assumptions, rows[0]["provenance"], rows[0]["cpu"],
                                  int(rows[0]["cores"]))
     if args.readme:
-        splice(args.readme, "mpi", scaling, "MPI: strong and weak scaling (make sweep-mpi)", "bench/mpi.py")
-        splice(args.readme, "mpi-model", projection, "MPI: the cost model's projection", "bench/mpi.py")
+        splice(args.readme, "mpi", scaling, "MPI: strong and weak scaling (make sweep-mpi)", "study.mpi")
+        splice(args.readme, "mpi-model", projection, "MPI: the cost model's projection", "study.mpi")
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap = cli.parser(__doc__)
     ap.add_argument("build")
     ap.add_argument("--sizes", default="0.0025,0.00125,0.000625", help="h of the strong-scaling sizes")
     ap.add_argument("--ranks", default="1,2,3,4")
@@ -312,17 +300,15 @@ def main():
         die("sizes must be in (0, 0.1]")
     if args.reps < 1:
         die("--reps must be at least 1")
-    for exe in ("sph-mpi", "sph-idorder", "sph-simdpar"):
-        if not os.access(os.path.join(args.build, "bin", exe), os.X_OK):
-            die(f"{args.build}/bin/{exe} not found (build first)")
+    absent = runner.missing(args.build, ["sph-mpi", "sph-idorder", "sph-simdpar"])
+    if absent:
+        die(f"{absent} not found (build first)")
     if not shutil.which("mpirun"):
         die("mpirun not found (scripts/deps.sh installs openmpi-bin)")
     mpirun = ["mpirun"] + (["--allow-run-as-root"] if os.geteuid() == 0 else [])
     cores = os.cpu_count() or 1
-    commit, date = commit_and_date()
-    stamp = f"commit `{commit or 'unknown'}`, {date}"
-    machine = next((line.split(":", 1)[1].strip() for line in open("/proc/cpuinfo") if line.startswith("model name")),
-                   platform.processor()) if os.path.exists("/proc/cpuinfo") else platform.processor()
+    stamp = provenance.stamp()
+    machine = provenance.cpu_model(default=platform.processor())
 
     configs = []  # (study, kind, ranks, threads, h)
     for h in sizes:
@@ -342,33 +328,25 @@ def main():
                 results[c].append(point(args.build, kind, r, t, h, steps, os.path.join(tmp, "run.out"), mpirun))
     rows = []
     for (study, kind, r, t, h), runs in results.items():
-        rows.append({"study": study, "kind": kind, "ranks": r, "threads": t, "h": h, **summarise(runs)})
+        rows.append({"study": study, "kind": kind, "ranks": r, "threads": t, "h": h, **median_run(runs)})
     model_rows, assumptions = model(rows, sizes[len(sizes) // 2] if len(sizes) > 1 else sizes[0])
 
-    provenance = {"provenance": stamp, "cpu": machine, "cores": cores,
-                  "mpi": subprocess.run(["mpirun", "--version"], capture_output=True, text=True).stdout.splitlines()[0]}
+    stamped = {"provenance": stamp, "cpu": machine, "cores": cores,
+               "mpi": subprocess.run(["mpirun", "--version"], capture_output=True, text=True).stdout.splitlines()[0]}
     fields = ["study", "kind", "ranks", "threads", "h", "n", "steps", "reps", "wall_s", "ms_per_step",
               "M_particle_steps_per_s", "compute_ms", "halo_ms", "migrate_ms", "output_ms", "ghosts",
-              "bytes_per_step", "rebuilds", "imbalance", "oversubscribed"] + list(provenance)
-    os.makedirs(os.path.dirname(args.csv) or ".", exist_ok=True)
-    with open(args.csv, "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=fields, extrasaction="ignore")
-        w.writeheader()
-        for row in rows:
-            w.writerow({**row, "oversubscribed": int(row["ranks"] * row["threads"] > cores), **provenance})
+              "bytes_per_step", "rebuilds", "imbalance", "oversubscribed"] + list(stamped)
+    csvfiles.write(args.csv, [{**row, "oversubscribed": int(row["ranks"] * row["threads"] > cores), **stamped}
+                              for row in rows], fields, extrasaction="ignore")
     model_csv = args.model_csv or args.csv.replace(".csv", "_model.csv")
-    with open(model_csv, "w", newline="") as f:
-        keys = list(model_rows[0]) + ["c_ns", "band_per_sqrt_n", "latency_s", "bandwidth_B_per_s", "provenance"]
-        w = csv.DictWriter(f, fieldnames=keys)
-        w.writeheader()
-        for row in model_rows:
-            w.writerow({**row, "c_ns": assumptions["c_ns"], "band_per_sqrt_n": assumptions["band_per_sqrt_n"],
-                        "latency_s": LATENCY_S, "bandwidth_B_per_s": BANDWIDTH_B_PER_S, "provenance": stamp})
+    csvfiles.write(model_csv, [{**row, "c_ns": assumptions["c_ns"], "band_per_sqrt_n": assumptions["band_per_sqrt_n"],
+                                "latency_s": LATENCY_S, "bandwidth_B_per_s": BANDWIDTH_B_PER_S, "provenance": stamp}
+                               for row in model_rows])
     log(f"wrote {args.csv} and {model_csv}")
     if args.readme:
         scaling, projection = tables(rows, model_rows, assumptions, stamp, machine, cores)
-        splice(args.readme, "mpi", scaling, "MPI: strong and weak scaling (make sweep-mpi)", "bench/mpi.py")
-        splice(args.readme, "mpi-model", projection, "MPI: the cost model's projection", "bench/mpi.py")
+        splice(args.readme, "mpi", scaling, "MPI: strong and weak scaling (make sweep-mpi)", "study.mpi")
+        splice(args.readme, "mpi-model", projection, "MPI: the cost model's projection", "study.mpi")
 
 
 if __name__ == "__main__":

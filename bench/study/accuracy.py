@@ -1,10 +1,9 @@
-#!/usr/bin/env python3
 """Speed against error: the work-precision study behind `make accuracy`.
 
-    bench/accuracy.py BUILD [--sizes 0.05,0.02] [--courant 0.1,0.2,0.4] [--rungs all] [--t-eval 0.1]
-                            [--members 8] [--repeats 3] [--max-run-seconds 60] [--threads 2]
-                            [--csv build/results/accuracy.csv] [--readme PAGE ...] [--registry TSV]
-    bench/accuracy.py BUILD --from-csv results/accuracy.csv --readme PAGE ...   # the table again, no runs
+    python3 -m study.accuracy BUILD [--sizes 0.05,0.02] [--courant 0.1,0.2,0.4] [--rungs all] [--t-eval 0.1]
+                                    [--members 8] [--repeats 3] [--max-run-seconds 60] [--threads 2]
+                                    [--csv build/results/accuracy.csv] [--readme PAGE ...] [--registry TSV]
+    python3 -m study.accuracy BUILD --from-csv results/accuracy.csv --readme PAGE ...   # the table again, no runs
 
 For each size h (scene dam):
   1. the reference: sph-reference-f64, which is sph-naive-f64 bit for bit at O(n) cost (asserted by
@@ -22,28 +21,22 @@ accuracy-table) into the --readme pages. plots/work_precision.py draws the work-
 the CSV (log error against log time per simulated second, one panel per h, one series per rung, the
 Pareto front, the noise band).
 """
-import argparse
-import csv
-import datetime
 import json
 import math
 import os
-import platform
 import statistics
 import subprocess
 import sys
 import tempfile
 
-import registry
-from readme_table import add_pages_argument, splice
+from study import cli, csvfiles, registry, runner
+from study.pages import add_pages_argument, splice
+from study.provenance import machine as provenance
 
 C0_OF_K = math.sqrt  # c0 = sqrt(k) (SPEC section 9)
 K_DEFAULT = 1e3
 REFERENCE_COURANT = 0.05
-
-
-def log(msg):
-    print(f"accuracy: {msg}", file=sys.stderr, flush=True)
+log = cli.logger("accuracy")
 
 
 def run(cmd, timeout=None):
@@ -67,8 +60,7 @@ def simulate(exe, h, steps, dt, out, extra=(), threads=None):
     code, stdout, stderr = run(cmd)
     if code != 0:
         return None, (stderr.strip().splitlines() or ["exit %d" % code])[-1]
-    summary = json.loads(stdout.strip().splitlines()[-1])
-    return summary, None
+    return runner.summary(stdout), None
 
 
 def compute_seconds(summary):
@@ -78,28 +70,10 @@ def compute_seconds(summary):
 
 def compare(build, a, b, h):
     """sph-compare's JSON summary of two runs (error at the last frame: final_rms, final_max)."""
-    code, stdout, stderr = run([os.path.join(build, "bin", "sph-compare"), "--json", "-s", repr(h), a, b])
+    code, stdout, stderr = run([runner.exe(build, "sph-compare"), "--json", "-s", repr(h), a, b])
     if code != 0:
         raise RuntimeError(f"sph-compare {a} {b}: {stderr.strip()}")
     return json.loads(stdout)
-
-
-def provenance(build):
-    def out(cmd):
-        try:
-            return subprocess.run(cmd, capture_output=True, text=True, shell=True).stdout.strip()
-        except OSError:
-            return ""
-    return {
-        "git_commit": out("git rev-parse --short HEAD") or "unknown",
-        "git_dirty": "1" if out("git status --porcelain | head -c2") else "0",
-        "compiler": out("g++ --version | head -1"),
-        "flags": "-O2 -g -ffp-contract=off -fno-fast-math",
-        "host": platform.node(),
-        "cpu": out("grep -m1 'model name' /proc/cpuinfo | cut -d: -f2").strip(),
-        "cores": str(os.cpu_count()),
-        "date": datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ"),
-    }
 
 
 BUDGETS = (0.03, 0.1, 0.3, 1.0)  # error budgets in lattice spacings for the README's guidance
@@ -128,7 +102,7 @@ def guidance(rows, floors, t_eval, prov, threads):
                          f"({best['precision']}) | {best['courant']:.3f} | {best['error']:.2g} | "
                          f"{best['s_per_sim_s']:.3g} |")
     lines.append("")
-    lines.append(f"Measured by `make accuracy` (bench/accuracy.py): error at t = {t_eval} s against "
+    lines.append(f"Measured by `make accuracy` (study.accuracy): error at t = {t_eval} s against "
                  f"sph-naive-f64's arithmetic (sph-reference-f64, c0 dt/h = {REFERENCE_COURANT}); time is the median of "
                  f"the repeats, {threads} threads for parallel rungs; {prov['cpu']} ({prov['cores']} cores), "
                  f"{prov['compiler']}, commit `{prov['git_commit']}`, {prov['date']}.")
@@ -137,13 +111,12 @@ def guidance(rows, floors, t_eval, prov, threads):
 
 def write_table(pages, ok, floors, t_eval, prov, threads):
     splice(pages, "accuracy", guidance(ok, floors, t_eval, prov, threads), f"Accuracy: error at t = {t_eval:g} s "
-           "against time (make accuracy)", "bench/accuracy.py")
+           "against time (make accuracy)", "study.accuracy")
 
 
 def retable(args):
     """The guidance table again from an earlier --csv, running nothing."""
-    with open(args.from_csv) as f:
-        rows = list(csv.DictReader(f))
+    rows = csvfiles.read(args.from_csv)
     if not rows:
         sys.exit(f"accuracy: error: {args.from_csv} has no rows")
     numeric = ("h", "courant_target", "courant", "error", "s_per_sim_s", "noise_floor_lo", "noise_floor_hi",
@@ -165,7 +138,7 @@ def retable(args):
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap = cli.parser(__doc__)
     ap.add_argument("build")
     ap.add_argument("--sizes", default="0.05,0.02")
     ap.add_argument("--courant", default="0.1,0.2,0.4")
@@ -191,9 +164,9 @@ def main():
     if any(not (0 < h <= 1) for h in sizes) or any(c <= 0 for c in courants) or args.t_eval <= 0:
         sys.exit("accuracy: error: need 0 < h <= 1, c0 dt/h > 0 and t-eval > 0")
     bin_dir = os.path.join(args.build, "bin")
-    for tool in ("sph-reference-f64", "sph-compare"):
-        if not os.access(os.path.join(bin_dir, tool), os.X_OK):
-            sys.exit(f"accuracy: error: {bin_dir}/{tool} not found: build first (make)")
+    absent = runner.missing(args.build, ["sph-reference-f64", "sph-compare"])
+    if absent:
+        sys.exit(f"accuracy: error: {absent} not found: build first (make)")
     rungs = registry.read(args.registry, build=args.build)
     if args.rungs != "all":
         wanted = args.rungs.split(",")
@@ -201,7 +174,7 @@ def main():
         if unknown:
             sys.exit(f"accuracy: error: unknown rung(s) {', '.join(unknown)}; see sph-naive --list")
         rungs = [r for r in rungs if r["ident"] in wanted]
-    prov = provenance(args.build)
+    prov = provenance()
     rows, floors = [], {}
     with tempfile.TemporaryDirectory(prefix="sph-accuracy-") as tmp:
         for h in sizes:
@@ -264,12 +237,7 @@ def main():
                             log(f"h = {h} {rung['ident']} {precision} c0dt/h {courant}: error {row['error']:.3g} "
                                 f"spacings, {row['s_per_sim_s']:.3g} s per simulated s")
                         rows.append(row)
-    os.makedirs(os.path.dirname(args.csv) or ".", exist_ok=True)
-    fields = list(rows[0].keys())
-    with open(args.csv, "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=fields)
-        w.writeheader()
-        w.writerows(rows)
+    csvfiles.write(args.csv, rows)
     log(f"wrote {args.csv} ({len(rows)} rows)")
     ok = [r for r in rows if r["status"] == "ok"]
     if not ok:

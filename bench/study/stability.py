@@ -1,9 +1,8 @@
-#!/usr/bin/env python3
 """The largest stable time step per scene and rung: `make stability`.
 
-    bench/stability.py BUILD [--sizes 0.05,0.02] [--fine-rungs nostate,parbin] [--seconds 1.0]
-                             [--grid 0.1:1.6:0.05] [--rungs all] [--scenes all]
-                             [--csv build/results/stability.csv] [--readme PAGE ...] [--registry TSV]
+    python3 -m study.stability BUILD [--sizes 0.05,0.02] [--fine-rungs nostate,parbin] [--seconds 1.0]
+                                     [--grid 0.1:1.6:0.05] [--rungs all] [--scenes all]
+                                     [--csv build/results/stability.csv] [--readme PAGE ...] [--registry TSV]
 
 For each scene and rung, runs c0 dt / h = 0.10, 0.15, ... (c0 = sqrt(k)) for --seconds of simulated time
 (blob: 0.2 s, since it leaves the wall-less box by itself near t = 0.4) and records the outcome: stable
@@ -14,8 +13,6 @@ rung runs at the first size; --fine-rungs also at the others. Each failure is cl
 check saw: a blow-up (a particle moving more than h in a step, or NaN/Inf) or a wall escape (a particle
 outside the box beyond the allowance for the starter's corner defect, which grows with the step).
 """
-import argparse
-import csv
 import math
 import os
 import re
@@ -23,18 +20,16 @@ import subprocess
 import sys
 from concurrent.futures import ThreadPoolExecutor
 
-import registry
-from readme_table import add_pages_argument, commit_and_date, splice
+from study import cli, csvfiles, registry, runner
+from study.pages import add_pages_argument, splice
+from study.provenance import commit_and_date
 
 SCENE_SECONDS = {"blob": 0.2}
-
-
-def log(msg):
-    print(f"stability: {msg}", file=sys.stderr, flush=True)
+log = cli.logger("stability")
 
 
 def scenes_of(build):
-    r = subprocess.run([os.path.join(build, "bin", "sph-naive"), "--help"], capture_output=True, text=True)
+    r = subprocess.run([runner.exe(build, "sph-naive"), "--help"], capture_output=True, text=True)
     return re.findall(r"^\s{20,}([a-z-]+): ", r.stdout, re.M)
 
 
@@ -45,7 +40,7 @@ def failure_kind(detail):
 def trial(build, rung, scene, h, courant, seconds):
     dt = courant * h / math.sqrt(1e3)
     steps = max(2, math.ceil(seconds / dt))
-    cmd = [os.path.join(build, "bin", f"sph-{rung}"), "--scene", scene, "-s", repr(h), "-t", repr(dt), "-F", "2",
+    cmd = [runner.exe(build, f"sph-{rung}"), "--scene", scene, "-s", repr(h), "-t", repr(dt), "-F", "2",
            "-f", str(steps - 1), "--no-output", "--threads", "1"]
     r = subprocess.run(cmd, capture_output=True, text=True)
     if r.returncode == 0:
@@ -58,7 +53,7 @@ def trial(build, rung, scene, h, courant, seconds):
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap = cli.parser(__doc__)
     ap.add_argument("build")
     ap.add_argument("--sizes", default="0.05,0.02", help="h values; all rungs at the first, --fine-rungs at the rest")
     ap.add_argument("--fine-rungs", default="nostate,parbin")
@@ -115,11 +110,7 @@ def main():
             log(f"h = {h} {scene:7s} {rung:12s} largest stable c0 dt/h = {stable_prefix:.2f}"
                 + (f", first failure {first_fail[0]:.2f} at step {first_fail[1]['failed_step']} "
                    f"({failure_kind(first_fail[1]['detail'])})" if first_fail else ""))
-    os.makedirs(os.path.dirname(args.csv) or ".", exist_ok=True)
-    with open(args.csv, "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
-        w.writeheader()
-        w.writerows(rows)
+    csvfiles.write(args.csv, rows)
     log(f"wrote {args.csv}")
     if args.readme:
         lines = ["| rung | h | " + " | ".join(scenes) + " |", "|---|---|" + "---|" * len(scenes)]
@@ -138,9 +129,9 @@ def main():
                   "The letter is what ended the first failing run: b = a blow-up (a particle moving more than h in "
                   "one step, or NaN), w = a particle outside the box (beyond max(1e-4, h/100) + (|vx| + |vy|) dt/2 for the walls' "
                   "corner defect; for the wall-less blob, beyond 1e-4); * = a larger value passed again (a ragged boundary). Measured by `make stability` "
-                  f"(bench/stability.py), commit `{commit}`, {stamp}; every trial is in {args.csv}."]
+                  f"(study.stability), commit `{commit}`, {stamp}; every trial is in {args.csv}."]
         splice(args.readme, "stability", "\n".join(lines), "Stability: the largest stable c0 dt/h (make stability)",
-               "bench/stability.py")
+               "study.stability")
 
 
 if __name__ == "__main__":

@@ -1,14 +1,13 @@
-#!/usr/bin/env python3
 """Side-by-side tables from Google Benchmark JSON: one thing against another, measured interleaved.
 
-    bench/ab_tables.py physics results/physics_cost.json [--csv results/physics_cost.csv] [--readme PAGE ...]
-    bench/ab_tables.py bbox results/bbox_dam-mm.json results/bbox_dam.json [--csv results/bbox.csv]
-                       [--readme PAGE ...]
-    bench/ab_tables.py kdtree results/kdtree_dam.json results/kdtree_dam-mm.json results/kdtree_leaf_8.json ...
-                       [--csv results/kdtree.csv] [--readme PAGE ...]
-    bench/ab_tables.py rounds BEFORE_1.json BEFORE_2.json ... --after AFTER_1.json AFTER_2.json ... --name NAME
-                       [--csv FILE] [--readme PAGE ...]
-    bench/ab_tables.py repeats RUN_1.json RUN_2.json ... --name NAME [--csv FILE] [--readme PAGE ...]
+    python3 -m study.ab_tables physics results/physics_cost.json [--csv results/physics_cost.csv] [--readme PAGE ...]
+    python3 -m study.ab_tables bbox results/bbox_dam-mm.json results/bbox_dam.json [--csv results/bbox.csv]
+                                [--readme PAGE ...]
+    python3 -m study.ab_tables kdtree results/kdtree_dam.json results/kdtree_dam-mm.json results/kdtree_leaf_8.json ...
+                                [--csv results/kdtree.csv] [--readme PAGE ...]
+    python3 -m study.ab_tables rounds BEFORE_1.json BEFORE_2.json ... --after AFTER_1.json AFTER_2.json ... --name NAME
+                                [--csv FILE] [--readme PAGE ...]
+    python3 -m study.ab_tables repeats RUN_1.json RUN_2.json ... --name NAME [--csv FILE] [--readme PAGE ...]
 
 physics: the force pass with and without the viscosity term, the integration with and without walls
 (bench/bench_physics.cpp). bbox: BBox against NoState per scene and size (sph_bench --scene=...). kdtree: every
@@ -20,36 +19,18 @@ again with --calibrate: per rung, size and parallel thread count, each run's % o
 median and range (table NAME), for how far one reading of that figure can be trusted on this machine.
 Medians of the repetitions; ratios are of medians measured in the same run.
 """
-import argparse
-import csv
-import json
 import statistics
 import sys
 
-from limit import efficiency
-from readme_table import add_pages_argument, splice
-
+from study import cli, csvfiles, gbench
+from study.limit import efficiency
+from study.pages import add_pages_argument, splice
+from study.provenance import of_run as provenance
 
 
 def medians(path):
-    try:
-        with open(path) as f:
-            data = json.load(f)
-    except (OSError, json.JSONDecodeError) as e:
-        sys.exit(f"ab_tables: error: {path} is not a readable Google Benchmark JSON ({e})")
-    out = {}
-    for b in data["benchmarks"]:
-        if b.get("aggregate_name") == "median" and not b.get("error_occurred"):
-            name = b["run_name"]
-            out[name[: -len("/real_time")] if name.endswith("/real_time") else name] = b
-    if not out:
-        sys.exit(f"ab_tables: error: {path} has no median aggregates (run with --benchmark_repetitions > 1)")
-    return data["context"], out
-
-
-def provenance(ctx):
-    return (f"{ctx.get('cpu_model', '?').strip()} ({ctx.get('num_cpus', '?')} cpus), {ctx.get('compiler', '')}, "
-            f"{ctx.get('flags', '')}, commit `{ctx.get('git_commit', '?')}`, {ctx.get('date', '')}")
+    """The file's context and its median aggregates by run name."""
+    return gbench.median_aggregates(path, "ab_tables")
 
 
 def physics(args):
@@ -90,8 +71,7 @@ def bbox(args):
             if not a or not b:
                 continue
             row = {"scene": scene, "h": float(size.split(":")[1]), "n": int(a["n"]),
-                   "nostate_ms_per_step": a["real_time"] / a["steps_per_iteration"],
-                   "bbox_ms_per_step": b["real_time"] / b["steps_per_iteration"],
+                   "nostate_ms_per_step": gbench.ms_per_step(a), "bbox_ms_per_step": gbench.ms_per_step(b),
                    "speedup": a["real_time"] / b["real_time"], "provenance": provenance(ctx)}
             for phase in ("bin", "density", "force"):
                 row[f"nostate_{phase}_us"] = a[f"s_per_step_{phase}"] * 1e6
@@ -127,7 +107,7 @@ def against_baseline(args, baseline="nostate"):
                 if not base or not b:
                     continue
                 row = {"scene": scene, "leaf_size": leaf, "h": float(size.split(":")[1]), "n": int(b["n"]),
-                       "rung": rung, "ms_per_step": b["real_time"] / b["steps_per_iteration"],
+                       "rung": rung, "ms_per_step": gbench.ms_per_step(b),
                        "speedup_over_" + baseline: base["real_time"] / b["real_time"]}
                 for phase in ("bin", "density", "force"):
                     row[f"{phase}_us"] = b[f"s_per_step_{phase}"] * 1e6
@@ -159,7 +139,7 @@ def point_key(b):
 
 
 def capacity_pct(b, points):
-    """A parallel point's % of the machine's capacity (bench/limit.py's reading): its rate over the capacity
+    """A parallel point's % of the machine's capacity (study.limit's reading): its rate over the capacity
     measured next to it, against its rung's one-thread rate over that point's core rate, from the same file (points:
     the file's medians by point_key); NaN for one-thread points and files without --calibrate."""
     rung, n, threads = point_key(b)
@@ -171,7 +151,7 @@ def capacity_pct(b, points):
 
 def repeats(args):
     if not args.name:
-        sys.exit("ab_tables.py repeats: error: give --name (the table's markers in the page)")
+        sys.exit("study.ab_tables repeats: error: give --name (the table's markers in the page)")
     runs = {}  # point -> [(% of capacity, one-thread M/s, parallel M/s)] in the order of the files
     ctx = None
     for path in args.json:
@@ -183,7 +163,7 @@ def repeats(args):
                 one = points[(key[0], key[1], 1)]
                 runs.setdefault(key, []).append((pct, one["particle_steps_per_s"] / 1e6, b["particle_steps_per_s"] / 1e6))
     if not runs:
-        sys.exit("ab_tables.py repeats: error: no parallel point with its one-thread point and a calibration "
+        sys.exit("study.ab_tables repeats: error: no parallel point with its one-thread point and a calibration "
                  "(run sph_bench with --calibrate and both thread counts)")
     rows = []
     lines = ["| n, rung, threads | runs | % of capacity, each run | median | range | M/s, 1 thread / parallel (median) |",
@@ -200,7 +180,7 @@ def repeats(args):
         lines.append(f"| {n:,}, {rung}, {threads} | {len(pcts)} | {' / '.join(f'{p:.0f}' for p in pcts)} | "
                      f"{statistics.median(pcts):.0f}% | {min(pcts):.0f}-{max(pcts):.0f}% | {one:.1f} / {par:.1f} |")
     lines.append("")
-    lines.append(f"Each run's % of capacity as bench/limit.py reads it (the parallel rate over the capacity measured "
+    lines.append(f"Each run's % of capacity as study.limit reads it (the parallel rate over the capacity measured "
                  f"next to it, against the one-thread rate over its core's rate), from {len(args.json)} runs of the "
                  f"same build in the order they ran; {provenance(ctx)} (the last file's context).")
     finish(args, rows, lines, args.name, f"repeated runs ({args.name})")
@@ -208,7 +188,7 @@ def repeats(args):
 
 def rounds(args):
     if not args.after or not args.name:
-        sys.exit("ab_tables.py rounds: error: give the before files, then --after with the after files, and --name")
+        sys.exit("study.ab_tables rounds: error: give the before files, then --after with the after files, and --name")
     phases = ["lists", "density", "force", "integrate", "bin"]
 
     def collect(paths):
@@ -226,7 +206,7 @@ def rounds(args):
     ctx, after = collect(args.after)
     keys = sorted(set(before) & set(after), key=lambda k: (k[2], k[0], k[1]))
     if not keys:
-        sys.exit("ab_tables.py rounds: error: the before and after files share no rung, size and thread count")
+        sys.exit("study.ab_tables rounds: error: the before and after files share no rung, size and thread count")
     rows = []
     pct = len(phases) + 1  # the column of the % of capacity
     with_capacity = any(v[pct] == v[pct] for v in list(before.values()) + list(after.values()))
@@ -248,7 +228,7 @@ def rounds(args):
                      " | ".join(f"{b[i]:.0f} -> {a[i]:.0f}" for i in range(1, len(phases) + 1)) + " |")
     lines.append("")
     lines.append(f"Medians over {rows[0]['rounds']} interleaved rounds of each round's median, microseconds per step "
-                 f"for the phases" + (", % of capacity as bench/limit.py reads it (each round's parallel rate over "
+                 f"for the phases" + (", % of capacity as study.limit reads it (each round's parallel rate over "
                                       "the capacity measured next to it, against the one-thread rate over its core's "
                                       "rate)" if with_capacity else "") +
                  f"; {provenance(ctx)} (the after files' context; the commit is the checkout's at run "
@@ -259,14 +239,11 @@ def rounds(args):
 def finish(args, rows, lines, name, heading, by=None):
     """rows to args.csv (if given), the table `lines` into args.readme's pages (else to stdout); by: the script
     named in the splice's messages (default this one)."""
-    by = by or f"bench/ab_tables.py {name}"
+    by = by or f"study.ab_tables {name}"
     if not rows:
         sys.exit(f"{by}: error: nothing to tabulate")
     if args.csv:
-        with open(args.csv, "w", newline="") as f:
-            w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
-            w.writeheader()
-            w.writerows(rows)
+        csvfiles.write(args.csv, rows)
         print(f"wrote {args.csv}")
     text = "\n".join(lines)
     if args.readme:
@@ -276,7 +253,7 @@ def finish(args, rows, lines, name, heading, by=None):
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap = cli.parser(__doc__)
     ap.add_argument("what", choices=["physics", "bbox", "kdtree", "rounds", "repeats"])
     ap.add_argument("json", nargs="+")
     ap.add_argument("--after", nargs="+", help="rounds: the after files, in the order they ran")

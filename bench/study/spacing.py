@@ -1,9 +1,8 @@
-#!/usr/bin/env python3
 """The kernel-to-spacing ratio study: `make spacing`.
 
-    bench/spacing.py BUILD [--ratios 1.3,2,3] [--rung simdpar] [--mm-sizes 0.02,0.01] [--still-sizes 0.02,0.01]
-                     [--members 4] [--still-seconds 2] [--bench-h 0.01] [--bench-rungs nostate,simdpar]
-                     [--csv build/results/spacing.csv] [--readme PAGE ...]
+    python3 -m study.spacing BUILD [--ratios 1.3,2,3] [--rung simdpar] [--mm-sizes 0.02,0.01]
+                             [--still-sizes 0.02,0.01] [--members 4] [--still-seconds 2] [--bench-h 0.01]
+                             [--bench-rungs nostate,simdpar] [--csv build/results/spacing.csv] [--readme PAGE ...]
 
 The starter places its particles h / 1.3 apart: about four neighbours within h, few for SPH, whose
 discrete operators converge only as the neighbour count grows. For each ratio R (--spacing-ratio R on
@@ -18,24 +17,17 @@ every run) this measures what a user gets and pays:
   lattice (at R >= 2 the dam blows up before the ladder's 0.1 s warm-up ends), and the neighbours within h
   per particle it counts.
 
-The physics runs reuse bench/validation.py's dam_mm and still; nothing is tuned.
+The physics runs reuse study.validation's dam_mm and still; nothing is tuned.
 """
-import argparse
-import csv
 import os
 import re
-import subprocess
 import sys
 import tempfile
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from readme_table import add_pages_argument, commit_and_date, splice  # noqa: E402
-import summarise  # noqa: E402
-import validation  # noqa: E402
+from study import cli, csvfiles, gbench, provenance, runner, validation
+from study.pages import add_pages_argument, splice
 
-
-def log(msg):
-    print(f"spacing: {msg}", file=sys.stderr, flush=True)
+log = cli.logger("spacing")
 
 
 def floats(text, what):
@@ -49,9 +41,8 @@ def attempt(study, *args):
     """(result, "") or (None, why): a run whose state check fails is a finding of the study, not an error of it."""
     try:
         result = study(*args)
-    except SystemExit as e:  # validation.simulate exits with the simulator's message
-        why = str(e.code).split("failed: ", 1)[-1]
-        return None, why.splitlines()[0][:300]
+    except runner.RunFailed as e:
+        return None, e.first_line(300)
     return (result[1] if isinstance(result, tuple) else result), ""
 
 
@@ -60,17 +51,13 @@ def bench(build, rungs, h, ratio, tmp):
     out = os.path.join(tmp, f"bench-{ratio}.json")
     # Timed on the initial lattice (no warm-up fall): at R >= 2 the dam itself blows up within the 0.1 s the
     # ladder's workload falls, and the cost of a step depends on n and the neighbours, which the lattice has.
-    cmd = [os.path.join(build, "bin", "sph_bench"), f"--sizes={h}", f"--rungs={rungs}", f"--spacing-ratio={ratio}",
-           "--warm-seconds=0",
-           "--benchmark_repetitions=3", "--benchmark_report_aggregates_only=true", "--benchmark_min_time=0.1",
-           "--benchmark_enable_random_interleaving=true", f"--benchmark_out={out}", "--benchmark_out_format=json"]
+    flags = [f"--sizes={h}", f"--rungs={rungs}", f"--spacing-ratio={ratio}", "--warm-seconds=0",
+             "--benchmark_repetitions=3", "--benchmark_report_aggregates_only=true", "--benchmark_min_time=0.1",
+             "--benchmark_enable_random_interleaving=true"]
     log(f"timing {rungs} at h = {h}, R = {ratio}")
-    r = subprocess.run(cmd, capture_output=True, text=True)
-    if r.returncode != 0:
-        sys.exit(f"spacing: error: sph_bench failed (exit {r.returncode}): {r.stderr.strip()[-400:]}")
-    ctx, points = summarise.load(out)
+    ctx, points = gbench.points(runner.bench(build, flags, out, "spacing"), "spacing")
     found = {}  # serial rungs at one thread, parallel rungs at their most threads
-    for (rung, threads), at_sizes in summarise.medians(points).items():
+    for (rung, threads), at_sizes in gbench.medians_by_size(points).items():
         n, ms, b = at_sizes[0]  # one size
         if rung not in found or threads > found[rung][4]:
             found[rung] = (ms, 1e6 * ms / n, b["neighbours_per_particle"], n, threads)
@@ -78,7 +65,7 @@ def bench(build, rungs, h, ratio, tmp):
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap = cli.parser(__doc__)
     ap.add_argument("build")
     ap.add_argument("--ratios", default="1.3,2,3")
     ap.add_argument("--rung", default="simdpar", help="the rung that runs the physics (default: the fastest)")
@@ -95,11 +82,10 @@ def main():
     if not ratios or any(not 1 <= r <= 4 for r in ratios):
         sys.exit("spacing: error: --ratios must be in [1, 4] (the simulator's --spacing-ratio range)")
     mm_sizes, still_sizes = floats(args.mm_sizes, "--mm-sizes"), floats(args.still_sizes, "--still-sizes")
-    for exe in [f"sph-{args.rung}", "sph_bench"]:
-        if not os.access(os.path.join(args.build, "bin", exe), os.X_OK):
-            sys.exit(f"spacing: error: {args.build}/bin/{exe} not found (build first)")
-    commit, date = commit_and_date()
-    stamp = f"commit `{commit or 'unknown'}`, {date}"
+    absent = runner.missing(args.build, [f"sph-{args.rung}", "sph_bench"])
+    if absent:
+        sys.exit(f"spacing: error: {absent} not found (build first)")
+    stamp = provenance.stamp()
 
     rows = []
     context = {}
@@ -132,17 +118,12 @@ def main():
               "still_mean_abs_error", "still_ke_peak_J", "still_ke_end_J", "still_failure",
               "bench_rung", "bench_threads", "bench_n", "neighbours_per_particle", "ms_per_step",
               "ns_per_particle_step", "rung", "provenance", "cpu", "cores"]
-    os.makedirs(os.path.dirname(args.csv) or ".", exist_ok=True)
-    with open(args.csv, "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=fields)
-        w.writeheader()
-        for row in rows:
-            w.writerow({**row, "rung": args.rung, "provenance": stamp, "cpu": context.get("cpu_model", ""),
-                        "cores": context.get("cores", "")})
+    csvfiles.write(args.csv, [{**row, "rung": args.rung, "provenance": stamp, "cpu": context.get("cpu_model", ""),
+                               "cores": context.get("cores", "")} for row in rows], fields)
     log(f"wrote {args.csv}")
     if args.readme:
         splice(args.readme, "spacing", table(rows, ratios, mm_sizes, still_sizes, args, stamp, context),
-               "The kernel-to-spacing ratio (make spacing)", "bench/spacing.py")
+               "The kernel-to-spacing ratio (make spacing)", "study.spacing")
 
 
 def table(rows, ratios, mm_sizes, still_sizes, args, stamp, context):

@@ -1,10 +1,9 @@
-#!/usr/bin/env python3
 """The eviction-queue study (`make bench-evict`): Evict's re-grid period K and box margin M against NoState.
 
-    bench/evict.py BUILD --sizes 0.005,0.0025 --every 1,2,5,10,20,50 --margins 0.1,0.3,0.5 [--reps 5]
-                   [--window 100] [--slowest 4] [--warm-seconds 0.1] --out OUT --csv OUT/evict.csv
-                   [--readme PAGE ...]
-    bench/evict.py --table OUT/evict_K*_M*.json --csv OUT/evict.csv [--readme PAGE ...]   (tables only)
+    python3 -m study.evict BUILD --sizes 0.005,0.0025 --every 1,2,5,10,20,50 --margins 0.1,0.3,0.5 [--reps 5]
+                           [--window 100] [--slowest 4] [--warm-seconds 0.1] --out OUT --csv OUT/evict.csv
+                           [--readme PAGE ...]
+    python3 -m study.evict --table OUT/evict_K*_M*.json --csv OUT/evict.csv [--readme PAGE ...]   (tables only)
 
 For every margin, K in increasing order, one sph_bench run (--rungs=nostate,evict, the dam warmed as sph_bench
 warms it, interleaved repetitions) writes OUT/evict_K<k>_M<m>.json; NoState is timed in the same run, so each
@@ -19,26 +18,20 @@ The table (marker evict-table): per point ms/step of both, speedup, the binning 
 Evict's eviction check and its re-grids) against the pair passes (density + force), the eviction list's mean
 length per step and the fraction of particles it holds, and re-grids per step.
 """
-import argparse
-import csv
-import json
 import os
 import re
-import subprocess
 import sys
 
-from readme_table import add_pages_argument, splice
+from study import cli, csvfiles, gbench, runner
+from study.pages import add_pages_argument, splice
 
-NAME = re.compile(r"^(?P<rung>[a-z0-9_]+)/h:(?P<h>[0-9.e-]+)/threads:1(?:/real_time)?$")
+NAME = re.compile(r"^(?P<rung>[a-z0-9_]+)/h:(?P<h>[0-9.e-]+)/threads:1(?:/real_time)?$")  # a run name
+log = cli.logger("evict")
 
 
 def points(path):
     """{(rung, h): benchmark entry} from one sph_bench JSON: the medians, or the single repetition."""
-    try:
-        with open(path) as f:
-            data = json.load(f)
-    except (OSError, json.JSONDecodeError) as e:
-        sys.exit(f"evict: error: {path} is not a readable sph_bench JSON ({e}); rerun make bench-evict")
+    data = gbench.read(path, "evict")
     medians, singles = {}, {}
     for b in data.get("benchmarks", []):
         m = NAME.match(b.get("run_name", b["name"]))
@@ -52,11 +45,6 @@ def points(path):
     return data.get("context", {}), medians or singles
 
 
-def ms_per_step(b):
-    unit = {"ns": 1e-6, "us": 1e-3, "ms": 1.0, "s": 1e3}[b.get("time_unit", "ms")]
-    return b["real_time"] * unit / b["steps_per_iteration"]
-
-
 def rows_of(path):
     ctx, pts = points(path)
     every, margin = int(ctx["evict_every"]), float(ctx["evict_margin"])
@@ -67,8 +55,8 @@ def rows_of(path):
             continue
         n = int(e["n"])
         listed = e.get("evicted_per_step", 0.0)
-        out.append({"h": h, "n": n, "margin": margin, "every": every, "nostate_ms_per_step": ms_per_step(a),
-                    "evict_ms_per_step": ms_per_step(e), "speedup": ms_per_step(a) / ms_per_step(e),
+        out.append({"h": h, "n": n, "margin": margin, "every": every, "nostate_ms_per_step": gbench.ms_per_step(a),
+                    "evict_ms_per_step": gbench.ms_per_step(e), "speedup": gbench.ms_per_step(a) / gbench.ms_per_step(e),
                     "nostate_bin_us": 1e6 * a["s_per_step_bin"], "evict_bin_us": 1e6 * e["s_per_step_bin"],
                     "nostate_pairs_us": 1e6 * (a["s_per_step_density"] + a["s_per_step_force"]),
                     "evict_pairs_us": 1e6 * (e["s_per_step_density"] + e["s_per_step_force"]),
@@ -85,7 +73,7 @@ def run(args):
     every = sorted(int(k) for k in args.every.split(","))
     margins = [float(m) for m in args.margins.split(",")]
     os.makedirs(args.out, exist_ok=True)
-    rows, paths = [], []
+    rows = []
     for m in margins:
         stopped = {}  # h -> why larger K are not run
         for k in every:
@@ -96,17 +84,13 @@ def run(args):
             if not run_sizes:
                 continue
             path = os.path.join(args.out, f"evict_K{k}_M{m:g}.json")
-            cmd = [os.path.join(args.build, "bin", "sph_bench"), "--rungs=nostate,evict",
-                   "--sizes=" + ",".join(f"{h:g}" for h in run_sizes), f"--evict-every={k}", f"--evict-margin={m:g}",
-                   f"--window={args.window}", f"--warm-seconds={args.warm_seconds:g}",
-                   f"--benchmark_repetitions={args.reps}", "--benchmark_report_aggregates_only=true",
-                   "--benchmark_min_time=0.2", "--benchmark_enable_random_interleaving=true",
-                   f"--benchmark_context=repetitions={args.reps}", f"--benchmark_out={path}",
-                   "--benchmark_out_format=json"]
-            print(f"evict.py: K = {k}, M = {m:g}, h = {','.join(f'{h:g}' for h in run_sizes)}", file=sys.stderr)
-            if subprocess.run(cmd, stdout=subprocess.DEVNULL).returncode != 0:
-                sys.exit(f"evict.py: error: sph_bench failed: {' '.join(cmd)}")
-            paths.append(path)
+            flags = ["--rungs=nostate,evict", "--sizes=" + ",".join(f"{h:g}" for h in run_sizes),
+                     f"--evict-every={k}", f"--evict-margin={m:g}", f"--window={args.window}",
+                     f"--warm-seconds={args.warm_seconds:g}", f"--benchmark_repetitions={args.reps}",
+                     "--benchmark_report_aggregates_only=true", "--benchmark_min_time=0.2",
+                     "--benchmark_enable_random_interleaving=true", f"--benchmark_context=repetitions={args.reps}"]
+            log(f"K = {k}, M = {m:g}, h = {','.join(f'{h:g}' for h in run_sizes)}")
+            runner.bench(args.build, flags, path, "evict")
             for r in rows_of(path):
                 rows.append(r)
                 if r["speedup"] < 1 / args.slowest:
@@ -118,7 +102,7 @@ def run(args):
 def table(rows):
     done = [r for r in rows if not r["skipped"]]
     if not done:
-        sys.exit("evict.py: error: nothing to tabulate")
+        sys.exit("evict: error: nothing to tabulate")
     lines = ["| h | n | M (x h) | K | NoState ms/step | Evict ms/step | speedup | bin (us) NoState / Evict | "
              "density + force (us) NoState / Evict | mean list | evicted | re-grids per step |",
              "|---|---|---|---|---|---|---|---|---|---|---|---|"]
@@ -144,7 +128,7 @@ def table(rows):
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap = cli.parser(__doc__)
     ap.add_argument("build", nargs="?", help="the build directory (its bin/sph_bench runs the points)")
     ap.add_argument("--sizes", default="0.005,0.0025")
     ap.add_argument("--every", default="1,2,5,10,20,50")
@@ -181,16 +165,13 @@ def main():
         ap.error("give BUILD and --out to run the study, or --table JSON ... to tabulate")
     fields = list(next(r for r in rows if not r["skipped"]).keys()) if any(not r["skipped"] for r in rows) else []
     if not fields:
-        sys.exit("evict.py: error: nothing to tabulate")
-    with open(args.csv, "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=fields, restval="")
-        w.writeheader()
-        w.writerows(rows)
+        sys.exit("evict: error: nothing to tabulate")
+    csvfiles.write(args.csv, rows, fields, restval="")
     print(f"wrote {args.csv}")
     text = table(rows)
     if args.readme:
         splice(args.readme, "evict", text, "Eviction queue against re-gridding every step (make bench-evict)",
-               "bench/evict.py")
+               "study.evict")
     else:
         print(text)
 

@@ -1,37 +1,29 @@
-#!/usr/bin/env python3
 """The neighbour-list skin study (`make bench-skin`): one sph_bench JSON per skin value, each timing the list
 rungs at one size, turned into a CSV and the skin table (marker skin-table) in the --readme pages.
 
-    bench/skin.py results/skin_0.1.json results/skin_0.3.json ... --csv results/skin.csv --readme PAGE ...
+    python3 -m study.skin results/skin_0.1.json results/skin_0.3.json ... --csv results/skin.csv --readme PAGE ...
 
 A larger skin lists more pairs (longer lists, more gathers per step) and rebuilds less often; the table gives
 the time per particle-step, the phases that move, list length and rebuild frequency for every skin.
 """
-import argparse
-import csv
-import json
-import re
-
-from readme_table import add_pages_argument, splice
-
-NAME = re.compile(r"^(?P<rung>[a-z0-9_]+)/h:(?P<h>[0-9.e-]+)/threads:1/real_time(?:_median)?$")  # one repetition: no median
+from study import cli, csvfiles, gbench
+from study.pages import add_pages_argument, splice
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap = cli.parser(__doc__)
     ap.add_argument("json", nargs="+")
     ap.add_argument("--csv", required=True)
     add_pages_argument(ap)
     args = ap.parse_args()
     rows, ctx = [], {}
     for path in args.json:
-        with open(path) as f:
-            data = json.load(f)
+        data = gbench.read(path, "skin")
         ctx = data.get("context", {})
         skin = float(ctx.get("skin", "nan"))
         for b in data.get("benchmarks", []):
-            m = NAME.match(b["name"])
-            if not m or b.get("error_occurred"):
+            m = gbench.POINT.match(b["name"])  # one thread; the median, or the one repetition of a run without
+            if not m or m["threads"] != "1" or m["stat"] not in (None, "median") or b.get("error_occurred"):
                 continue
             rows.append({"rung": m["rung"], "skin": skin, "n": int(b["n"]),
                          "ns_per_particle_step": 1e9 / b["particle_steps_per_s"],
@@ -44,10 +36,7 @@ def main():
     if not rows:
         raise SystemExit("no results in " + ", ".join(args.json))
     rows.sort(key=lambda r: (r["rung"], r["skin"]))
-    with open(args.csv, "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=list(rows[0]))
-        w.writeheader()
-        w.writerows(rows)
+    csvfiles.write(args.csv, rows)
     print(f"wrote {args.csv}")
     lines = ["| rung | skin (x h) | ns per particle-step | sort + list build, ms/step | pair passes, ms/step | "
              "listed per particle | rebuilds per step |", "|---|---|---|---|---|---|---|"]
@@ -63,7 +52,7 @@ def main():
                  + f". n = {rows[0]['n']:,}, one thread on core {rows[0]['one_thread_core']}, medians; commit "
                  f"`{rows[0]['git_commit']}`, {rows[0]['date']}.")
     if args.readme:
-        splice(args.readme, "skin", "\n".join(lines), "Neighbour-list skin (make bench-skin)", "bench/skin.py")
+        splice(args.readme, "skin", "\n".join(lines), "Neighbour-list skin (make bench-skin)", "study.skin")
 
 
 if __name__ == "__main__":

@@ -1,32 +1,26 @@
-#!/usr/bin/env python3
 """The box-size table (report section IX: "sweep over ... to find the ideal box size"): time per step against the
 box side s (in units of the rung's search radius: h for the grid rungs, R = (1 + skin) h for the list build).
 
-    bench/boxsize.py OUT/boxsize_1.json OUT/boxsize_1.5.json ... [--csv OUT/boxsize.csv] [--readme PAGE ...]
+    python3 -m study.boxsize OUT/boxsize_1.json OUT/boxsize_1.5.json ... [--csv OUT/boxsize.csv] [--readme PAGE ...]
 
 Each JSON is one `sph_bench --box-scale=S` run (make bench-boxsize): the same warmed state at every S (the
 warm-up runs at S = 1). Writes one row per rung, size and S (ms/step, its phases, the half-shell's candidates
 per particle for the grid rungs) and the `boxsize` table: ms/step at each S relative to S = 1, the best S per
 rung and size, and a generated "In this run" line.
 """
-import argparse
-import sys
-
-from ab_tables import finish, medians, provenance
-from readme_table import add_pages_argument
-
+from study import cli, gbench
+from study.ab_tables import finish
+from study.pages import add_pages_argument
+from study.provenance import of_run as provenance
 
 NOISE = 1.03  # a gain below 3% is inside this shared machine's spread between runs (docs/ladder.md)
-
-
-def die(message):
-    sys.exit(f"boxsize: error: {message}")
+die = cli.failer("boxsize")
 
 
 def collect(paths):
     rows, ctx = [], {}
     for path in paths:
-        ctx, med = medians(path)
+        ctx, med = gbench.median_aggregates(path, "boxsize")
         if "box_scale" not in ctx:
             die(f"{path} has no box_scale in its context (was it written by sph_bench --box-scale?)")
         scale = float(ctx["box_scale"])
@@ -34,9 +28,8 @@ def collect(paths):
             rung, size, threads = name.split("/")
             if threads != "threads:1":
                 continue
-            steps = b["steps_per_iteration"]
             rows.append({"rung": rung, "h": float(size.split(":")[1]), "n": int(b["n"]), "box_scale": scale,
-                         "ms_per_step": b["real_time"] / steps,
+                         "ms_per_step": gbench.ms_per_step(b),
                          "bin_ms": 1e3 * b.get("s_per_step_bin", 0.0),
                          "lists_ms": 1e3 * b.get("s_per_step_lists", 0.0),
                          "density_ms": 1e3 * b.get("s_per_step_density", 0.0),
@@ -99,13 +92,14 @@ def table(ctx, rows, scales):
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap = cli.parser(__doc__)
     ap.add_argument("json", nargs="+", help="sph_bench JSON, one per --box-scale")
     ap.add_argument("--csv")
     add_pages_argument(ap)
     args = ap.parse_args()
     ctx, rows, scales = collect(args.json)
-    finish(args, rows, table(ctx, rows, scales), "boxsize", "Box size (make bench-boxsize)", "bench/boxsize.py")
+    finish(args, rows, table(ctx, rows, scales), "boxsize", "Box size (make bench-boxsize)", "study.boxsize")
+
 
 if __name__ == "__main__":
     main()

@@ -1,8 +1,7 @@
-#!/usr/bin/env python3
 """One rung under Cachegrind with the report's cache geometry (Table I), per-step numbers.
 
-    bench/cachegrind.py BUILD_DIR RUNG H STEPS [--out build/results/cachegrind]
-    bench/cachegrind.py --table build/results/cachegrind/summary.csv --readme PAGE ...
+    python3 -m study.cachegrind BUILD_DIR RUNG H STEPS [--out build/results/cachegrind]
+    python3 -m study.cachegrind --table build/results/cachegrind/summary.csv --readme PAGE ...
 
 Runs build/bin/sph-RUNG twice on one thread with output off (the plain executable, a fixed step count,
 never the benchmark binary): frames 2 and 3 of STEPS steps each, i.e. 1 + STEPS and 1 + 2 STEPS steps.
@@ -12,15 +11,15 @@ cg_annotate report of the longer run under --out, and appends a summary row to -
 --table writes the cachegrind table (marker cachegrind-table: the latest row per rung and size) into the
 --readme pages; plots/cachegrind.py draws the figure from the same summary.
 """
-import argparse
 import csv
 import datetime
-import json
 import os
 import subprocess
 import sys
 
-from readme_table import add_pages_argument, splice
+from study import cli, csvfiles, registry, runner
+from study.pages import add_pages_argument, splice
+from study.provenance import commit
 
 GEOMETRY = ["--I1=32768,4,64", "--D1=32768,8,64", "--LL=4194304,16,64"]  # report Table I, 64-byte lines
 
@@ -45,15 +44,12 @@ def run(exe, h, dt, frames, steps, out_file):
     p = subprocess.run(cmd, capture_output=True, text=True, env=env)
     if p.returncode != 0:
         sys.exit(f"cachegrind run failed ({p.returncode}): {' '.join(cmd)}\n{p.stderr[-2000:]}")
-    return json.loads(p.stdout.strip().splitlines()[-1])
+    return runner.summary(p.stdout)
 
 
 def latest_rows(summary):
     """The latest row per rung and size of a summary.csv (later rows replace earlier ones)."""
-    latest = {}
-    with open(summary) as f:
-        for row in csv.DictReader(f):
-            latest[(row["rung"], row["n"])] = row
+    latest = {(row["rung"], row["n"]): row for row in csvfiles.read(summary)}
     if not latest:
         sys.exit(f"{summary}: no rows")
     return list(latest.values())
@@ -72,11 +68,11 @@ def table(summary, pages):
     lines.append(f"`make cachegrind-all` at h = {r0['h']}, {r0['steps']} steps (set-up subtracted), commit "
                  f"`{r0['git_commit']}`, {r0['date']}; caches {r0['cache_geometry']}.")
     splice(pages, "cachegrind", "\n".join(lines), "Cachegrind, the report's caches (make cachegrind-all)",
-           "bench/cachegrind.py")
+           "study.cachegrind")
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap = cli.parser(__doc__)
     ap.add_argument("run", nargs="*", metavar="BUILD_DIR RUNG H STEPS")
     ap.add_argument("--out", default="build/results/cachegrind", help="folder for the .cg files and summary.csv")
     ap.add_argument("--table", metavar="SUMMARY_CSV", help="write the table from a summary.csv, running nothing")
@@ -95,10 +91,9 @@ def main():
     except ValueError:
         sys.exit(f"STEPS must be a whole number, got {args.run[3]!r}")
     out_dir = args.out
-    exe = os.path.join(build, "bin", f"sph-{rung}")
-    if not os.access(exe, os.X_OK):
-        listing = subprocess.run([os.path.join(build, "bin", "sph-naive"), "--list"], capture_output=True, text=True)
-        names = [l.split("\t")[0] for l in listing.stdout.splitlines() if l and not l.startswith("#")]
+    exe = runner.exe(build, f"sph-{rung}")
+    if runner.missing(build, [f"sph-{rung}"]):
+        names = [r["ident"] for r in registry.read(build=build)]
         sys.exit(f"no executable {exe}; VARIANT must be one of: {' '.join(names)}")
     if steps < 1:
         sys.exit("STEPS must be >= 1")
@@ -129,7 +124,7 @@ def main():
         "instructions_per_particle_step": d["Ir"] / steps / n,
         "cache_geometry": " ".join(GEOMETRY),
         "date": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
-        "git_commit": subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True).stdout.strip(),
+        "git_commit": commit(),
     }
     summary = f"{out_dir}/summary.csv"
     new = not os.path.exists(summary)

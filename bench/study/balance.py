@@ -1,8 +1,7 @@
-#!/usr/bin/env python3
 """Load balancing by work (issue 11): `make bench-balance`.
 
-    bench/balance.py BUILD [--sizes 0.005,0.0025] [--times 0.1,0.3] [--threads 2,4,8,16,64] [--repeats 5]
-                     [--csv build/results/balance.csv] [--readme PAGE ...]
+    python3 -m study.balance BUILD [--sizes 0.005,0.0025] [--times 0.1,0.3] [--threads 2,4,8,16,64] [--repeats 5]
+                             [--csv build/results/balance.csv] [--readme PAGE ...]
 
 Runs build/bin/sph_balance (bench/balance.cpp: per-column costs of the dam break timed on one thread, then the
 step time LoadBal's count-balanced and WorkBal's work-balanced column ranges would take at each thread count,
@@ -10,7 +9,6 @@ phase by phase) and writes the CSV and the balance table: the imbalance (predict
 total / threads) of each partition. Then both rungs are timed side by side on this machine's 2 threads by
 sph_bench (the ladder's workload: the dam warmed 0.1 s; 5 interleaved repetitions, validated first).
 """
-import argparse
 import csv
 import io
 import os
@@ -18,28 +16,24 @@ import subprocess
 import sys
 import tempfile
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from readme_table import add_pages_argument, commit_and_date, splice  # noqa: E402
-import summarise  # noqa: E402
+from study import cli, csvfiles, gbench, provenance, runner
+from study.pages import add_pages_argument, splice
 
 
 def timed(build, sizes, tmp):
     """{(rung, n): ms per step} of loadbal and workbal on 2 threads, from sph_bench."""
     out = os.path.join(tmp, "balance_bench.json")
-    cmd = [os.path.join(build, "bin", "sph_bench"), f"--sizes={sizes}", "--rungs=loadbal,workbal", "--max-threads=2",
-           "--benchmark_repetitions=5", "--benchmark_report_aggregates_only=true", "--benchmark_min_time=0.2",
-           "--benchmark_enable_random_interleaving=true", f"--benchmark_out={out}", "--benchmark_out_format=json"]
-    r = subprocess.run(cmd, capture_output=True, text=True, env=dict(os.environ, OMP_WAIT_POLICY="passive"))
-    if r.returncode != 0:
-        print(f"balance: error: sph_bench failed (exit {r.returncode}): {r.stderr.strip()[-400:]}", file=sys.stderr)
-        sys.exit(r.returncode)
-    _, points = summarise.load(out)
-    return {(rung, n): ms for (rung, threads), at in summarise.medians(points).items() if threads == 2
+    flags = [f"--sizes={sizes}", "--rungs=loadbal,workbal", "--max-threads=2", "--benchmark_repetitions=5",
+             "--benchmark_report_aggregates_only=true", "--benchmark_min_time=0.2",
+             "--benchmark_enable_random_interleaving=true"]
+    runner.bench(build, flags, out, "balance", env=dict(os.environ, OMP_WAIT_POLICY="passive"))
+    _, points = gbench.points(out, "balance")
+    return {(rung, n): ms for (rung, threads), at in gbench.medians_by_size(points).items() if threads == 2
             for n, ms, _ in at}
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap = cli.parser(__doc__)
     ap.add_argument("build")
     ap.add_argument("--sizes", default="0.005,0.0025")
     ap.add_argument("--times", default="0.1,0.3")
@@ -48,8 +42,8 @@ def main():
     ap.add_argument("--csv", default="build/results/balance.csv")
     add_pages_argument(ap)
     args = ap.parse_args()
-    exe = os.path.join(args.build, "bin", "sph_balance")
-    if not os.access(exe, os.X_OK):
+    exe = runner.exe(args.build, "sph_balance")
+    if runner.missing(args.build, ["sph_balance"]):
         sys.exit(f"balance: error: {exe} not found (build first)")
     print(f"balance: timing every column at h = {args.sizes}, t = {args.times}", file=sys.stderr, flush=True)
     r = subprocess.run([exe, f"--sizes={args.sizes}", f"--times={args.times}", f"--threads={args.threads}",
@@ -61,14 +55,8 @@ def main():
     print("balance: timing loadbal and workbal on 2 threads", file=sys.stderr, flush=True)
     with tempfile.TemporaryDirectory(prefix="sph-balance-") as tmp:
         ms = timed(args.build, args.sizes, tmp)
-    commit, date = commit_and_date()
-    stamp = f"commit `{commit or 'unknown'}`, {date}"
-    os.makedirs(os.path.dirname(args.csv) or ".", exist_ok=True)
-    with open(args.csv, "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=list(rows[0]) + ["provenance"])
-        w.writeheader()
-        for row in rows:
-            w.writerow({**row, "provenance": stamp})
+    stamp = provenance.stamp()
+    csvfiles.write(args.csv, [{**row, "provenance": stamp} for row in rows])
     timed_csv = args.csv.replace(".csv", "_timed.csv")
     with open(timed_csv, "w", newline="") as f:  # the measured 2-thread points
         w = csv.writer(f)
@@ -102,7 +90,7 @@ def main():
                       f"({ms[('loadbal', n)] / ms[('workbal', n)]:.2f}x)"
                       for n in sorted({n for _, n in ms}) if ("loadbal", n) in ms and ("workbal", n) in ms) + "."]
         splice(args.readme, "balance", "\n".join(lines), "Load balancing by work (make bench-balance)",
-               "bench/balance.py")
+               "study.balance")
 
 
 if __name__ == "__main__":

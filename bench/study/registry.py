@@ -1,5 +1,5 @@
 """The rung registry (`sph-naive --list`, one tab-separated line per rung, in ladder order), read in one place
-by the bench scripts and the figures: ident, report name, kind (serial or parallel), parent, section (the
+by the studies and the figures: ident, report name, kind (serial or parallel), parent, section (the
 report's section, or another word for the rungs after the report), precisions, gate, summary."""
 import os
 import re
