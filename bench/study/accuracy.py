@@ -150,7 +150,7 @@ def main():
     ap.add_argument("--threads", type=int, default=os.cpu_count())
     ap.add_argument("--csv", default="build/results/accuracy.csv")
     add_pages_argument(ap)
-    ap.add_argument("--registry", help="the rung registry (sph-naive --list); default: ask BUILD/bin/sph-naive")
+    registry.add_argument(ap)
     ap.add_argument("--from-csv", help="write the table again from an earlier --csv, running nothing")
     args = ap.parse_args()
     if args.from_csv:

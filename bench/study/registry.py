@@ -35,3 +35,8 @@ def read(path=None, build=None):
     except (OSError, subprocess.CalledProcessError) as e:
         sys.exit(f"{exe} --list failed ({e}); build first (make) or pass --registry")
     return parse(listing)
+
+
+def add_argument(parser):
+    """--registry TSV: a study that runs rungs reads the registry from this file, else asks BUILD/bin/sph-naive."""
+    parser.add_argument("--registry", help="the rung registry (sph-naive --list); default: ask BUILD/bin/sph-naive")

@@ -64,7 +64,7 @@ def main():
     ap.add_argument("--jobs", type=int, default=os.cpu_count())
     ap.add_argument("--csv", default="build/results/stability.csv")
     add_pages_argument(ap)
-    ap.add_argument("--registry", help="the rung registry (sph-naive --list); default: ask BUILD/bin/sph-naive")
+    registry.add_argument(ap)
     args = ap.parse_args()
     try:
         first, last, step = (float(v) for v in args.grid.split(":"))

@@ -76,7 +76,7 @@ def main():
     ap.add_argument("--bootstrap", type=int, default=200, help="bootstrap replicates for the uncertainties")
     ap.add_argument("--csv", default="build/results/convergence.csv")
     add_pages_argument(ap)
-    ap.add_argument("--registry", help="the rung registry (sph-naive --list); default: ask BUILD/bin/sph-naive")
+    registry.add_argument(ap)
     ap.add_argument("--from-csv", help="write the tables again from an earlier --csv, running nothing")
     args = ap.parse_args()
     if args.from_csv:
