@@ -1,11 +1,22 @@
 """The command line every study shares: its parser (the module's docstring is its --help) and its log and
 error lines, each starting with the study's name."""
 import argparse
+import os
 import sys
 
 
+def prog():
+    """How the running study is called, `python3 -m study.NAME`, for its usage line (argparse would name the file:
+    limit.py, or __main__.py for a subpackage)."""
+    parts = os.path.splitext(os.path.abspath(sys.argv[0]))[0].split(os.sep)
+    if "study" not in parts:
+        return None
+    module = parts[len(parts) - 1 - parts[::-1].index("study"):]
+    return "python3 -m " + ".".join(module[:-1] if module[-1] == "__main__" else module)
+
+
 def parser(doc, cls=argparse.ArgumentParser):
-    return cls(description=doc, formatter_class=argparse.RawDescriptionHelpFormatter)
+    return cls(prog=prog(), description=doc, formatter_class=argparse.RawDescriptionHelpFormatter)
 
 
 def logger(name):
