@@ -1,5 +1,5 @@
 """The rung registry (`sph-naive --list`, one tab-separated line per rung, in ladder order), read in one place
-by the bench scripts and the figures: ident, report name, kind (serial or parallel), parent, section (the
+by the studies and the figures: ident, report name, kind (serial or parallel), parent, section (the
 report's section, or another word for the rungs after the report), precisions, gate, summary."""
 import os
 import re
@@ -35,3 +35,8 @@ def read(path=None, build=None):
     except (OSError, subprocess.CalledProcessError) as e:
         sys.exit(f"{exe} --list failed ({e}); build first (make) or pass --registry")
     return parse(listing)
+
+
+def add_argument(parser):
+    """--registry TSV: a study that runs rungs reads the registry from this file, else asks BUILD/bin/sph-naive."""
+    parser.add_argument("--registry", help="the rung registry (sph-naive --list); default: ask BUILD/bin/sph-naive")
