@@ -374,7 +374,7 @@ void run_window(benchmark::State& bench, const RungEntry& entry, float h, int th
     return;
   }
   // The cores now: a one-thread point runs on the faster (with --pin-core=fastest) and records that core's
-  // rate; a parallel point records the sum of both, the capacity it is read against (bench/limit.py).
+  // rate; a parallel point records the sum of both, the capacity it is read against (study.limit).
   std::vector<double> cores_now;
   if (calibrate_each_point() || pin_to_fastest()) cores_now = calibrate_cores(3, 20);
   if (pin_to_fastest() && threads == 1)

@@ -68,6 +68,11 @@ add_test(NAME Pages.EachTableInExactlyOnePage
          COMMAND bash -c "cd \"${CMAKE_SOURCE_DIR}\" && PYTHONPATH=bench /usr/bin/python3 -m study.pages README.md docs/*.md")
 set_tests_properties(Pages.EachTableInExactlyOnePage PROPERTIES ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1")
 
+# Every marker block of README.md and docs/*.md that a study can rebuild from the committed results/ is rebuilt into a
+# copy of the pages and compared byte for byte (issue 27; a hand-edited figure fails it).
+add_test(NAME Pages.GeneratedBlocksAreTheResults COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pages_from_results.sh ${CMAKE_SOURCE_DIR})
+set_tests_properties(Pages.GeneratedBlocksAreTheResults PROPERTIES ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1")
+
 # Cachegrind on the plain executable, tiny: per-step numbers, the summary row and the annotate report, the table
 # and the figure. Not in the sanitizer build: Valgrind cannot run AddressSanitizer binaries.
 if(NOT SPH_SANITIZE)

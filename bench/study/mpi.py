@@ -100,10 +100,11 @@ def median_run(runs):
            "halo_ms": 1e3 * ph.get("halo", 0) / steps, "migrate_ms": 1e3 * ph.get("migrate", 0) / steps,
            "output_ms": 1e3 * ph.get("output", 0) / steps, "reps": len(runs)}
     row["M_particle_steps_per_s"] = m["n"] * steps / row["wall_s"] / 1e6
-    d = m.get("decomposition")
-    if d:
-        row.update({"ghosts": d["ghosts"], "bytes_per_step": (d["halo_bytes"] + d["migrate_bytes"]) / steps,
-                    "rebuilds": d["rebuilds"], "imbalance": d["imbalance"]})
+    d = m.get("counters", {})  # the MPI rung's (Simulation::counters): its decomposition and traffic
+    if "ghosts" in d:
+        row.update({"ghosts": d["ghosts"],
+                    "bytes_per_step": (d["halo_bytes_total"] + d["migrate_bytes_total"]) / steps,
+                    "rebuilds": d["rebuilds_total"], "imbalance": d["imbalance"]})
     return row
 
 
