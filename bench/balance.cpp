@@ -22,9 +22,9 @@
 #include <string>
 #include <vector>
 
-#include "variants/grids/box_pairs.hpp"
 #include "common/registry.hpp"
 #include "common/scene.hpp"
+#include "variants/grids/box_pairs.hpp"
 #include "variants/loadbal.hpp"
 #include "variants/parallel_rung.hpp"
 

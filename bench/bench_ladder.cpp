@@ -43,13 +43,13 @@
 #include <vector>
 
 #include "bench/provenance.hpp"
-#include "variants/grids/box_pairs.hpp"
+#include "bench/workload.hpp"
 #include "common/reference.hpp"
 #include "common/registry.hpp"
 #include "common/scene.hpp"
-#include "variants/lists/simd_kernels.hpp"
 #include "common/validate.hpp"
-#include "bench/workload.hpp"
+#include "variants/grids/box_pairs.hpp"
+#include "variants/lists/simd_kernels.hpp"
 
 namespace {
 

@@ -18,10 +18,10 @@
 #include <vector>
 
 #include "bench/provenance.hpp"
+#include "bench/workload.hpp"
 #include "common/registry.hpp"
 #include "common/scene.hpp"
 #include "variants/grids/struct_grid.hpp"
-#include "bench/workload.hpp"
 #include "variants/ptrmath_build.hpp"
 
 namespace {

@@ -87,7 +87,8 @@ std::string to_json(const RunSummary& s, const Params& p) {
   if (!s.counters.empty()) {
     out << ",\"counters\":{";
     bool first = true;
-    for (const auto& [name, value] : s.counters) out << (first ? "" : ",") << json_string(name) << ":" << json_number(value), first = false;
+    for (const auto& [name, value] : s.counters)
+      out << (first ? "" : ",") << json_string(name) << ":" << json_number(value), first = false;
     out << "}";
   }
   if (s.failure) {

@@ -45,4 +45,13 @@ class PhaseStopwatch {
   WallClock::time_point last_;
 };
 
+/// Runs work(watch) with a stopwatch whose laps go nowhere: for a rung's work outside any timed step (the first list
+/// build at load, a rebuild before the neighbour-set tests read the lists).
+template <class Work>
+void untimed(Work&& work) {
+  PhaseTimes ignored;
+  PhaseStopwatch watch(ignored);
+  work(watch);
+}
+
 }  // namespace sph

@@ -12,17 +12,19 @@
 #   tests/rung_bytes.sh BUILD_DIR SOURCE_DIR --record
 # then read `git diff tests/rung_bytes/` and name every rung whose line moved in the commit message.
 #
-# Usage: tests/rung_bytes.sh BUILD_DIR SOURCE_DIR [--record] [--quick]
-#   --quick: the default run only (the sanitizer build: the 16,900-particle runs would take minutes there)
+# Usage: tests/rung_bytes.sh BUILD_DIR SOURCE_DIR [--record] [--quick] [--only=RUNG,RUNG...]
+#   --quick: the default run only
+#   --only:  these rungs only (while working on them; the test runs them all)
 set -uo pipefail
 build="$1" source="$2"
 shift 2
-record=0 quick=0
+record=0 quick=0 only=""
 for arg in "$@"; do
   case "$arg" in
     --record) record=1 ;;
     --quick) quick=1 ;;
-    *) echo "usage: $0 BUILD_DIR SOURCE_DIR [--record] [--quick]" >&2; exit 2 ;;
+    --only=*) only=",${arg#--only=}," ;;
+    *) echo "usage: $0 BUILD_DIR SOURCE_DIR [--record] [--quick] [--only=RUNG,...]" >&2; exit 2 ;;
   esac
 done
 bin="$build/bin"
@@ -59,6 +61,7 @@ hash_run() {  # hash_run LABEL COMMAND...: runs it (output to $work/run.out) and
 
 for entry in "${rungs[@]}"; do
   IFS=$'\t' read -r ident kind has_double <<<"$entry"
+  [ -n "$only" ] && [[ "$only" != *",$ident,"* ]] && continue
   threads=(1)
   [ "$kind" = parallel ] && threads=(1 2 3)
   precisions=(f32)
@@ -76,7 +79,9 @@ for entry in "${rungs[@]}"; do
   done
 done
 
-if [ -x "$bin/sph-mpi" ] && command -v mpirun >/dev/null; then
+if [ -n "$only" ] && [[ "$only" != *",mpi,"* ]]; then
+  :  # not asked for
+elif [ -x "$bin/sph-mpi" ] && command -v mpirun >/dev/null; then
   mpi=(timeout 300 mpirun --oversubscribe --bind-to none --mca mpi_yield_when_idle 1 -x OMP_WAIT_POLICY=passive
        -x OMP_NUM_THREADS=1)
   [ "$(id -u)" -eq 0 ] && mpi+=(--allow-run-as-root)
@@ -90,6 +95,7 @@ else
 fi
 
 if [ "$record" -eq 1 ]; then
+  if [ -n "$only" ] || [ "$quick" -eq 1 ]; then echo "record every run: no --only or --quick with --record" >&2; exit 2; fi
   mkdir -p "$(dirname "$expected")"
   if grep -q '^failed ' "$actual"; then echo "not recorded: some runs failed"; exit 1; fi
   cp "$actual" "$expected"

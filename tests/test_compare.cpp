@@ -7,9 +7,9 @@
 #include <limits>
 #include <sstream>
 
-#include "tools/lib/compare.hpp"
 #include "common/sphview.hpp"
 #include "support.hpp"
+#include "tools/lib/compare.hpp"
 
 namespace sph::test {
 namespace {

@@ -7,11 +7,11 @@
 #include <cstdlib>
 #include <set>
 
+#include "common/params.hpp"
+#include "support.hpp"
 #include "variants/curves/curve.hpp"
 #include "variants/curves/hilbert_grid.hpp"
 #include "variants/curves/morton_grid.hpp"
-#include "common/params.hpp"
-#include "support.hpp"
 
 namespace sph::test {
 namespace {

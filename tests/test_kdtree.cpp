@@ -11,10 +11,10 @@
 #include <numeric>
 #include <random>
 
-#include "variants/kdtree.hpp"
-#include "variants/grids/struct_grid.hpp"
 #include "common/validate.hpp"
 #include "support.hpp"
+#include "variants/grids/struct_grid.hpp"
+#include "variants/kdtree.hpp"
 
 namespace sph::test {
 namespace {

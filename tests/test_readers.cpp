@@ -16,9 +16,9 @@
 #include <random>
 #include <sstream>
 
-#include "tools/lib/compare.hpp"
 #include "common/sphview.hpp"
 #include "support.hpp"
+#include "tools/lib/compare.hpp"
 
 namespace sph::test {
 namespace {

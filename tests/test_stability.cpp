@@ -5,7 +5,8 @@
 //  - very small h (n >= 1e5, dt scaled);
 //  - the corner-reflection escape of SPEC section 5 (allowed by the check, identical in every rung);
 //  - a time step beyond the stability limit: reported by the check at the step it happens.
-// The largest stable c0*dt/h per scene and rung is measured by study.stability (bench/study/stability.py) (README "Stability").
+// The largest stable c0*dt/h per scene and rung is measured by study.stability (bench/study/stability.py) (README
+// "Stability").
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -17,11 +18,11 @@
 #include <string>
 #include <vector>
 
+#include "bench/workload.hpp"
 #include "common/grid.hpp"
 #include "common/reference.hpp"
 #include "common/sphview.hpp"
 #include "common/validate.hpp"
-#include "bench/workload.hpp"
 #include "support.hpp"
 
 namespace sph::test {

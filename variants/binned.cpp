@@ -18,8 +18,8 @@
 
 #include <vector>
 
-#include "variants/grids/soa_grid.hpp"
 #include "common/state_rung.hpp"
+#include "variants/grids/soa_grid.hpp"
 
 namespace sph {
 

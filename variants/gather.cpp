@@ -10,6 +10,7 @@
 // the naive gate like the other rungs that keep the starter's arithmetic.
 //
 // Expect: serial, slower than SoA or equal (twice the kernels, fewer stores); the base that SIMD vectorises.
+// Measured: docs/limit.md's tables (results/limit.csv, make sweep SWEEP=large).
 
 #include "variants/lists/full_lists.hpp"
 #include "variants/lists/list_rung.hpp"

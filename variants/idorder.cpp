@@ -9,8 +9,10 @@
 //
 // Expect: the sort costs a few per cent of a rebuild (runs of about 6-12 entries at the default skin), and the
 // walk of a list is no longer in memory order, so the pair passes gather a little less locally.
+// Measured: docs/mpi.md (results/mpi.csv, make sweep-mpi), where it is the MPI rung's one-process baseline.
 
 #include "variants/idorder.hpp"
+
 #include "variants/lists/list_rung.hpp"
 #include "variants/lists/sell.hpp"
 #include "variants/simdpar.hpp"

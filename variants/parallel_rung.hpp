@@ -25,8 +25,8 @@
 #include <utility>
 #include <vector>
 
-#include "variants/grids/particle.hpp"
 #include "common/simulation.hpp"
+#include "variants/grids/particle.hpp"
 #include "variants/ptrmath_build.hpp"
 
 namespace sph {

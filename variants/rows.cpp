@@ -15,6 +15,8 @@
 // Expect: SimdPar's rate where the records fit the cache anyway (16,900 to 67,600 particles), and much faster
 // pair passes at 270,400 and beyond. Cost: the window grows with the domain's width, so a domain a few times wider
 // in particles would outgrow L2 again; a space-filling curve's locality has no such width.
+// Measured: docs/limit.md's tables (results/limit.csv, make sweep SWEEP=large) and results/rows_ab/ (paired with
+// SimdPar).
 
 #include "variants/lists/list_rung.hpp"
 #include "variants/lists/sell.hpp"

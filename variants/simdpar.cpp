@@ -13,9 +13,10 @@
 // 16,900, where a step is a few hundred microseconds and the barriers' cost shows.
 // Measured: docs/limit.md's tables (results/limit.csv, make sweep SWEEP=large), "% of capacity" per size.
 
+#include "variants/simdpar.hpp"
+
 #include "variants/lists/list_rung.hpp"
 #include "variants/lists/sell.hpp"
-#include "variants/simdpar.hpp"
 
 namespace sph {
 using SimdPar = ListRung<SellTraversal<MemoryOrder>, Threads>;

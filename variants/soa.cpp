@@ -11,6 +11,7 @@
 // rest through the cache with them. Z-order keeps the 3 x 3 boxes of a list within a few cache lines'
 // reach once the particles outgrow L2 (about 70,000 at 36 bytes).
 // Expect: little change at 16,900 (all in L2), a gain from 67,600 on, growing to 1e6.
+// Measured: docs/limit.md's tables (results/limit.csv, make sweep SWEEP=large).
 
 #include "variants/lists/half_lists.hpp"
 #include "variants/lists/list_rung.hpp"

@@ -13,8 +13,8 @@
 
 #include <vector>
 
-#include "variants/grids/particle.hpp"
 #include "common/state_rung.hpp"
+#include "variants/grids/particle.hpp"
 #include "variants/grids/struct_grid.hpp"
 
 namespace sph {

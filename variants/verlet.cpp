@@ -112,9 +112,7 @@ class Verlet final : public Simulation<Real> {
 
   /// The listed pairs within h, rebuilding first exactly when compute_forces would.
   [[nodiscard]] std::vector<std::pair<std::uint32_t, std::uint32_t>> interacting_pairs() override {
-    PhaseTimes ignored;
-    PhaseStopwatch watch(ignored);
-    rebuild_if_moved(watch);
+    untimed([&](PhaseStopwatch& watch) { rebuild_if_moved(watch); });
     const Real h2 = static_cast<Real>(params_.h) * static_cast<Real>(params_.h);
     std::vector<std::pair<std::uint32_t, std::uint32_t>> out;
     const P* p = current_.particles.data();

@@ -7,9 +7,9 @@
 #include <utility>
 #include <vector>
 
-#include "variants/grids/box_pairs.hpp"
-#include "variants/curves/curve.hpp"
 #include "common/grid.hpp"
+#include "variants/curves/curve.hpp"
+#include "variants/grids/box_pairs.hpp"
 
 namespace sph {
 

@@ -8,9 +8,9 @@
 #include <memory>
 #include <vector>
 
-#include "variants/grids/box_pairs.hpp"
 #include "common/state.hpp"
 #include "common/timer.hpp"
+#include "variants/grids/box_pairs.hpp"
 
 namespace sph {
 

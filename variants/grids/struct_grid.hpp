@@ -9,10 +9,10 @@
 #include <utility>
 #include <vector>
 
-#include "variants/grids/box_pairs.hpp"
 #include "common/grid.hpp"
-#include "variants/grids/particle.hpp"
 #include "common/timer.hpp"
+#include "variants/grids/box_pairs.hpp"
+#include "variants/grids/particle.hpp"
 
 namespace sph {
 

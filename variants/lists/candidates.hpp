@@ -23,10 +23,15 @@ namespace sph {
 struct ListBuildInput {
   const SoaParticles& particles;
   const BoxRanks& boxes;
-  const std::vector<std::uint32_t>& box_start;
+  const std::vector<std::uint32_t>& box_start;  // box b's first slot (rank order)
   const std::vector<std::int32_t>& column;
   const std::vector<std::int32_t>& row;
   float r2_list;
+  // Where each box's slots end; null: where the next box's start (the slots are sorted by box). A rung whose boxes do
+  // not tile the slots in rank order (the MPI rung: own boxes, then its ghosts' boxes) gives both ends.
+  const std::vector<std::uint32_t>* box_end = nullptr;
+
+  [[nodiscard]] std::uint32_t end_of(std::uint32_t b) const { return box_end ? (*box_end)[b] : box_start[b + 1]; }
 };
 
 /// Calls visit(b) for each of the (up to) 3 x 3 boxes around slot s's box, in a fixed order.
@@ -105,7 +110,7 @@ struct ChunkedRuns {
           thread_local std::vector<std::uint32_t> slot;
           const std::size_t room = c.candidates + 2 * kSimdGroup;
           if (cx.size() < room) cx.resize(2 * room), cy.resize(2 * room), slot.resize(2 * room);
-          return simd_select_near(c, x, y, in.particles.padded(), s, box_end, in.r2_list, cx.data(), cy.data(),
+          return simd_select_near(c, x, y, in.particles.local(), s, box_end, in.r2_list, cx.data(), cy.data(),
                                   slot.data(), out, used, local_start.data(), length.data());
         });
   }
@@ -150,7 +155,7 @@ struct ChunkedRuns {
               // the candidates' positions) are a chain of dependent loads, which is what a rebuild waits on.
               CandidateRanges c;
               for_each_candidate_box(in, s, [&](std::uint32_t b) {
-                const std::uint32_t first = in.box_start[b], last = in.box_start[b + 1];
+                const std::uint32_t first = in.box_start[b], last = in.end_of(b);
                 c.candidates += last - first;
                 if (c.boxes > 0 && c.range[c.boxes - 1][1] == first)  // next along the curve: one range
                   c.range[c.boxes - 1][1] = last;

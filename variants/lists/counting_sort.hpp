@@ -45,7 +45,8 @@ class CountingSort {
     }
     slots_.box_start.resize(count + 1);
     std::uint32_t running = 0;  // each box's first slot, boxes in rank order
-    for (std::size_t b = 0; b < count; ++b) slots_.box_start[b] = running, running += std::exchange(cursor_[b], running);
+    for (std::size_t b = 0; b < count; ++b)
+      slots_.box_start[b] = running, running += std::exchange(cursor_[b], running);
     slots_.box_start[count] = running;
     for (std::size_t s = 0; s < n; ++s) slot_of_[s] = cursor_[rank_[s]]++;
     permute(p.ids, rank_);  // rank's storage: every slot is taken

@@ -46,18 +46,9 @@ class ListRung final : public Simulation<float> {
     mass_ = state.mass;
     SoaParticles& p = current_;
     p.resize(state.n, params_.rho0);
-    for (std::size_t i = 0; i < state.n; ++i) {
-      p.x[i] = state.x[2 * i], p.y[i] = state.x[2 * i + 1];
-      p.vx[i] = state.v[2 * i], p.vy[i] = state.v[2 * i + 1];
-      p.vxh[i] = state.vh[2 * i], p.vyh[i] = state.vh[2 * i + 1];
-      p.ax[i] = state.a[2 * i], p.ay[i] = state.a[2 * i + 1];
-      p.rho[i] = state.rho[i];
-      p.ids[i] = static_cast<std::uint32_t>(i);
-    }
+    for (std::size_t i = 0; i < state.n; ++i) load_particle(p, i, state, i);
     checked_ = false;
-    PhaseTimes ignored;
-    PhaseStopwatch watch(ignored);
-    rebuild(watch);
+    untimed([&](PhaseStopwatch& watch) { rebuild(watch); });
   }
 
   void compute_forces(PhaseTimes& times) override {
@@ -144,16 +135,7 @@ class ListRung final : public Simulation<float> {
 
   [[nodiscard]] std::optional<CheckFailure> check() const override {
     if (checked_) return failure_;  // run inside integrate's pass
-    const CheckLimits limits = params_.check_limits();
-    const SoaParticles& p = current_;
-    std::optional<CheckFailure> first;  // the failure with the smallest original index, as in integrate
-    for (std::size_t i = 0; i < p.n; ++i) {
-      if (first && p.ids[i] > first->particle) continue;
-      if (auto failure = check_particle(p.ids[i], p.x[i], p.y[i], p.vx[i], p.vy[i], p.vxh[i], p.vyh[i], p.ax[i],
-                                        p.ay[i], p.rho[i], limits))
-        first = std::move(failure);
-    }
-    return first;
+    return first_failure(current_, params_.check_limits());
   }
 
   void store(ParticleState<float>& out) const override {
@@ -177,9 +159,7 @@ class ListRung final : public Simulation<float> {
   }
 
   [[nodiscard]] std::vector<std::pair<std::uint32_t, std::uint32_t>> interacting_pairs() override {
-    PhaseTimes ignored;
-    PhaseStopwatch watch(ignored);
-    if (skin_.needs_rebuild(largest_displacement2_)) rebuild(watch);
+    if (skin_.needs_rebuild(largest_displacement2_)) untimed([&](PhaseStopwatch& watch) { rebuild(watch); });
     const float h2 = params_.h * params_.h;
     std::vector<std::pair<std::uint32_t, std::uint32_t>> out;
     const SoaParticles& p = current_;

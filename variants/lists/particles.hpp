@@ -4,31 +4,47 @@
 // group stay inside them.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <optional>
+#include <utility>
 #include <vector>
 
+#include "common/check.hpp"
+#include "common/state.hpp"
 #include "variants/lists/simd_kernels.hpp"
 
 namespace sph {
 
-/// The particles as nine float streams (plus ids and build positions), padded to whole groups.
+/// The particles as nine float streams (plus ids and build positions), padded to whole groups. A rung that holds
+/// copies of other processes' particles (the MPI rung's ghosts, variants/mpi.cpp) keeps them in a tail after the
+/// padding: positions, velocities, densities and ids only, never listed or integrated themselves.
 struct SoaParticles {
-  std::size_t n = 0;
+  std::size_t n = 0;       // the particles this process owns: slots [0, n)
+  std::size_t ghosts = 0;  // the ghost tail: slots [padded(), padded() + ghosts)
   std::vector<float> x, y, vx, vy, vxh, vyh, ax, ay, rho;
   std::vector<std::uint32_t> ids;
   std::vector<float> x0, y0;  // positions at the last list build
 
-  [[nodiscard]] std::size_t padded() const { return x.size(); }
+  /// n rounded up to whole groups: where the ghost tail starts.
+  [[nodiscard]] std::size_t padded() const { return (n + kSimdGroup - 1) / kSimdGroup * kSimdGroup; }
+  /// Every slot the streams x, y, vx, vy, rho and ids hold: owned, padding and ghosts.
+  [[nodiscard]] std::size_t local() const { return padded() + ghosts; }
   /// The streams one step hands the next (positions, velocities, half-step velocities), for passes that treat
   /// them alike (the sort's permutation).
   [[nodiscard]] std::array<std::vector<float>*, 6> carried() { return {&x, &y, &vx, &vy, &vxh, &vyh}; }
   /// The force pass's outputs: every force pass rewrites them (all n) before anything reads them.
   [[nodiscard]] std::array<std::vector<float>*, 3> force_outputs() { return {&rho, &ax, &ay}; }
+  /// Every stream a particle's state lives in, for passes that move whole particles (the MPI rung's migration).
+  [[nodiscard]] std::array<std::vector<float>*, 9> fields() { return {&x, &y, &vx, &vy, &vxh, &vyh, &ax, &ay, &rho}; }
+
+  /// `count` particles, every value reset, no ghosts.
   void resize(std::size_t count, float rho0) {
     n = count;
-    const std::size_t pad = (count + kSimdGroup - 1) / kSimdGroup * kSimdGroup;
+    ghosts = 0;
+    const std::size_t pad = padded();
     for (std::vector<float>* f : {&x, &y}) f->assign(pad, 4.0f);  // inert: far outside, never listed
     for (std::vector<float>* f : {&vx, &vy, &vxh, &vyh, &ax, &ay}) f->assign(pad, 0.0f);
     rho.assign(pad, rho0);
@@ -36,6 +52,57 @@ struct SoaParticles {
     x0.resize(count);
     y0.resize(count);
   }
+  /// `count` particles keeping the values of the first ones (the rest to be written by the caller), the padding
+  /// inert again, no ghosts.
+  void resize_keeping(std::size_t count, float rho0) {
+    n = count;
+    ghosts = 0;
+    const std::size_t pad = padded();
+    for (std::vector<float>* f : {&x, &y}) f->resize(pad), std::fill(f->begin() + count, f->end(), 4.0f);
+    for (std::vector<float>* f : {&vx, &vy, &vxh, &vyh, &ax, &ay})
+      f->resize(pad), std::fill(f->begin() + count, f->end(), 0.0f);
+    rho.resize(pad), std::fill(rho.begin() + count, rho.end(), rho0);
+    ids.resize(pad), std::fill(ids.begin() + count, ids.end(), kNoParticle);
+    x0.resize(count);
+    y0.resize(count);
+  }
+  /// Room for `count` ghosts after the padding (their x, y, vx, vy, rho and ids; the caller writes them).
+  void resize_ghosts(std::size_t count) {
+    ghosts = count;
+    for (std::vector<float>* f : {&x, &y, &vx, &vy, &rho}) f->resize(local());
+    ids.resize(local());
+    std::fill(ids.begin() + static_cast<std::ptrdiff_t>(n), ids.begin() + static_cast<std::ptrdiff_t>(padded()),
+              kNoParticle);
+  }
+
+  /// The id of a padding slot: no particle's.
+  static constexpr std::uint32_t kNoParticle = 0xffffffffu;
 };
+
+/// Copies particle i of a state (original order) into slot s, with its id.
+inline void load_particle(SoaParticles& p, std::size_t s, const ParticleState<float>& state, std::size_t i) {
+  p.ids[s] = static_cast<std::uint32_t>(i);
+  p.x[s] = state.x[2 * i], p.y[s] = state.x[2 * i + 1];
+  p.vx[s] = state.v[2 * i], p.vy[s] = state.v[2 * i + 1];
+  p.vxh[s] = state.vh[2 * i], p.vyh[s] = state.vh[2 * i + 1];
+  p.ax[s] = state.a[2 * i], p.ay[s] = state.a[2 * i + 1];
+  p.rho[s] = state.rho[i];
+}
+
+/// The state check's failure with the smallest original index among the particles [0, p.n) (those the filter flags,
+/// when one is given), as a rung that checks in original order reports it, whatever order the slots are in.
+inline std::optional<CheckFailure> first_failure(const SoaParticles& p, const CheckLimits& limits,
+                                                 const FilterLimits* filter = nullptr) {
+  std::optional<CheckFailure> first;
+  for (std::size_t i = 0; i < p.n; ++i) {
+    if (first && p.ids[i] > first->particle) continue;
+    if (filter && filter->surely_fine(p.x[i], p.y[i], p.vx[i], p.vy[i], p.vxh[i], p.vyh[i], p.ax[i], p.ay[i], p.rho[i]))
+      continue;
+    if (auto failure = check_particle(p.ids[i], p.x[i], p.y[i], p.vx[i], p.vy[i], p.vxh[i], p.vyh[i], p.ax[i], p.ay[i],
+                                      p.rho[i], limits))
+      first = std::move(failure);
+  }
+  return first;
+}
 
 }  // namespace sph

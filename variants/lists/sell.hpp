@@ -144,31 +144,31 @@ struct SellTraversal {
   void forces(SoaParticles& p, const KernelConstants<float>& K, typename Exec::Partition& share,
               PhaseStopwatch& watch) {
     const SimdConstants S = simd_constants(K);
-    records.resize(4 * p.padded());
-    const bool refresh = !records_current;
-    records_current = false;  // until the next integrate pass writes them
+    const bool refresh = take_records(p);
     Exec::region(share.threads(), [&] {
-      if (refresh) {
-        Exec::for_my_share(share, [&](std::size_t lo, std::size_t hi) {
-          fill_records(p.x.data(), p.y.data(), p.vx.data(), p.vy.data(), lo, hi, records.data());
-        });
-        Exec::barrier();  // the neighbours' records are read across ranges
-      }
-      Exec::for_my_share(share, [&](std::size_t lo, std::size_t hi) {
-        simd_density(lists, records.data(), p.rho.data(), lo / kSimdGroup, hi / kSimdGroup, S);
-      });
+      density_pass<Exec>(p, S, share, refresh);
       Exec::barrier();
       Exec::master([&] { watch.lap(Phase::density); });
-      Exec::for_my_share(share, [&](std::size_t lo, std::size_t hi) {
-        simd_forces(lists, records.data(), p.rho.data(), p.ax.data(), p.ay.data(), lo / kSimdGroup, hi / kSimdGroup, S);
-      });
+      force_pass<Exec>(p, S, share);
     });
     watch.lap(Phase::force);
   }
 
+  /// The density pass alone, then the force pass alone: for a rung that refreshes its ghosts' densities between
+  /// them (the MPI rung). Together they are forces().
+  template <class Exec>
+  void density(SoaParticles& p, const SimdConstants& S, typename Exec::Partition& share) {
+    const bool refresh = take_records(p);
+    Exec::region(share.threads(), [&] { density_pass<Exec>(p, S, share, refresh); });
+  }
+  template <class Exec>
+  void force(SoaParticles& p, const SimdConstants& S, typename Exec::Partition& share) {
+    Exec::region(share.threads(), [&] { force_pass<Exec>(p, S, share); });
+  }
+
   /// Where the integrate pass writes the next force pass's records (SoaStreams::records): they are then current.
   float* records_to_write(const SoaParticles& p) {
-    records.resize(4 * p.padded());
+    records.resize(4 * p.local());
     records_current = true;
     return records.data();
   }
@@ -185,6 +185,41 @@ struct SellTraversal {
   [[nodiscard]] std::size_t slots() const { return lists.slots(); }  // padded columns included
   [[nodiscard]] std::size_t wide_slots() const { return lists.wide.size(); }
   [[nodiscard]] std::size_t bytes() const { return lists.bytes() + records.capacity() * sizeof(float) + runs.bytes(); }
+
+ private:
+  // Sizes the records for every local slot; returns whether the own ones need refreshing (the last integrate pass did
+  // not write them).
+  bool take_records(const SoaParticles& p) {
+    records.resize(4 * p.local());
+    const bool refresh = !records_current;
+    records_current = false;  // until the next integrate pass writes them
+    return refresh;
+  }
+  // Inside a region: the records (own ones when `refresh`, the ghost tail always), then each thread's densities.
+  template <class Exec>
+  void density_pass(SoaParticles& p, const SimdConstants& S, typename Exec::Partition& share, bool refresh) {
+    if (refresh || p.ghosts > 0) {
+      if (refresh)
+        Exec::for_my_share(share, [&](std::size_t lo, std::size_t hi) {
+          fill_records(p.x.data(), p.y.data(), p.vx.data(), p.vy.data(), lo, hi, records.data());
+        });
+      if (p.ghosts > 0)
+        Exec::master([&] {
+          fill_records(p.x.data(), p.y.data(), p.vx.data(), p.vy.data(), p.padded(), p.local(), records.data());
+        });
+      Exec::barrier();  // the neighbours' records are read across ranges
+    }
+    Exec::for_my_share(share, [&](std::size_t lo, std::size_t hi) {
+      simd_density(lists, records.data(), p.rho.data(), lo / kSimdGroup, hi / kSimdGroup, S);
+    });
+  }
+  // Inside a region: each thread's accelerations.
+  template <class Exec>
+  void force_pass(SoaParticles& p, const SimdConstants& S, typename Exec::Partition& share) {
+    Exec::for_my_share(share, [&](std::size_t lo, std::size_t hi) {
+      simd_forces(lists, records.data(), p.rho.data(), p.ax.data(), p.ay.data(), lo / kSimdGroup, hi / kSimdGroup, S);
+    });
+  }
 };
 
 }  // namespace sph

@@ -53,7 +53,6 @@ struct SellLists {
   std::vector<Group> group;
   std::vector<std::int32_t> length;  // one per (padded) particle: its real list length
   [[nodiscard]] std::size_t groups() const { return group.size(); }
-  [[nodiscard]] std::size_t width(std::size_t g) const { return group[g].width; }
   /// All groups' columns, entries and padding: the narrow stream's size, since it has room for every group.
   [[nodiscard]] std::size_t slots() const { return narrow.size(); }
   /// The slot of entry k of lane l's list in group g.

@@ -1,11 +1,13 @@
-// The few collective operations a domain-decomposed rung needs (variants/mpi.cpp), behind an interface, so
-// that the same rung runs in-process on one rank (OneRank below: the registry, the ladder tests and the
-// benchmark, with no MPI library) and on many under mpirun (MpiRanks in variants/mpi_main.cpp, the only
-// file that includes <mpi.h>). Every call is collective: all ranks make it, in the same order.
+// The few collective operations a domain-decomposed rung needs (variants/mpi.cpp, variants/mpi/), behind an interface,
+// so that the same rung runs in-process on one rank (OneRank below: the registry, the ladder tests and the benchmark,
+// with no MPI library) and on many under mpirun (MpiRanks in variants/mpi_main.cpp, the only file that includes
+// <mpi.h>). Every call is collective: all ranks make it, in the same order.
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <cstring>
+#include <string>
 #include <type_traits>
 #include <vector>
 
@@ -27,6 +29,25 @@ class Ranks {
   virtual void broadcast(std::vector<std::byte>& bytes, int root) = 0;
   /// Every rank's bytes, concatenated in rank order, at rank 0 (empty elsewhere).
   virtual void gather(const std::vector<std::byte>& mine, std::vector<std::byte>& at_root) = 0;
+
+  /// root's value of a trivially copyable `value` to every rank.
+  template <class T>
+  void broadcast_value(T& value, int root) {
+    static_assert(std::is_trivially_copyable_v<T>);
+    std::vector<std::byte> bytes(sizeof(T));
+    std::memcpy(bytes.data(), &value, sizeof(T));
+    broadcast(bytes, root);
+    std::memcpy(&value, bytes.data(), sizeof(T));
+  }
+  /// root's text to every rank (its length first, so the others need not know it).
+  void broadcast_text(std::string& text, int root) {
+    std::uint64_t length = text.size();
+    broadcast_value(length, root);
+    std::vector<std::byte> bytes(length);
+    std::memcpy(bytes.data(), text.data(), length);
+    broadcast(bytes, root);
+    text.assign(reinterpret_cast<const char*>(bytes.data()), length);
+  }
 };
 
 /// One rank, no communication: what is sent to rank 0 arrives from rank 0.
@@ -74,16 +95,6 @@ inline void take_all(const std::vector<std::byte>& in, Use&& use) {
     std::memcpy(&value, in.data() + at, sizeof(T));
     use(value);
   }
-}
-
-/// Reads the value at `at` and advances it.
-template <class T>
-inline T take(const std::vector<std::byte>& in, std::size_t& at) {
-  static_assert(std::is_trivially_copyable_v<T>);
-  T value;
-  std::memcpy(&value, in.data() + at, sizeof(T));
-  at += sizeof(T);
-  return value;
 }
 
 }  // namespace sph
