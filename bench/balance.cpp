@@ -22,11 +22,13 @@
 #include <string>
 #include <vector>
 
-#include "variants/grids/box_pairs.hpp"
 #include "common/registry.hpp"
 #include "common/scene.hpp"
+#include "variants/grids/box_pairs.hpp"
 #include "variants/loadbal.hpp"
+#include "variants/padpart.hpp"
 #include "variants/parallel_rung.hpp"
+#include "variants/workbal.hpp"
 
 namespace {
 
@@ -134,7 +136,7 @@ int main(int argc, char** argv) {
       std::vector<std::size_t> count(static_cast<std::size_t>(columns)), work(count.size());
       for (int c = 0; c < columns; ++c) {
         count[c] = layout.column_count(grid, c);
-        work[c] = layout.column_work(grid, c);
+        work[c] = column_work(grid, boxes, c);
       }
       using Clock = std::chrono::steady_clock;
       for (int r = 0; r < repeats; ++r) {

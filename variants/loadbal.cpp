@@ -13,6 +13,7 @@
 
 #include "variants/loadbal.hpp"
 
+#include "variants/padpart.hpp"
 #include "variants/parallel_rung.hpp"
 
 namespace sph {

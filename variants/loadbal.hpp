@@ -47,6 +47,12 @@ struct BalancedColumnRanges {
   static constexpr bool kNeedsColumnCounts = true;
   std::vector<int> first;  // threads + 1 column boundaries, from the last plan
 
+  /// Column c's weight in the plan: its particle count (partitionJobs' columnCount).
+  template <class Layout, class Grid>
+  static std::size_t column_weight(const Layout& layout, const Grid& grid, int c) {
+    return layout.column_count(grid, c);
+  }
+
   void plan(const std::vector<std::size_t>& column_count, int threads) {
     first = partition_jobs(column_count, threads);
   }

@@ -1,6 +1,8 @@
 // The parallel ladder (report VII-VIII) as one templated NoState with two policies, since its rungs
 // differ only in how particles are laid out (padding) and how grid columns are handed to threads.
-// Each rung's own file picks its policies and says why; this header is what they share.
+// Each rung's own file holds its policy and says why (a policy a later rung builds on sits in a header named
+// after the rung that introduced it: variants/padpart.hpp, variants/loadbal.hpp); this header is what they all
+// share: the rung, and Static's layout and schedule, which the others start from.
 //
 // Race freedom, by construction, for every policy pair: the half-shell traversal of column c writes only
 // to columns c and c+1 (variants/grids/box_pairs.hpp). Density and acceleration therefore run in two phases,
@@ -20,26 +22,21 @@
 
 #include <cstddef>
 #include <cstdint>
-#include <memory>
-#include <new>
 #include <utility>
 #include <vector>
 
-#include "variants/grids/particle.hpp"
 #include "common/simulation.hpp"
+#include "variants/grids/particle.hpp"
 #include "variants/ptrmath_build.hpp"
 
 namespace sph {
 
-/// PadPart's particle_t padded to a whole 64-byte cache line (and aligned to one).
+/// The cache line the layouts pad to against false sharing (PadPart's particles, PadBox's boxes).
 inline constexpr std::size_t kCacheLine = 64;
-template <class Real>
-struct alignas(kCacheLine) PaddedParticle : Particle<Real> {};
-static_assert(sizeof(PaddedParticle<float>) == kCacheLine, "PadPart: one particle per cache line");
 
 // ---- layouts --------------------------------------------------------------------------------------------
 
-/// NoState's two box-sorted arrays of particles P (Particle: Static; PaddedParticle: PadPart and later).
+/// NoState's two box-sorted arrays of particles P (Particle: Static; PadPart's PaddedParticle, variants/padpart.hpp).
 template <class P>
 class ContiguousLayout {
  public:
@@ -68,21 +65,6 @@ class ContiguousLayout {
     const std::uint32_t* start = current_.box_start.data();
     return start[grid.box_index(c, 0) + grid.rows()] - start[grid.box_index(c, 0)];
   }
-  /// Column c's work in the half-shell traversal (WorkBal): its candidate pair tests, n (n - 1) / 2 within each
-  /// box and n times the particles of the box's higher neighbours, plus one per particle for its own terms.
-  [[nodiscard]] std::size_t column_work(const GridGeometry& grid, int c) const {
-    const std::uint32_t* start = current_.box_start.data();
-    auto count = [&](std::size_t b) { return static_cast<std::size_t>(start[b + 1] - start[b]); };
-    std::size_t work = 0;
-    for (int r = 0; r < grid.rows(); ++r) {
-      const std::size_t n = count(grid.box_index(c, r));
-      if (n == 0) continue;
-      std::size_t others = 0;
-      for_each_higher_neighbour(grid, c, r, [&](std::size_t q) { others += count(q); });
-      work += n + n * (n - 1) / 2 + n * others;
-    }
-    return work;
-  }
   /// f(original index, particle), in storage order.
   template <class F>
   void for_each(F&& f) const {
@@ -100,149 +82,14 @@ class ContiguousLayout {
   std::vector<P*> box_end_;
 };
 
-/// PadBox: 36-byte particles, contiguous within a box, every box starting on a cache-line boundary,
-/// found through a table of box head pointers (report VII-C). Original indices sit in a separate
-/// unpadded array with its own per-box offsets.
-template <class P>
-class PaddedBoxLayout {
- public:
-  using Particle = P;
-
-  struct Storage {
-    struct Free {
-      void operator()(std::byte* b) const { ::operator delete[](b, std::align_val_t{kCacheLine}); }
-    };
-    std::unique_ptr<std::byte[], Free> bytes;
-    std::size_t capacity = 0;             // bytes
-    std::vector<P*> head;                 // boxes: first particle of each box
-    std::vector<std::uint32_t> count;     // boxes
-    std::vector<std::uint32_t> id_start;  // boxes + 1: offsets into ids
-    std::vector<std::uint32_t> ids;       // n
-  };
-
-  /// The Boxes view of box_pairs.hpp.
-  struct View {
-    P* const* head;
-    const std::uint32_t* counts;
-    const std::uint32_t* id_start;
-    const std::uint32_t* ids;
-    [[nodiscard]] std::size_t count(std::size_t b) const { return counts[b]; }
-    [[nodiscard]] P& item(std::size_t b, std::size_t k) const { return head[b][k]; }
-    [[nodiscard]] std::uint32_t id(std::size_t b, std::size_t k) const { return ids[id_start[b] + k]; }
-  };
-
-  template <class Real>
-  void build(const GridGeometry& grid, const ParticleState<Real>& state) {
-    fill_boxes(
-        grid, current_, state.n, [&](std::size_t i) { return grid.box_of(state.x[2 * i], state.x[2 * i + 1]); },
-        [&](P& p, std::uint32_t& id, std::size_t i) {
-          load_particle(p, state, i);
-          id = static_cast<std::uint32_t>(i);
-        });
-  }
-
-  void reshuffle(const GridGeometry& grid) {
-    const std::size_t n = current_.ids.size();
-    order_.resize(n);  // current particles in storage order (kept across steps: no allocation per step)
-    order_id_.resize(n);
-    std::size_t k = 0;
-    for_each([&](std::uint32_t id, const P& p) { order_[k] = &p, order_id_[k] = id, ++k; });
-    fill_boxes(
-        grid, next_, n, [&](std::size_t i) { return grid.box_of(order_[i]->x, order_[i]->y); },
-        [&](P& p, std::uint32_t& id, std::size_t i) {
-          p = *order_[i];
-          id = order_id_[i];
-        });
-    std::swap(current_, next_);
-  }
-
-  [[nodiscard]] View view() const {
-    return {current_.head.data(), current_.count.data(), current_.id_start.data(), current_.ids.data()};
-  }
-  [[nodiscard]] std::size_t size() const { return current_.ids.size(); }
-
-  template <class F>
-  void for_each_in_column(const GridGeometry& grid, int c, F&& f) {
-    for (int r = 0; r < grid.rows(); ++r) {
-      const std::size_t b = grid.box_index(c, r);
-      for (std::uint32_t k = 0; k < current_.count[b]; ++k) f(current_.head[b][k]);
-    }
-  }
-  [[nodiscard]] std::size_t column_count(const GridGeometry& grid, int c) const {
-    return current_.id_start[grid.box_index(c, 0) + grid.rows()] - current_.id_start[grid.box_index(c, 0)];
-  }
-  template <class F>
-  void for_each(F&& f) const {
-    for (std::size_t b = 0; b < current_.count.size(); ++b)
-      for (std::uint32_t k = 0; k < current_.count[b]; ++k)
-        f(current_.ids[current_.id_start[b] + k], current_.head[b][k]);
-  }
-  /// The state check: the first failure in storage order, on one thread.
-  std::optional<CheckFailure> first_failure(const CheckLimits& limits) const {
-    std::optional<CheckFailure> failure;
-    for_each([&](std::uint32_t id, const P& p) {
-      if (!failure) failure = check_struct_particle(id, p, limits);
-    });
-    return failure;
-  }
-
- private:
-  /// Lays out storage s for the n source particles, then puts source particle i in the next slot of its
-  /// box, in source order: put(particle slot, id slot, i).
-  template <class BoxOf, class Put>
-  void fill_boxes(const GridGeometry& grid, Storage& s, std::size_t n, BoxOf&& box_of, Put&& put) {
-    lay_out(grid, s, n, box_of);
-    fill_.assign(grid.boxes(), 0);
-    for (std::size_t i = 0; i < n; ++i) {
-      const std::size_t b = box_of(i);
-      const std::uint32_t slot = fill_[b]++;
-      put(s.head[b][slot], s.ids[s.id_start[b] + slot], i);
-    }
-  }
-
-  /// Counts particles per box, then places every box at the next cache-line boundary.
-  template <class BoxOf>
-  static void lay_out(const GridGeometry& grid, Storage& s, std::size_t n, BoxOf&& box_of) {
-    const std::size_t boxes = grid.boxes();
-    s.count.assign(boxes, 0);
-    for (std::size_t i = 0; i < n; ++i) ++s.count[box_of(i)];
-    s.id_start.assign(boxes + 1, 0);
-    std::size_t bytes = 0;
-    std::vector<std::size_t> offset(boxes);
-    for (std::size_t b = 0; b < boxes; ++b) {
-      s.id_start[b + 1] = s.id_start[b] + s.count[b];
-      offset[b] = bytes;
-      bytes += (s.count[b] * sizeof(P) + kCacheLine - 1) / kCacheLine * kCacheLine;
-    }
-    if (bytes > s.capacity || !s.bytes) {
-      s.capacity = std::max(bytes, 2 * s.capacity) + kCacheLine;
-      s.bytes.reset(static_cast<std::byte*>(::operator new[](s.capacity, std::align_val_t{kCacheLine})));
-    }
-    s.head.resize(boxes);
-    for (std::size_t b = 0; b < boxes; ++b) s.head[b] = reinterpret_cast<P*>(s.bytes.get() + offset[b]);
-    s.ids.resize(n);
-  }
-
-  Storage current_, next_;
-  std::vector<std::uint32_t> fill_;
-  std::vector<const P*> order_;
-  std::vector<std::uint32_t> order_id_;
-};
-
 // ---- the rung ---------------------------------------------------------------------------------------
 
-/// A Schedule that plans from each column's work (Layout::column_work) instead of its particle count says so.
-template <class Schedule>
-inline constexpr bool weighs_columns_by_work = requires {
-  Schedule::kWeighsColumnsByWork;
-};
-
 /// A Schedule hands columns to the threads of a parallel region:
-///   void plan(const std::vector<std::size_t>& column_counts, int threads)   once per step (LoadBal)
 ///   for_parity(parity, columns, f): f(c) for every column c of that parity; ends with a barrier
 ///   for_all(columns, f): f(c) for every column; ends with a barrier
-/// and says whether it needs per-column particle counts (kNeedsColumnCounts), or their work instead
-/// (kWeighsColumnsByWork: WorkBal).
+/// and says whether it plans each step from a weight per column (kNeedsColumnCounts); one that does has
+///   static std::size_t column_weight(layout, grid, c)   column c's weight (LoadBal: its particle count)
+///   void plan(const std::vector<std::size_t>& weights, int threads)   once per step, after the rebin
 template <class Real, class Layout, class Schedule>
 class ParallelNoState final : public Simulation<Real> {
   using P = typename Layout::Particle;
@@ -333,9 +180,6 @@ class ParallelNoState final : public Simulation<Real> {
     return collect_pairs(grid_, layout_.view(), h2);
   }
 
-  /// The columns each thread got in the last step's plan (LoadBal's job list), for tests.
-  [[nodiscard]] const Schedule& schedule() const { return schedule_; }
-
  private:
   void rebin_if_moved() {
     if (!stale_) return;
@@ -345,11 +189,9 @@ class ParallelNoState final : public Simulation<Real> {
 
   void plan() {
     if constexpr (Schedule::kNeedsColumnCounts) {
-      column_counts_.resize(static_cast<std::size_t>(grid_.columns()));
-      for (int c = 0; c < grid_.columns(); ++c)
-        column_counts_[c] =
-            weighs_columns_by_work<Schedule> ? layout_.column_work(grid_, c) : layout_.column_count(grid_, c);
-      schedule_.plan(column_counts_, omp_get_max_threads());
+      column_weights_.resize(static_cast<std::size_t>(grid_.columns()));
+      for (int c = 0; c < grid_.columns(); ++c) column_weights_[c] = Schedule::column_weight(layout_, grid_, c);
+      schedule_.plan(column_weights_, omp_get_max_threads());
     }
   }
 
@@ -360,7 +202,7 @@ class ParallelNoState final : public Simulation<Real> {
   Real mass_ = 1;
   Layout layout_;
   Schedule schedule_;
-  std::vector<std::size_t> column_counts_;
+  std::vector<std::size_t> column_weights_;
   bool stale_ = false;
 };
 

@@ -21,6 +21,7 @@
 #include <omp.h>
 
 #include "variants/loadbal.hpp"
+#include "variants/padpart.hpp"
 #include "variants/parallel_rung.hpp"
 
 namespace sph {
