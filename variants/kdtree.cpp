@@ -36,12 +36,51 @@
 
 #include "variants/kdtree.hpp"
 
+#include <cstddef>
+#include <cstdint>
+#include <utility>
+#include <vector>
+
 #include "variants/nostate.hpp"
 
 namespace sph {
 
+/// NoState's binning with the tree for a grid: the whole tree built again from the particles' positions (the
+/// first time from the state, then at every rebin), the particles then stored leaf by leaf in its order.
+struct TreeBinning {
+  template <class Real, class P>
+  static void load(KdTree& tree, const ParticleState<Real>& state, ParticleGrid<P>& to, std::vector<P*>&) {
+    tree.build(state.n, [&](std::size_t i) { return std::pair{state.x[2 * i], state.x[2 * i + 1]}; });
+    store_in_tree_order(tree, to, [&](std::uint32_t i, P& p) {
+      load_particle(p, state, i);
+      return i;
+    });
+  }
+  template <class P>
+  static void rebin(KdTree& tree, const ParticleGrid<P>& from, ParticleGrid<P>& to, std::vector<P*>&) {
+    const P* particles = from.particles.data();
+    tree.build(from.particles.size(), [&](std::size_t k) { return std::pair{particles[k].x, particles[k].y}; });
+    store_in_tree_order(tree, to, [&](std::uint32_t k, P& p) {
+      p = particles[k];
+      return from.ids[k];
+    });
+  }
+
+ private:
+  /// Slot k of `to` gets the source's particle order()[k], through fetch(source index, destination particle),
+  /// which returns the particle's original index; the tree's leaves are the boxes.
+  template <class P, class Fetch>
+  static void store_in_tree_order(const KdTree& tree, ParticleGrid<P>& to, Fetch&& fetch) {
+    const std::vector<std::uint32_t>& order = tree.order();
+    to.particles.resize(order.size());
+    to.ids.resize(order.size());
+    to.box_start = tree.leaf_start();
+    for (std::size_t k = 0; k < order.size(); ++k) to.ids[k] = fetch(order[k], to.particles[k]);
+  }
+};
+
 template <class Real>
-using KdTreeRung = NoStateRung<Real, KdTree>;
+using KdTreeRung = NoStateRung<Real, KdTree, TreeBinning>;
 
 }  // namespace sph
 

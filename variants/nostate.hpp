@@ -1,7 +1,6 @@
-// NoState's implementation (report section VI), templated on the grid so that the rungs after the
-// report that only change the boxes (Morton renumbers them, BBox fits them to the particles, KdTree
-// replaces them by the leaves of a tree built from the particles) reuse it unchanged. See
-// variants/nostate.cpp for the rung's delta.
+// NoState's implementation (report section VI), templated on the grid and on how particles are put into it,
+// so that the rungs after the report that only change the boxes (their numbering, their extent, or the way
+// they are built) reuse it unchanged. See variants/nostate.cpp for the rung's delta.
 #pragma once
 
 #include <type_traits>
@@ -20,17 +19,29 @@ inline void fit_grid_to_particles(Grid& grid, std::size_t n, Position&& position
   if constexpr (requires { grid.fit(n, position); }) grid.fit(n, position);
 }
 
-/// A partition built from the particles themselves (KdTree, variants/kdtree.hpp) rather than a grid that bins
-/// each particle by its position: build(n, position) decides where every particle goes, order()[k] is the
-/// particle stored in slot k and leaf_start() the boxes' (its leaves') slot offsets.
-template <class Grid>
-concept BuiltPartition = requires(const Grid& g) {
-  g.order();
-  g.leaf_start();
+/// How NoState puts particles into its boxes: NoState's own binning, a counting sort by each particle's box
+/// (after fitting a grid that follows the particles). A rung whose boxes are built another way brings its
+/// own type with the same two functions.
+///   load(grid, state, to, box_end): the first build, from a state vector;
+///   rebin(grid, from, to, box_end): every later one, from the current storage into the other (then swapped).
+struct CountingSortBinning {
+  template <class Grid, class Real, class P>
+  static void load(Grid& grid, const ParticleState<Real>& state, ParticleGrid<P>& to, std::vector<P*>& box_end) {
+    fit_grid_to_particles(grid, state.n, [&](std::size_t i) { return std::pair{state.x[2 * i], state.x[2 * i + 1]}; });
+    build_grid_ptrmath(grid, state, to, box_end);  // the first and only grid built from a state
+  }
+  template <class Grid, class P>
+  static void rebin(Grid& grid, const ParticleGrid<P>& from, ParticleGrid<P>& to, std::vector<P*>& box_end) {
+    const P* particles = from.particles.data();
+    fit_grid_to_particles(grid, from.particles.size(), [&](std::size_t k) {
+      return std::pair{particles[k].x, particles[k].y};
+    });
+    reshuffle(grid, from, to, box_end);
+  }
 };
 
-/// A grid or partition for a run: from the run's parameters where it takes them (KdTree's leaf size),
-/// else from the box side (h, or h x --box-scale).
+/// A grid or partition for a run: from the run's parameters where it takes them, else from the box side
+/// (h, or h x --box-scale).
 template <class Grid>
 Grid make_partition(const Params& params) {
   if constexpr (std::is_constructible_v<Grid, const Params&>)
@@ -39,22 +50,11 @@ Grid make_partition(const Params& params) {
     return Grid(params.grid_box_side());
 }
 
-/// Stores the particles in a built partition's order: slot k of `to` gets particle order[k] of the source,
-/// through fetch(k, source_index, destination particle) (a state vector's or another grid's).
-template <class Grid, class P, class Fetch>
-void store_in_partition_order(const Grid& partition, ParticleGrid<P>& to, Fetch&& fetch) {
-  const auto& order = partition.order();
-  to.particles.resize(order.size());
-  to.ids.resize(order.size());
-  to.box_start = partition.leaf_start();
-  for (std::size_t k = 0; k < order.size(); ++k) to.ids[k] = fetch(order[k], to.particles[k]);
-}
-
 /// NoState's storage and everything about it that does not depend on when the particles are re-binned:
 /// two grids (the current one and the reshuffle target), the first build from a state, the leapfrog in
 /// place, the state check, the copies out. NoStateRung re-bins before every force pass; Evict
-/// (variants/evict.hpp) only every K steps.
-template <class Real, class Grid>
+/// (variants/evict.hpp) only every K steps. Binning: CountingSortBinning or a type with its two functions.
+template <class Real, class Grid, class Binning = CountingSortBinning>
 class NoStateStorage : public Simulation<Real> {
  protected:
   using P = Particle<Real>;
@@ -64,17 +64,7 @@ class NoStateStorage : public Simulation<Real> {
  public:
   void load(const ParticleState<Real>& state) override {
     mass_ = state.mass;
-    auto position = [&](std::size_t i) { return std::pair{state.x[2 * i], state.x[2 * i + 1]}; };
-    if constexpr (BuiltPartition<Grid>) {
-      grid_.build(state.n, position);
-      store_in_partition_order(grid_, current_, [&](std::uint32_t i, P& p) {
-        load_particle(p, state, i);
-        return i;
-      });
-    } else {
-      fit_grid_to_particles(grid_, state.n, position);
-      build_grid_ptrmath(grid_, state, current_, box_end_);  // the first and only grid built from a state
-    }
+    Binning::load(grid_, state, current_, box_end_);
     stale_ = false;
   }
 
@@ -98,18 +88,7 @@ class NoStateStorage : public Simulation<Real> {
  protected:
   // Reads the current grid, writes the other in box order, swaps.
   void rebin() {
-    const P* particles = current_.particles.data();
-    auto position = [&](std::size_t k) { return std::pair{particles[k].x, particles[k].y}; };
-    if constexpr (BuiltPartition<Grid>) {
-      grid_.build(current_.particles.size(), position);  // the whole tree again, every step
-      store_in_partition_order(grid_, next_, [&](std::uint32_t k, P& p) {
-        p = particles[k];
-        return current_.ids[k];
-      });
-    } else {
-      fit_grid_to_particles(grid_, current_.particles.size(), position);
-      reshuffle(grid_, current_, next_, box_end_);
-    }
+    Binning::rebin(grid_, current_, next_, box_end_);
     std::swap(current_, next_);
     stale_ = false;
   }
@@ -124,10 +103,11 @@ class NoStateStorage : public Simulation<Real> {
   bool stale_ = false;  // the particles have moved since the last binning
 };
 
-/// Grid: GridGeometry (column-major boxes, the report's) or any type with its interface.
-template <class Real, class Grid = GridGeometry>
-class NoStateRung final : public NoStateStorage<Real, Grid> {
-  using Base = NoStateStorage<Real, Grid>;
+/// Grid: GridGeometry (column-major boxes, the report's) or any type with its interface; Binning: how particles
+/// are put into it (CountingSortBinning, NoState's).
+template <class Real, class Grid = GridGeometry, class Binning = CountingSortBinning>
+class NoStateRung final : public NoStateStorage<Real, Grid, Binning> {
+  using Base = NoStateStorage<Real, Grid, Binning>;
   using typename Base::P;
 
  public:
