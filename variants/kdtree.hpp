@@ -81,7 +81,6 @@ class KdTree {
     find_neighbours();
   }
 
-  [[nodiscard]] std::size_t leaf_capacity() const { return capacity_; }
   [[nodiscard]] std::size_t leaves() const { return leaf_rect_.size(); }
   [[nodiscard]] const std::vector<std::uint32_t>& order() const { return order_; }
   [[nodiscard]] const std::vector<std::uint32_t>& leaf_start() const { return leaf_start_; }

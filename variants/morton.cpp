@@ -15,7 +15,7 @@
 // 600 KB); a gain only once a column of particles outgrows the cache, beyond the default sweep; the
 // Cachegrind D1/LL miss rates against NoState's are the direct measure.
 //
-// It is also the worked example of README.md's "Adding a rung": one file, one registry line.
+// It is also the worked example of docs/adding-a-rung.md (README.md's "Add a rung"): one file, one registry line.
 
 #include "variants/curves/morton_grid.hpp"
 #include "variants/nostate.hpp"

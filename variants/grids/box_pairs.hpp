@@ -147,11 +147,6 @@ template <class Grid, class Boxes, class Real, class Terms>
 inline void force_column(const Grid& grid, Boxes& boxes, int c, const KernelConstants<Real>& K, Terms terms) {
   force_pass(boxes, K, terms, [&](auto&& self, auto&& pair) { visit_column(grid, boxes, c, self, pair); });
 }
-template <class Grid, class Boxes, class Real>
-inline void collect_pairs_column(const Grid& grid, const Boxes& boxes, int c, Real h2,
-                                 std::vector<std::pair<std::uint32_t, std::uint32_t>>& out) {
-  collect_pass(boxes, h2, out, [&](auto&& self, auto&& pair) { visit_column(grid, boxes, c, self, pair); });
-}
 
 /// The serial sweep over every box (visit_all).
 template <class Grid, class Boxes, class Real>
