@@ -18,6 +18,7 @@
 // Expect: a gain on a small fluid body in a big box (dam-mm, the early dam), little once the fluid
 // spreads over the whole floor; results equal to NoState's to rounding (the box order, and with it the
 // summation order, differs).
+// Measured: docs/ladder.md's BBox table (results/bbox.csv, make bench-bbox).
 
 #include <algorithm>
 #include <cmath>

@@ -15,11 +15,12 @@
 // Report: about 5x slower than Naive at the default 169 particles; omitted from its figures.
 // Expect: slower than Naive at small n (allocation and the n * boxes assignment dominate), and the
 // assignment keeps it O(n^2) overall, since boxes ~ 1/h^2 ~ n.
+// Measured: docs/ladder.md's tables (results/sweep.csv, make sweep).
 
 #include <vector>
 
-#include "variants/grids/soa_grid.hpp"
 #include "common/state_rung.hpp"
+#include "variants/grids/soa_grid.hpp"
 
 namespace sph {
 

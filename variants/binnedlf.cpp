@@ -8,6 +8,7 @@
 //
 // Report: expected no gain, measured a small one over PtrMath at large n, possibly better unrolling (Figs. 3-4).
 // Expect: equal to PtrMath within noise: the integration is a small share of a step.
+// Measured: docs/ladder.md's tables (results/sweep.csv, make sweep).
 
 #include <vector>
 

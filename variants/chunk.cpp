@@ -7,6 +7,7 @@
 //
 // Report: a notable dip below PadPart (Fig. 7): the imbalance outweighs the saved communication.
 // Expect: slower than PadPart while the column leans left; load imbalance shows as idle time at barriers.
+// Measured: docs/ladder.md's tables (results/sweep.csv, make sweep).
 
 #include "variants/padpart.hpp"
 #include "variants/parallel_rung.hpp"

@@ -7,6 +7,7 @@
 //
 // Report: "does not perform very well"; no final numbers, the cluster misbehaved. We measure it.
 // Expect: between Chunk and PadPart; per-column dispatch costs show at small n.
+// Measured: docs/ladder.md's tables (results/sweep.csv, make sweep).
 
 #include "variants/padpart.hpp"
 #include "variants/parallel_rung.hpp"

@@ -15,15 +15,15 @@
 // ... If we size our box dimensions to be large enough, the number of evicted particles is expected to be low
 // ... A box, when updating, would ... also check all particles in the eviction queue." Proposed, not built.
 //
-// Expect: little, probably a loss on this workload. What it can save is the binning phase, about 6% of
-// NoState's step at 16,900 particles (docs/ladder.md, the BBox table: 107 of 1883 us), less the per-step
-// eviction check. What it costs: wider boxes make the half-shell test (1 + M)^2 times the candidates (1.44x
-// at M = 0.2), and the list check is O(list x n) per pair pass, as the report's design has every box check
-// every evicted particle: each adds n pair tests, while the half-shell tests about 10 per particle (7 over
-// h-boxes on the warm dam, sph_bench's grid_candidates_per_particle / 2, times 1.44), so a list of about ten
-// particles doubles a step's pair tests at any n. Small M evicts more, large M tests more; no (K, M) is
-// likely to beat NoState, and K = 1 is NoState with wider boxes (same pairs, more candidates). Results agree
-// with NoState's to rounding (another summation order). make bench-evict measures the (K, M) plane.
+// Expect: little, probably a loss on this workload. What it can save is the binning phase, a small share of
+// NoState's step (the bin column of docs/ladder.md's BBox table), less the per-step eviction check. What it
+// costs: wider boxes make the half-shell test (1 + M)^2 times the candidates (1.44x at M = 0.2), and the list
+// check is O(list x n) per pair pass, as the report's design has every box check every evicted particle: each
+// adds n pair tests, while the half-shell tests about 10 per particle (7 over h-boxes on the warm dam, sph_bench's
+// grid_candidates_per_particle / 2, times 1.44), so a list of about ten particles doubles a step's pair tests at
+// any n. Small M evicts more, large M tests more; no (K, M) is likely to beat NoState, and K = 1 is NoState with
+// wider boxes (same pairs, more candidates). Results agree with NoState's to rounding (another summation order).
+// Measured: docs/future.md's evict table, over the (K, M) plane (results/evict.csv, make bench-evict).
 
 #include "variants/evict.hpp"
 

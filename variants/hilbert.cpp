@@ -13,7 +13,8 @@
 // Report: proposed, not built. Expect: like Morton, nothing while the grid fits the caches (16,900
 // particles are 600 KB); the question is whether either curve pays once the particles outgrow the last
 // level (Table I's 4 MB LL: about 110,000 particles), and Cachegrind's miss counts against NoState's are
-// the direct measure (docs/ladder.md, "Curves at sizes past the caches").
+// the direct measure.
+// Measured: docs/future.md's curves table (results/curves.csv, make bench-curves).
 
 #include "variants/curves/hilbert_grid.hpp"
 #include "variants/nostate.hpp"

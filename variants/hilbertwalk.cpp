@@ -14,6 +14,7 @@
 // curve; the traversal is ours). Expect: Hilbert's losses at large n mostly recovered; whether it beats
 // NoState depends on whether a patch's neighbours (the higher neighbours of a box can sit far along the curve
 // at a quadrant's edge) cost less than NoState's two streamed columns.
+// Measured: docs/future.md's curves table (results/curves.csv, make bench-curves).
 
 #include "variants/curves/hilbert_grid.hpp"
 #include "variants/nostate.hpp"

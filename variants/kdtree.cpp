@@ -21,18 +21,18 @@
 // empty space costs nothing (BBox's gain, everywhere and at every scale) and small leaves test fewer
 // candidates (L = 1: only particles within h + 1e-6 of each other), at the price of more leaves to visit and
 // more tree per particle. Large leaves test more candidates than the h-grid: a leaf's neighbours come whole.
-// Counted (Simulation::candidate_pairs, not timed; results/kdtree.csv, make bench-kdtree) on the dam warmed
-// 0.1 s at h = 0.005, per particle: NoState's 3x3 boxes 14.4, BBox 14.3; KdTree 14.4 at L = 2, 30.1 at 4, 55.6 at
-// 8, 94.7 at 16, 138.5 at 32 (L = 1: exactly the pairs within h + 1e-6). So no L above 1 tests fewer than the grid.
+// The candidates are counted (Simulation::candidate_pairs, not timed) beside the times in docs/future.md's
+// kdtree table: no L above 1 tests fewer than the grid (L = 1: exactly the pairs within h + 1e-6).
 //
 // Leaf size default: 8, between the per-leaf overheads (tree nodes, neighbour lists, loop set-up) of small
-// leaves and the candidates of large ones. make bench-kdtree measured 2 to 32 at h = 0.005 (results/kdtree.csv):
-// the step is 0.40-0.48x NoState's at every L, best at 4 and 8 (0.48x, 0.47x, within the noise), so 8 stays.
+// leaves and the candidates of large ones; make bench-kdtree times L = 2 to 32, and 8 is within the noise of
+// the best, so it stays.
 //
 // Report: proposed, not built. Expect: slower than NoState on the dam, the binning several times dearer
 // (a log factor and a data-dependent sort instead of one counting pass), the pair loops perhaps a little
 // faster at small leaves (fewer candidates, storage along a k-d curve); results equal to NoState's to
 // rounding (another summation order).
+// Measured: docs/future.md's kdtree table (results/kdtree.csv, make bench-kdtree).
 
 #include "variants/kdtree.hpp"
 

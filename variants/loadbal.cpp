@@ -10,6 +10,7 @@
 //
 // Report: slightly ahead of PadPart across the board (Fig. 7); its final version.
 // Expect: the best of the parallel ladder on the dam break, ahead of Chunk, close to PadPart.
+// Measured: docs/ladder.md's tables (results/sweep.csv, make sweep).
 
 #include "variants/loadbal.hpp"
 

@@ -14,6 +14,7 @@
 // Report: proposed, not built. Expect: equal to NoState while the particles fit in L2 (16,900 particles are
 // 600 KB); a gain only once a column of particles outgrows the cache, beyond the default sweep; the
 // Cachegrind D1/LL miss rates against NoState's are the direct measure.
+// Measured: docs/future.md's curves table (results/curves.csv, make bench-curves).
 //
 // It is also the worked example of docs/adding-a-rung.md (README.md's "Add a rung"): one file, one registry line.
 

@@ -9,6 +9,7 @@
 // Report: the reference point of Figs. 2-3; its time per step grows as n^2.
 // Expect: fastest of the ladder at 169 particles except the well-tuned binned rungs, then hopeless at
 // large n (16900 particles: ~1.4e8 pair tests per evaluation, two evaluations per step).
+// Measured: docs/ladder.md's tables (results/sweep.csv, make sweep).
 
 #include "common/kernels.hpp"
 #include "common/state_rung.hpp"

@@ -10,6 +10,7 @@
 // Report: slightly behind BinnedLF, "much to our surprise", attributed to noise (Fig. 4); the copy saved
 // was judged negligible.
 // Expect: a little faster than BinnedLF (one copy per step instead of two, no scattered state writes).
+// Measured: docs/ladder.md's tables (results/sweep.csv, make sweep).
 
 #include "variants/nostate.hpp"
 

@@ -9,6 +9,7 @@
 //
 // Report: no gain at 4225 particles, worse from 4 threads (Fig. 7); dropped in favour of PadPart.
 // Expect: close to Static; the rebin is a little slower (two passes and a gather).
+// Measured: docs/ladder.md's tables (results/sweep.csv, make sweep).
 
 #include <algorithm>
 #include <cstddef>

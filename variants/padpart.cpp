@@ -7,6 +7,7 @@
 //
 // Report: "relatively minor" gains over Static, never worse (Fig. 7); the base of the later rungs.
 // Expect: about equal to Static on 2 cores; the extra memory traffic may show at large n.
+// Measured: docs/ladder.md's tables (results/sweep.csv, make sweep).
 
 #include "variants/padpart.hpp"
 

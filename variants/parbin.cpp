@@ -2,8 +2,8 @@
 // thread-based parallelization" as what NoState's two grids make possible): LoadBal with the rebin and
 // the state check run in parallel too.
 //
-// Delta against LoadBal: the two loops the report's parallel rungs leave on one thread, 11% of NoState's
-// step at 16,900 particles, which bound every report rung's 2-core speedup near 1.6x (README):
+// Delta against LoadBal: the two loops the report's parallel rungs leave on one thread, whose share of
+// NoState's step bounds every report rung's 2-core speedup (plots/phases.png, docs/ladder.md):
 //   - rebin: a parallel stable counting sort. Each thread counts the boxes of its contiguous slice of the
 //     old grid into its own histogram; the threads then scan disjoint ranges of boxes to turn the
 //     histograms into per-thread start slots (two-level prefix sum); each thread scatters its slice. Slot
@@ -15,8 +15,8 @@
 //
 // Report: not built. Expect: closer to the 2-core bound than LoadBal at n >= 16,900; the even/odd
 // column order's cache penalty (15% at one thread) remains.
-// Measured (README): a few percent over LoadBal; the check halves, the rebin does not beat the serial one
-// (zeroing and scanning a boxes x threads histogram costs as much as the sort at 2.3 boxes per particle).
+// Measured: docs/ladder.md's tables (results/sweep.csv, make sweep). Why the parallel rebin gains little: at
+// 2.3 boxes per particle, zeroing and scanning the boxes x threads histogram costs about as much as the sort.
 
 #include <omp.h>
 

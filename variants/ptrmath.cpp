@@ -10,6 +10,7 @@
 // Report: "a consistent performance improvement over the Struct version" (Figs. 3-4).
 // Expect: a small gain in the bin phase only; a modern compiler may already have hoisted Struct's
 // repeated index arithmetic, in which case the two are equal within noise.
+// Measured: docs/ladder.md's tables (results/sweep.csv, make sweep).
 
 #include <vector>
 

@@ -13,13 +13,14 @@
 // Report: large speedups over Naive from removing allocations and the O(n * boxes) loop (Figs. 2-3).
 // Expect: well ahead of Naive and Binned from n ~ 1000 on; its sparse, n-strided boxes are cache- and
 // TLB-unfriendly, which Struct fixes.
+// Measured: docs/ladder.md's tables (results/sweep.csv, make sweep).
 
 #include <sstream>
 #include <vector>
 
 #include "common/memory.hpp"
-#include "variants/grids/soa_grid.hpp"
 #include "common/state_rung.hpp"
+#include "variants/grids/soa_grid.hpp"
 
 namespace sph {
 

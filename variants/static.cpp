@@ -11,8 +11,8 @@
 // Report: linear but well below ideal speedup over NoState at h = 1e-2 (Fig. 5), ~1.2x at 169 particles;
 // run time linear in n at 2 threads (Fig. 6); blamed on barriers, coherence traffic and work distribution.
 // Expect: on 2 cores, ~1.6-1.8x over NoState at n >= 4225 (the serial rebin and check bound it), ~1x at 169.
-// Measured (README): 1.1-1.6x at 16,900 over three runs, 0.3x at 169; 15% slower than NoState on one thread,
-// since the even-then-odd column order revisits each odd column after its cache lines are gone.
+// Measured: docs/ladder.md's tables (results/sweep.csv, make sweep). On one thread it trails NoState: the
+// even-then-odd column order revisits each odd column after its cache lines are gone.
 
 #include "variants/parallel_rung.hpp"
 

@@ -10,11 +10,12 @@
 // Report: "the data compaction provides a significant speedup boost for larger particle sizes" (Figs. 3-4):
 // SingleAlloc's data had outgrown the caches.
 // Expect: faster than SingleAlloc at every n, most at large n; and it runs at sizes SingleAlloc refuses.
+// Measured: docs/ladder.md's tables (results/sweep.csv, make sweep).
 
 #include <vector>
 
-#include "variants/grids/particle.hpp"
 #include "common/state_rung.hpp"
+#include "variants/grids/particle.hpp"
 #include "variants/grids/struct_grid.hpp"
 
 namespace sph {

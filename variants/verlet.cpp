@@ -9,17 +9,16 @@
 // integrate measures as it moves the particles. Between rebuilds a particle stays in its slot, so frames
 // and the check read the particles as NoState does.
 //
-// Why: NoState's half-shell tests 7.2 candidate pairs per particle to find 2.8 within h (results/limit.csv at
-// 3b09b9a, n = 16,900: 14.4 and 5.6 counted for both particles), in short loops over boxes of about 1.7
-// particles; a half list holds 3.3 entries per particle at the default skin, walked in one tight loop. What it costs: a
+// Why: NoState's half-shell searches 3 x 3 boxes, 9 h^2, for the neighbours within pi h^2 of a particle (sph_bench
+// counts both: grid_candidates_per_particle, neighbours_per_particle), in short loops over boxes of about 1.7
+// particles; a half list holds only the pairs within (1 + skin) h, walked in one tight loop. What it costs: a
 // rebuild (sort and list search over boxes of side R, 1.69x the area of NoState's) every few steps, and 4 bytes per
 // listed pair. The arithmetic of each pair is the starter's; a particle's sum runs in list order instead of box order,
 // so it keeps the naive gate (its results are Naive's to rounding, not bit for bit).
 //
 // Expect: the pair loops about 2x faster than NoState's; the rebuild amortised over 5-10 steps.
-// Measured (results/limit.csv, make sweep SWEEP=large at 3b09b9a, one thread on the faster core): 1.8x
-// NoState at 67,600 and at 1.08e6 particles; the force pass 3.9 -> 1.7 ms per step at 67,600; 3.2 list entries per
-// particle against NoState's 14.8 candidate pairs, one rebuild every ~10 steps.
+// Measured: docs/limit.md's table (results/limit.csv, make sweep SWEEP=large), with its candidates and rebuilds
+// per step beside NoState's.
 
 #include <algorithm>
 #include <utility>

@@ -10,6 +10,7 @@
 // Expect: on 2 threads little (the two halves of the dam differ little in pairs per particle); at more threads,
 // where a range is a few columns, the count and the work part ways (bench/balance.cpp measures the imbalance
 // each partition would have at 2-64 threads from timed per-column costs).
+// Measured: docs/ladder.md's WorkBal tables (results/balance.csv, results/balance_timed.csv, make bench-balance).
 
 #include "variants/workbal.hpp"
 
