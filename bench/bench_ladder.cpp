@@ -17,11 +17,10 @@
 // for BBox against NoState.
 // --calibrate: each core's one-thread rate (NoState, pinned) before and after, in the JSON context and in
 // $SPH_CALIBRATION_OUT; --pin-core: where one-thread points run (fastest: the faster core of the calibration);
-// --warm-rung / --warm-seconds: the warm-up (the large sweep warms with SimdPar for 0.02 s); --skin: the list
-// rungs' skin (Params::skin); --box-scale: the binned rungs' box side over their search radius
-// (Params::box_scale; the warm-up runs at 1, so every scale times the same state); --spacing-ratio: h over the initial
-// lattice spacing (more neighbours per kernel); --leaf-size: the KdTree rung's leaf capacity (Params::leaf_size);
-// --evict-every / --evict-margin: Evict's re-grid period and box margin (Params::evict_every, evict_margin).
+// --warm-rung / --warm-seconds: the warm-up (the large sweep warms with SimdPar for 0.02 s).
+// The rung options --skin, --box-scale, --spacing-ratio, --leaf-size, --evict-every and --evict-margin are the
+// simulators' (common/params.hpp, set_rung_option: the same ranges and messages), for every point; --box-scale
+// applies after the warm-up (which runs at 1), so every scale times the same state.
 // --fault=RUNG: a test hook; RUNG is built with h 1% too large, so its gate must stop the run (exit 3).
 // --max-step-seconds: a point whose validation step took longer is skipped (with its measured step
 // time as the reason), never extrapolated: how the sweep keeps Naive to the sizes it can afford.
@@ -43,13 +42,13 @@
 #include <vector>
 
 #include "bench/provenance.hpp"
-#include "variants/grids/box_pairs.hpp"
+#include "bench/workload.hpp"
 #include "common/reference.hpp"
 #include "common/registry.hpp"
 #include "common/scene.hpp"
-#include "variants/lists/simd_kernels.hpp"
 #include "common/validate.hpp"
-#include "bench/workload.hpp"
+#include "variants/grids/box_pairs.hpp"
+#include "variants/lists/simd_kernels.hpp"
 
 namespace {
 
@@ -57,6 +56,11 @@ using namespace sph;
 
 std::size_t& benchmark_point_count();
 
+/// --pin-core's two values that are not a core: any core (no pinning), and the fastest of the calibration.
+constexpr int kAnyCore = -1;
+constexpr int kFastestCore = -2;
+
+/// The harness's options: all of them, read from the command line once (parse_options) and then only read.
 struct Options {
   std::vector<float> sizes = {5e-2f, 2e-2f, 1e-2f, 5e-3f};
   std::vector<std::string> rungs;  // empty: all
@@ -65,11 +69,20 @@ struct Options {
   double max_step_seconds = 0;  // 0: no limit
   bool progress = false;
   Scene scene = Scene::dam;
-  bool calibrate = false;                // --calibrate: each core's one-thread rate, before and after the timings
-  int pin_core = -1;                     // --pin-core=K: one-thread points run pinned to core K; -2: the fastest
+  // --calibrate: each core's one-thread rate, before and after the timings, and again next to every timed point
+  // (3 rounds of 20 steps, about 50 ms), because which core is slow changes within minutes (results/limit_cores.json:
+  // the two swapped during one sweep).
+  bool calibrate = false;
+  int pin_core = kAnyCore;               // --pin-core=K: one-thread points run pinned to core K, or the fastest
   std::string warm_rung = "static";      // --warm-rung: the rung that warms the dam up before timing
   double warm_seconds = kWarmupSeconds;  // --warm-seconds: how long it falls before timing
   std::string fault_rung;                // --fault=RUNG (a test hook): RUNG is built with h 1% too large
+  // The rung options (set_rung_option): --skin, --box-scale, --spacing-ratio, --leaf-size, --evict-every,
+  // --evict-margin. Only those fields are read.
+  Params rung;
+
+  /// Whether the cores are measured next to every point: for --calibrate, and to find the fastest one.
+  [[nodiscard]] bool calibrates_each_point() const { return calibrate || pin_core == kFastestCore; }
 };
 
 // ---- the machine's cores ------------------------------------------------------------------------------
@@ -130,56 +143,6 @@ std::string format_rates(const std::vector<double>& rates) {
   return out.str();
 }
 
-int& pinned_core() {
-  static int core = -1;
-  return core;
-}
-
-/// --calibrate: the cores are measured again next to every timed point (3 rounds of 20 steps, about 50 ms),
-/// because which core is slow changes within minutes (results/limit_cores.json: the two swapped during one sweep).
-bool& calibrate_each_point() {
-  static bool on = false;
-  return on;
-}
-bool& pin_to_fastest() {
-  static bool on = false;
-  return on;
-}
-
-Scene& workload_scene() {
-  static Scene scene = Scene::dam;
-  return scene;
-}
-
-std::string& warm_rung() {
-  static std::string rung = "static";
-  return rung;
-}
-
-float& list_skin() {
-  static float skin = Params{}.skin;
-  return skin;
-}
-
-/// The rung options of this run, for every point: --box-scale (the binned rungs' box side over their search
-/// radius), --leaf-size (KdTree's leaf capacity), --evict-every / --evict-margin (Evict's re-grid period and
-/// box margin). Only those fields are read.
-Params& rung_options() {
-  static Params options;
-  return options;
-}
-
-/// --spacing-ratio: h over the initial lattice spacing of the workload (the starter's 1.3 by default).
-double& workload_spacing_ratio() {
-  static double ratio = Params{}.spacing_ratio;
-  return ratio;
-}
-
-double& warm_seconds() {
-  static double seconds = kWarmupSeconds;
-  return seconds;
-}
-
 /// "which rung, which n, how far" on stderr, once per point and repetition.
 void report_progress(const std::string& name, std::size_t n) {
   static std::map<std::string, int> runs;
@@ -218,27 +181,29 @@ void count_neighbours(Workload& w) {
   w.grid_candidates_per_particle = 2 * pairs / static_cast<double>(n);
 }
 
-const Workload& workload(float h) {
+/// The workload at size h (options: the scene, the warm-up and the rung options), built once per size.
+const Workload& workload(float h, const Options& options) {
   static std::map<float, std::unique_ptr<Workload>> cache;
   auto& slot = cache[h];
   if (!slot) {
     slot = std::make_unique<Workload>();
     slot->params = workload_params(h);
-    slot->params.scene = workload_scene();
-    slot->params.skin = list_skin();
-    slot->params.leaf_size = rung_options().leaf_size;
-    slot->params.evict_every = rung_options().evict_every;
-    slot->params.evict_margin = rung_options().evict_margin;
-    slot->params.spacing_ratio = workload_spacing_ratio();
+    slot->params.scene = options.scene;
+    slot->params.skin = options.rung.skin;
+    slot->params.leaf_size = options.rung.leaf_size;
+    slot->params.evict_every = options.rung.evict_every;
+    slot->params.evict_margin = options.rung.evict_margin;
+    slot->params.spacing_ratio = options.rung.spacing_ratio;
 #pragma omp parallel
     pin_to(-1);  // the warm-up runs on every core, whatever the last point was pinned to
     // Static on every core: all parallel rungs give the same bits at any thread count, so the warm state
     // is the same on every machine, and large sizes warm up in parallel.
     omp_set_num_threads(machine_processors());
-    std::unique_ptr<Simulation<float>> warm = find_rung_entry(warm_rung()).make_float(RungConfig{slot->params, 0});
+    std::unique_ptr<Simulation<float>> warm =
+        find_rung_entry(options.warm_rung).make_float(RungConfig{slot->params, 0});
     warm->load(initial_state<float>(slot->params));
     PhaseTimes ignored;
-    const long long steps = static_cast<long long>(warm_seconds() / static_cast<double>(slot->params.dt) + 0.5);
+    const long long steps = static_cast<long long>(options.warm_seconds / static_cast<double>(slot->params.dt) + 0.5);
     for (long long s = 0; s < steps; ++s) {
       warm->compute_forces(ignored);
       warm->integrate(s == 0, slot->params.dt, ignored);
@@ -250,7 +215,7 @@ const Workload& workload(float h) {
     warm->store(slot->start);
     // After the warm-up, so that every --box-scale times the same state (the warm rung's sums depend on
     // its boxes).
-    slot->params.box_scale = rung_options().box_scale;
+    slot->params.box_scale = options.rung.box_scale;
     count_neighbours(*slot);
   }
   return *slot;
@@ -296,7 +261,7 @@ void plan_affordability(const Options& options, const std::vector<const RungEntr
   for (const RungEntry* entry : rungs) {
     std::vector<std::pair<double, double>> probes;  // (n, seconds per force evaluation)
     for (float h : sizes) {
-      const Workload& w = workload(h);
+      const Workload& w = workload(h, options);
       omp_set_num_threads(1);
       const double n = static_cast<double>(w.start.n);
       std::ostringstream why;
@@ -344,7 +309,7 @@ void validate_every_point(const Options& options, const std::vector<const RungEn
   for (const RungEntry* entry : rungs) {
     for (float h : options.sizes) {
       if (unaffordable().count(point_key(*entry, h))) continue;
-      const Workload& w = workload(h);
+      const Workload& w = workload(h, options);
       omp_set_num_threads(entry->info->kind == RungKind::serial ? 1 : max_threads);
       std::unique_ptr<Simulation<float>> sim;
       try {
@@ -363,7 +328,7 @@ void validate_every_point(const Options& options, const std::vector<const RungEn
 
 void run_window(benchmark::State& bench, const RungEntry& entry, float h, int threads, const Options& options) {
   const int window = options.window;
-  const Workload& w = workload(h);
+  const Workload& w = workload(h, options);
   if (options.progress) {
     std::ostringstream name;
     name << entry.info->ident << " h = " << h << " threads = " << threads;
@@ -376,15 +341,16 @@ void run_window(benchmark::State& bench, const RungEntry& entry, float h, int th
   // The cores now: a one-thread point runs on the faster (with --pin-core=fastest) and records that core's
   // rate; a parallel point records the sum of both, the capacity it is read against (study.limit).
   std::vector<double> cores_now;
-  if (calibrate_each_point() || pin_to_fastest()) cores_now = calibrate_cores(3, 20);
-  if (pin_to_fastest() && threads == 1)
-    pinned_core() = static_cast<int>(std::max_element(cores_now.begin(), cores_now.end()) - cores_now.begin());
+  if (options.calibrates_each_point()) cores_now = calibrate_cores(3, 20);
+  int core = options.pin_core == kFastestCore ? kAnyCore : options.pin_core;  // where a one-thread point runs
+  if (options.pin_core == kFastestCore && threads == 1)
+    core = static_cast<int>(std::max_element(cores_now.begin(), cores_now.end()) - cores_now.begin());
   omp_set_num_threads(threads);
   // One-thread points on a named core; parallel ones on all cores. Every thread of the team is unpinned:
   // a pool thread started while the main thread was pinned inherited its single core, and two threads on
   // one core would time the scheduler's slices (many times slower, seen in development runs).
   if (threads == 1) {
-    pin_to(pinned_core());
+    pin_to(core);
   } else {
 #pragma omp parallel num_threads(threads)
     pin_to(-1);
@@ -424,9 +390,9 @@ void run_window(benchmark::State& bench, const RungEntry& entry, float h, int th
   const double particle_steps = steps * static_cast<double>(w.start.n);
   bench.counters["n"] = static_cast<double>(w.start.n);
   if (!cores_now.empty()) {
-    if (threads == 1 && pinned_core() >= 0) {
-      bench.counters["core"] = pinned_core();
-      bench.counters["core_rate"] = cores_now[static_cast<std::size_t>(pinned_core())];
+    if (threads == 1 && core >= 0) {
+      bench.counters["core"] = core;
+      bench.counters["core_rate"] = cores_now[static_cast<std::size_t>(core)];
     }
     double capacity = 0;
     for (double r : cores_now) capacity += r;
@@ -491,8 +457,11 @@ Options parse_options(int& argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     auto value = [&](const char* name) { return arg.substr(std::strlen(name)); };
+    const std::size_t equals = arg.find('=');
     try {
-      if (arg.rfind("--sizes=", 0) == 0) {
+      if (equals != std::string::npos && set_rung_option(o.rung, arg.substr(0, equals), arg.substr(equals + 1))) {
+        // a rung option, parsed and checked as the simulators do
+      } else if (arg.rfind("--sizes=", 0) == 0) {
         o.sizes.clear();
         for (const std::string& s : split(value("--sizes=")))
           o.sizes.push_back(static_cast<float>(parse_real("--sizes", s)));
@@ -511,27 +480,14 @@ Options parse_options(int& argc, char** argv) {
           std::exit(2);
         }
         o.scene = *scene;
-      } else if (arg.rfind("--skin=", 0) == 0) {
-        list_skin() = static_cast<float>(parse_real("--skin", value("--skin=")));
-      } else if (arg.rfind("--box-scale=", 0) == 0) {
-        rung_options().box_scale = static_cast<float>(parse_real("--box-scale", value("--box-scale=")));
-        validate(rung_options());  // the run's own range check, so sph_bench refuses what the rungs would
-      } else if (arg.rfind("--leaf-size=", 0) == 0) {
-        rung_options().leaf_size = parse_leaf_size("--leaf-size", value("--leaf-size="));
-      } else if (arg.rfind("--evict-every=", 0) == 0) {
-        rung_options().evict_every = parse_evict_every("--evict-every", value("--evict-every="));
-      } else if (arg.rfind("--evict-margin=", 0) == 0) {
-        rung_options().evict_margin = parse_evict_margin("--evict-margin", value("--evict-margin="));
-      } else if (arg.rfind("--spacing-ratio=", 0) == 0) {
-        workload_spacing_ratio() = parse_spacing_ratio("--spacing-ratio", value("--spacing-ratio="));
       } else if (arg.rfind("--warm-seconds=", 0) == 0) {
         o.warm_seconds = parse_real("--warm-seconds", value("--warm-seconds="));
       } else if (arg == "--calibrate") {
         o.calibrate = true;
       } else if (arg.rfind("--pin-core=", 0) == 0) {
         const std::string v = value("--pin-core=");
-        o.pin_core = v == "fastest" ? -2 : static_cast<int>(parse_integer("--pin-core", v));
-        if (o.pin_core < -2 || o.pin_core >= omp_get_num_procs()) {
+        o.pin_core = v == "fastest" ? kFastestCore : static_cast<int>(parse_integer("--pin-core", v));
+        if (o.pin_core < kFastestCore || o.pin_core >= omp_get_num_procs()) {
           std::fprintf(stderr, "sph_bench: error: --pin-core must be fastest or a core in [0, %d)\n",
                        omp_get_num_procs());
           std::exit(2);
@@ -567,9 +523,6 @@ Options parse_options(int& argc, char** argv) {
 int main(int argc, char** argv) {
   machine_processors();  // counted now, before any thread is pinned
   const Options options = parse_options(argc, argv);
-  workload_scene() = options.scene;
-  warm_rung() = options.warm_rung;
-  warm_seconds() = options.warm_seconds;
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 2;
 
@@ -582,21 +535,15 @@ int main(int argc, char** argv) {
       selected.push_back(&entry);
   }
   std::vector<double> rates_before;
-  if (options.calibrate || options.pin_core == -2) {
+  if (options.calibrates_each_point()) {
     rates_before = calibrate_cores();
     std::fprintf(stderr, "sph_bench: one-thread rate per core (NoState, h = 0.01, particle-steps/s): %s\n",
                  format_rates(rates_before).c_str());
     benchmark::AddCustomContext("core_rates_before", format_rates(rates_before));
   }
-  pinned_core() =
-      options.pin_core == -2
-          ? static_cast<int>(std::max_element(rates_before.begin(), rates_before.end()) - rates_before.begin())
-          : options.pin_core;
-  calibrate_each_point() = options.calibrate;
-  pin_to_fastest() = options.pin_core == -2;
-  benchmark::AddCustomContext("one_thread_core", options.pin_core == -2 ? "fastest"
-                                                 : pinned_core() < 0    ? "any"
-                                                                        : std::to_string(pinned_core()));
+  benchmark::AddCustomContext("one_thread_core", options.pin_core == kFastestCore ? "fastest"
+                                                 : options.pin_core < 0           ? "any"
+                                                                                  : std::to_string(options.pin_core));
   plan_affordability(options, selected);
   validate_every_point(options, selected, max_threads);
   for (const RungEntry* selected_entry : selected) {
@@ -619,12 +566,12 @@ int main(int argc, char** argv) {
 
   add_provenance_context(processors);
   benchmark::AddCustomContext("simd_target", simd_target_name());
-  benchmark::AddCustomContext("skin", std::to_string(list_skin()));
-  benchmark::AddCustomContext("box_scale", std::to_string(rung_options().box_scale));
-  benchmark::AddCustomContext("leaf_size", std::to_string(rung_options().leaf_size));
-  benchmark::AddCustomContext("evict_every", std::to_string(rung_options().evict_every));
-  benchmark::AddCustomContext("evict_margin", std::to_string(rung_options().evict_margin));
-  benchmark::AddCustomContext("spacing_ratio", std::to_string(workload_spacing_ratio()));
+  benchmark::AddCustomContext("skin", std::to_string(options.rung.skin));
+  benchmark::AddCustomContext("box_scale", std::to_string(options.rung.box_scale));
+  benchmark::AddCustomContext("leaf_size", std::to_string(options.rung.leaf_size));
+  benchmark::AddCustomContext("evict_every", std::to_string(options.rung.evict_every));
+  benchmark::AddCustomContext("evict_margin", std::to_string(options.rung.evict_margin));
+  benchmark::AddCustomContext("spacing_ratio", std::to_string(options.rung.spacing_ratio));
   benchmark::AddCustomContext("workload",
                               std::string(scene_name(options.scene)) + ", dt = 1e-4 * min(1, h / 1e-2), warmed " +
                                   std::to_string(options.warm_seconds).substr(0, 5) + " s by " + options.warm_rung +

@@ -28,6 +28,8 @@ void refuse(const std::string& flag, const std::string& value, const std::string
 namespace {
 
 constexpr const char* kLeafSizeRange = "an integer, 1 <= L <= 2^30 (particles per leaf)";
+constexpr const char* kSkinRange = "0 <= skin <= 2 (fractions of h)";
+constexpr const char* kBoxScaleRange = "1 <= S <= 4 (box side over the search radius)";
 
 std::string format_value(double value) {
   std::ostringstream out;
@@ -39,6 +41,13 @@ std::string scene_names() {
   std::string names;
   for (Scene scene : all_scenes()) names += std::string(names.empty() ? "" : ", ") + scene_name(scene);
   return names;
+}
+
+/// A number for a float parameter: refused outside float range.
+float parse_float(const std::string& flag, const std::string& text) {
+  const double parsed = parse_real(flag, text);
+  if (std::fabs(parsed) > 3.0e38) refuse(flag, text, "a number in float range");
+  return static_cast<float>(parsed);
 }
 
 Scene parse_scene(const std::string& text) {
@@ -78,6 +87,37 @@ float parse_evict_margin(const std::string& flag, const std::string& text) {
   return static_cast<float>(margin);
 }
 
+float parse_skin(const std::string& flag, const std::string& text) {
+  const float skin = parse_float(flag, text);
+  if (!(skin >= 0 && skin <= 2)) refuse(flag, text, kSkinRange);
+  return skin;
+}
+
+float parse_box_scale(const std::string& flag, const std::string& text) {
+  const float scale = parse_float(flag, text);
+  if (!(scale >= 1 && scale <= 4)) refuse(flag, text, kBoxScaleRange);
+  return scale;
+}
+
+bool set_rung_option(Params& p, const std::string& flag, const std::string& value) {
+  if (flag == "--skin") {
+    p.skin = parse_skin(flag, value);
+  } else if (flag == "--box-scale") {
+    p.box_scale = parse_box_scale(flag, value);
+  } else if (flag == "--spacing-ratio") {
+    p.spacing_ratio = parse_spacing_ratio(flag, value);
+  } else if (flag == "--leaf-size") {
+    p.leaf_size = parse_leaf_size(flag, value);
+  } else if (flag == "--evict-every") {
+    p.evict_every = parse_evict_every(flag, value);
+  } else if (flag == "--evict-margin") {
+    p.evict_margin = parse_evict_margin(flag, value);
+  } else {
+    return false;
+  }
+  return true;
+}
+
 double parse_real(const std::string& flag, const std::string& text) {
   const char* begin = text.c_str();
   char* end = nullptr;
@@ -107,9 +147,8 @@ void validate(const Params& p) {
   if (!(p.rho0 > 0)) refuse("-d (reference density rho0)", format_value(p.rho0), "rho0 > 0");
   if (!(p.k >= 0)) refuse("-k (bulk modulus)", format_value(p.k), "k >= 0");
   if (!(p.mu >= 0)) refuse("-v (viscosity)", format_value(p.mu), "mu >= 0");
-  if (!(p.skin >= 0 && p.skin <= 2)) refuse("--skin", format_value(p.skin), "0 <= skin <= 2 (fractions of h)");
-  if (!(p.box_scale >= 1 && p.box_scale <= 4))
-    refuse("--box-scale", format_value(p.box_scale), "1 <= S <= 4 (box side over the search radius)");
+  if (!(p.skin >= 0 && p.skin <= 2)) refuse("--skin", format_value(p.skin), kSkinRange);
+  if (!(p.box_scale >= 1 && p.box_scale <= 4)) refuse("--box-scale", format_value(p.box_scale), kBoxScaleRange);
   if (!(p.leaf_size >= 1 && p.leaf_size <= kMaxLeafSize))
     refuse("--leaf-size", format_value(p.leaf_size), kLeafSizeRange);
   if (p.evict_every < 1 || p.evict_every > kMaxEvictEvery)
@@ -151,12 +190,9 @@ CommandLine parse_command_line(int argc, const char* const* argv) {
     std::function<void(const std::string& flag, const std::string& value)> apply;
   };
   auto real_into = [](float& target) {
-    return [&target](const std::string& flag, const std::string& value) {
-      const double parsed = parse_real(flag, value);
-      if (std::fabs(parsed) > 3.0e38) refuse(flag, value, "a number in float range");
-      target = static_cast<float>(parsed);
-    };
+    return [&target](const std::string& flag, const std::string& value) { target = parse_float(flag, value); };
   };
+  auto rung_option = [&p](const std::string& flag, const std::string& value) { set_rung_option(p, flag, value); };
   auto int_into = [](int& target) {
     return [&target](const std::string& flag, const std::string& value) {
       const long long parsed = parse_integer(flag, value);
@@ -188,14 +224,11 @@ CommandLine parse_command_line(int argc, const char* const* argv) {
          gravity_given = true;
        }},
       {nullptr, "--scene", true, [&](const std::string&, const std::string& v) { p.scene = parse_scene(v); }},
-      {nullptr, "--skin", true, real_into(p.skin)},
-      {nullptr, "--box-scale", true, real_into(p.box_scale)},
-      {nullptr, "--leaf-size", true,
-       [&](const std::string& flag, const std::string& v) { p.leaf_size = parse_leaf_size(flag, v); }},
-      {nullptr, "--evict-every", true,
-       [&](const std::string& flag, const std::string& v) { p.evict_every = parse_evict_every(flag, v); }},
-      {nullptr, "--evict-margin", true,
-       [&](const std::string& flag, const std::string& v) { p.evict_margin = parse_evict_margin(flag, v); }},
+      {nullptr, "--skin", true, rung_option},
+      {nullptr, "--box-scale", true, rung_option},
+      {nullptr, "--leaf-size", true, rung_option},
+      {nullptr, "--evict-every", true, rung_option},
+      {nullptr, "--evict-margin", true, rung_option},
       {nullptr, "--threads", true,
        [&](const std::string& flag, const std::string& v) {
          int_into(p.threads)(flag, v);
@@ -216,8 +249,7 @@ CommandLine parse_command_line(int argc, const char* const* argv) {
          p.perturb = parse_real(flag, v);
          if (!(p.perturb >= 0 && p.perturb <= 0.5)) refuse(flag, v, "0 <= EPS <= 0.5 (lattice spacings)");
        }},
-      {nullptr, "--spacing-ratio", true,
-       [&](const std::string& flag, const std::string& v) { p.spacing_ratio = parse_spacing_ratio(flag, v); }},
+      {nullptr, "--spacing-ratio", true, rung_option},
       {nullptr, "--seed", true,
        [&](const std::string& flag, const std::string& v) {
          const long long seed = parse_integer(flag, v);

@@ -147,4 +147,14 @@ double parse_spacing_ratio(const std::string& flag, const std::string& text);
 int parse_evict_every(const std::string& flag, const std::string& text);
 float parse_evict_margin(const std::string& flag, const std::string& text);
 
+/// --skin and --box-scale values, parsed and range-checked the same way by every tool that takes them.
+float parse_skin(const std::string& flag, const std::string& text);
+float parse_box_scale(const std::string& flag, const std::string& text);
+
+/// The rung options: the Params fields beyond the starter's that a rung family (or the particles' placement)
+/// reads, --skin, --box-scale, --spacing-ratio, --leaf-size, --evict-every and --evict-margin. Sets the one that
+/// `flag` names from `value`, parsed and range-checked as above; false when `flag` names none of them. The rungs'
+/// command line and sph_bench both take them through here, so the two accept the same and refuse alike.
+bool set_rung_option(Params& params, const std::string& flag, const std::string& value);
+
 }  // namespace sph
