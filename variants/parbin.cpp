@@ -14,7 +14,7 @@
 // The cost: a boxes x threads histogram, zeroed every step (boxes ~ 2.3 n at these sizes).
 //
 // Report: not built. Expect: closer to the 2-core bound than LoadBal at n >= 16,900; the even/odd
-// column order's cache penalty (15% at one thread) remains.
+// column order's cache penalty at one thread (Static's) remains.
 // Measured: docs/ladder.md's tables (results/sweep.csv, make sweep). Why the parallel rebin gains little: at
 // 2.3 boxes per particle, zeroing and scanning the boxes x threads histogram costs about as much as the sort.
 
