@@ -384,8 +384,8 @@ void run_window(benchmark::State& bench, const RungEntry& entry, float h, int th
   // The rung's own candidates (each pair its traversal tests, counted for both particles) on the window's
   // first state, outside the timing; rungs that do not count them report none.
   sim->load(w.start);
-  if (const double candidates = sim->candidate_pairs(); candidates > 0)
-    bench.counters["candidates_per_particle"] = 2 * candidates / static_cast<double>(w.start.n);
+  if (const Counters first = sim->counters(); first.count("candidate_pairs") > 0 && first.at("candidate_pairs") > 0)
+    bench.counters["candidates_per_particle"] = 2 * first.at("candidate_pairs") / static_cast<double>(w.start.n);
   const double steps = static_cast<double>(bench.iterations()) * window;
   const double particle_steps = steps * static_cast<double>(w.start.n);
   bench.counters["n"] = static_cast<double>(w.start.n);

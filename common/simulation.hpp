@@ -51,17 +51,15 @@ class Simulation {
   /// neighbour-set tests: it must equal the brute-force set. May rebuild the rung's grid.
   [[nodiscard]] virtual std::vector<std::pair<std::uint32_t, std::uint32_t>> interacting_pairs() = 0;
 
-  /// The candidate pairs the rung's traversal tests in one force pass over the current particles (each pair
-  /// once, within h or not): the benchmark's work counter, asked outside the timed loop. 0: not reported.
-  [[nodiscard]] virtual double candidate_pairs() { return 0; }
-
   /// The rung's own counters beyond the common phases, by name, for the benchmark and --json ("counters"):
   /// running totals since construction, named <what>_total (list rebuilds, force passes, Evict's re-grids; load
   /// does not reset them; sph_bench records each one's growth over its timed window as <what>_per_step), and
-  /// figures of the state now (list entries, bytes, the MPI rung's decomposition). One map for every family, so
-  /// that the interface does not grow a hook per family. Called outside the timed loop; collective for a rung
-  /// that spans processes (every process calls it, in the same order).
-  [[nodiscard]] virtual Counters counters() const { return {}; }
+  /// figures of the state now (list entries, bytes, the MPI rung's decomposition; candidate_pairs: the pairs the
+  /// traversal would test in one force pass over the current particles, each once, which the benchmark reports as
+  /// its work per particle). One map for every family, so that the interface does not grow a hook per family.
+  /// Called outside the timed loop; it may bring the rung's grid up to date first (not const); collective for a
+  /// rung that spans processes (every process calls it, in the same order).
+  [[nodiscard]] virtual Counters counters() { return {}; }
 };
 
 /// One time step as the driver runs it: forces, leapfrog and walls, then the state check (timed as its

@@ -148,7 +148,7 @@ TEST(KdTree, LeafSizeOneAndOneLeafPassTheGateAndCountTheirCandidates) {
       const SameStateErrors e = gated_state_errors(Gate::naive, *sim, s, p);
       EXPECT_TRUE(e.pass()) << name << ", leaf size " << leaf_size << ": " << e.describe();
       sim->load(s);
-      const double candidates = sim->candidate_pairs();
+      const double candidates = sim->counters().at("candidate_pairs");
       if (leaf_size == 1) {
         // Point-sized leaves meet only the leaves within h + 1e-6: the candidates are the pairs within h
         // (none of the lattice's or the dam's pairs lies in the 1e-6 band beyond h).

@@ -121,7 +121,7 @@ class EvictRung final : public NoStateStorage<Real, GridGeometry> {
     return out;
   }
 
-  [[nodiscard]] Counters counters() const override {
+  [[nodiscard]] Counters counters() override {
     return {{"evict_every", static_cast<double>(every_)},
             {"evict_margin", static_cast<double>(this->params_.evict_margin)},
             {"force_passes_total", static_cast<double>(force_passes_)},

@@ -173,7 +173,7 @@ class SlabRung final : public Simulation<float> {
 
   /// Collective: the lists (SimdPar's counters, summed over the ranks), the decomposition and its traffic (ghosts,
   /// bytes, migrations, summed), the imbalance from the most particles any rank owns, and each rank's first column.
-  [[nodiscard]] Counters counters() const override {
+  [[nodiscard]] Counters counters() override {
     const SoaParticles& p = particles_;
     ListStats stats = stats_;
     std::size_t bytes = 0;

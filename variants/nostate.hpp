@@ -126,9 +126,10 @@ class NoStateRung final : public NoStateStorage<Real, Grid, Binning> {
     return collect_pairs(this->grid_, ContiguousBoxes<P>(this->current_), h2);
   }
 
-  [[nodiscard]] double candidate_pairs() override {
+  /// The candidate pairs the traversal tests over the current particles (the benchmark's work counter).
+  [[nodiscard]] Counters counters() override {
     rebin_if_moved();
-    return count_candidate_pairs(this->grid_, ContiguousBoxes<P>(this->current_));
+    return {{"candidate_pairs", count_candidate_pairs(this->grid_, ContiguousBoxes<P>(this->current_))}};
   }
 
  private:

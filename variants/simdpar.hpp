@@ -203,8 +203,11 @@ class ThreadedCountingSort {
     share.prepare(p.padded(), threads);
     const AdaptivePartition* split = &share;
     auto first_slot = [&](std::size_t t) { return std::min(n, share.begin(static_cast<int>(t))); };
-    std::vector<std::uint32_t>& rank = scratch_ids_;  // each slot's box rank (scratch until the permutation)
-    rank.resize(n);
+    // Each slot's box rank, then the ids' permutation scratch: sized for the ids here, before the team starts, since
+    // a permutation's scratch is sized by whichever thread comes first (permute's single) while others may still
+    // read the ranks (the MPI rung's ids run past n, over the padding and the ghosts).
+    std::vector<std::uint32_t>& rank = scratch_ids_;
+    rank.resize(p.ids.size());
     box_counts_.resize(team * boxes);
     slots_.box_start.resize(boxes + 1);
     block_.assign(team + 1, 0);
@@ -264,7 +267,8 @@ class ThreadedCountingSort {
       // The permutation, in the same region (each permute starts with a barrier): each stream scattered to its new
       // slots, then the build positions copied and each slot's box taken from its new position (the values the
       // sort ranked it by; cheaper than permuting them too).
-      permute(p.ids, scratch_ids_, n, chunk, share);  // rank's storage: every slot_of_ is taken past its barrier
+      permute(p.ids, scratch_ids_, n, chunk, share);  // rank's storage: its size is already the ids'; every slot_of_
+                                                      // is taken before the chunks' barrier inside
       for (std::vector<float>* field : p.carried()) permute(*field, scratch_, n, chunk, share);
       if (outputs == ForceOutputs::sorted)
         for (std::vector<float>* field : p.force_outputs()) permute(*field, scratch_, n, chunk, share);

@@ -126,7 +126,7 @@ class Verlet final : public Simulation<Real> {
     return out;
   }
 
-  [[nodiscard]] Counters counters() const override {
+  [[nodiscard]] Counters counters() override {
     ListStats stats = stats_;
     stats.listed = neighbours_.size();
     stats.bytes = 2 * current_.particles.size() * (sizeof(P) + sizeof(std::uint32_t)) +

@@ -101,8 +101,6 @@ struct ChunkedRuns {
   template <class Exec>
   void collect_full_vectorised(const ListBuildInput& in, std::size_t chunk_size,
                                typename Exec::Partition* split = nullptr) {
-    const float* x = in.particles.x.data();
-    const float* y = in.particles.y.data();
     walk_boxes<Exec>(
         in, chunk_size, split,
         [&](const CandidateRanges& c, std::size_t s, std::size_t box_end, std::uint32_t* out, std::size_t used) {
@@ -110,8 +108,9 @@ struct ChunkedRuns {
           thread_local std::vector<std::uint32_t> slot;
           const std::size_t room = c.candidates + 2 * kSimdGroup;
           if (cx.size() < room) cx.resize(2 * room), cy.resize(2 * room), slot.resize(2 * room);
-          return simd_select_near(c, x, y, in.particles.local(), s, box_end, in.r2_list, cx.data(), cy.data(),
-                                  slot.data(), out, used, local_start.data(), length.data());
+          return simd_select_near(c, in.particles.x.data(), in.particles.y.data(), in.particles.local(), s, box_end,
+                                  in.r2_list, cx.data(), cy.data(), slot.data(), out, used, local_start.data(),
+                                  length.data());
         });
   }
 

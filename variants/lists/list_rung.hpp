@@ -171,7 +171,7 @@ class ListRung final : public Simulation<float> {
     return out;
   }
 
-  [[nodiscard]] Counters counters() const override {
+  [[nodiscard]] Counters counters() override {
     ListStats stats = stats_;
     stats.listed = traversal_.listed();
     stats.slots = traversal_.slots();

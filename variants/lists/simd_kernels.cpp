@@ -1,5 +1,8 @@
-// Highway's per-target compilation: foreach_target.h re-includes this file once per target, each time
-// with HWY_NAMESPACE naming that target; HWY_EXPORT / HWY_DYNAMIC_DISPATCH pick one at run time.
+// The list family's Highway kernels (declared in variants/lists/simd_kernels.hpp): density, forces, the list build's
+// vector test and the integrate-and-check pass. Over 400 lines in one file for a reason: Highway's per-target
+// compilation, where foreach_target.h re-includes this file once per target, each time with HWY_NAMESPACE naming
+// that target, and HWY_EXPORT / HWY_DYNAMIC_DISPATCH pick one at run time; every kernel exported must live in the
+// file that is re-included.
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "variants/lists/simd_kernels.cpp"
 #include "hwy/foreach_target.h"  // IWYU pragma: keep
