@@ -52,6 +52,10 @@ regenerate() {
     --name rebuild-ab --csv "$tmp/rebuild_ab.csv" --readme "${pages[@]}"
   study ab_tables repeats "$r"/rows_capacity/run_{1,2,3,4,5,6}.json --name rows-capacity \
     --csv "$tmp/rows_capacity.csv" --readme "${pages[@]}"
+  study ab_tables rounds "$r"/refactor_ab/before_{1,2,3}.json --after "$r"/refactor_ab/after_{1,2,3}.json \
+    --name refactor-ab --csv "$tmp/refactor_ab.csv" --readme "${pages[@]}"
+  study ab_tables rounds "$r"/refactor_ab_report/before_{1,2,3}.json --after "$r"/refactor_ab_report/after_{1,2,3}.json \
+    --name refactor-ab-report --csv "$tmp/refactor_ab_report.csv" --readme "${pages[@]}"
 }
 
 # put_back FROM TO NAME...: the blocks NAME of the pages under FROM, as they stand there, into the same pages under TO
