@@ -31,6 +31,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/integrate.hpp"
 #include "variants/idorder.hpp"
 #include "variants/lists/particles.hpp"
 #include "variants/lists/sell.hpp"
@@ -96,20 +97,21 @@ class SlabRung final : public Simulation<float> {
     SoaParticles& p = particles_;
     const CheckLimits limits = params_.check_limits();
     const FilterLimits filter = FilterLimits::from(limits);
-    const bool walls = params_.physics().walls;
-    const SoaStreams streams{p.x.data(),  p.y.data(),  p.vx.data(),  p.vy.data(), p.vxh.data(), p.vyh.data(),
-                             p.ax.data(), p.ay.data(), p.rho.data(), p.x0.data(), p.y0.data()};
     share_.prepare(p.padded(), Threads::team());
     double largest = largest_displacement2_;
     bool flagged = false;
-    Threads::region(share_.threads(), [&] {
-      IntegrateResult mine;
-      Threads::for_my_share(share_, [&](std::size_t lo, std::size_t hi) {
-        if (lo < std::min(hi, p.n)) mine = simd_integrate(streams, lo, std::min(hi, p.n), first, dt, walls, filter);
-      });
-      Threads::critical([&] {
-        largest = std::max(largest, static_cast<double>(mine.largest_displacement2));
-        flagged = flagged || mine.flagged;
+    traversal_.begin_integrate(p);  // the next force pass's records of the own particles, written as it goes
+    with_walls(params_.physics().walls, [&](auto walls) {
+      Threads::region(share_.threads(), [&] {
+        IntegrateResult mine;
+        Threads::for_my_share(share_, [&](std::size_t lo, std::size_t hi) {
+          if (lo < std::min(hi, p.n))
+            mine = traversal_.integrate_range<decltype(walls)::value>(p, lo, std::min(hi, p.n), first, dt, filter);
+        });
+        Threads::critical([&] {
+          largest = std::max(largest, static_cast<double>(mine.largest_displacement2));
+          flagged = flagged || mine.flagged;
+        });
       });
     });
     watch.lap(Phase::integrate);

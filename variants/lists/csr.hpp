@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "common/integrate.hpp"
 #include "variants/lists/candidates.hpp"
 
 namespace sph {
@@ -46,6 +47,39 @@ struct CsrLists {
     for (std::size_t s = 0; s + 1 < offsets.size(); ++s)
       for (std::uint32_t k = offsets[s]; k < offsets[s + 1]; ++k) visit(s, neighbours[k]);
   }
+
+  /// The step's last pass over particles [lo, hi) (SoA, Gather): the leapfrog as whole-array passes (the starter's
+  /// per-component arithmetic, so the same bits as integrate_particle), then walls, the displacement since the build
+  /// and the state check's fast filter.
+  void begin_integrate(const SoaParticles&) {}
+  template <bool Walls>
+  IntegrateResult integrate_range(SoaParticles& p, std::size_t lo, std::size_t hi, bool first, double dt,
+                                  const FilterLimits& filter) {
+    const std::size_t m = hi - lo;
+    if (first) {
+      leapfrog_start_arrays(m, &p.x[lo], &p.vxh[lo], &p.vx[lo], &p.ax[lo], dt);
+      leapfrog_start_arrays(m, &p.y[lo], &p.vyh[lo], &p.vy[lo], &p.ay[lo], dt);
+    } else {
+      leapfrog_step_arrays(m, &p.x[lo], &p.vxh[lo], &p.vx[lo], &p.ax[lo], dt);
+      leapfrog_step_arrays(m, &p.y[lo], &p.vyh[lo], &p.vy[lo], &p.ay[lo], dt);
+    }
+    IntegrateResult r;
+    for (std::size_t i = lo; i < hi; ++i) {
+      if constexpr (Walls) {
+        // reflect_walls tests the four walls in the starter's order; inside the box it does nothing.
+        if (!(p.x[i] >= 0 && p.x[i] <= 1 && p.y[i] >= 0 && p.y[i] <= 1))
+          reflect_walls<float>({{&p.x[i], &p.y[i]}, {&p.vx[i], &p.vy[i]}, {&p.vxh[i], &p.vyh[i]}});
+      }
+      const float dx = p.x[i] - p.x0[i], dy = p.y[i] - p.y0[i];
+      const float moved = dx * dx + dy * dy;
+      r.largest_displacement2 = moved > r.largest_displacement2 ? moved : r.largest_displacement2;
+      r.flagged |=
+          !filter.surely_fine(p.x[i], p.y[i], p.vx[i], p.vy[i], p.vxh[i], p.vyh[i], p.ax[i], p.ay[i], p.rho[i]) ||
+          !(moved == moved);
+    }
+    return r;
+  }
+
   [[nodiscard]] std::size_t listed() const { return neighbours.size(); }
   [[nodiscard]] std::size_t slots() const { return neighbours.size(); }
   [[nodiscard]] std::size_t bytes() const { return (offsets.capacity() + neighbours.capacity()) * 4 + runs.bytes(); }

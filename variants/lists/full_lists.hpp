@@ -15,7 +15,6 @@ namespace sph {
 /// Gather: CSR full lists (each pair twice); each particle sums its own list and writes only itself.
 struct FullListTraversal : CsrLists<OtherSlots> {
   static constexpr bool kFullLists = true;
-  static constexpr bool kSimdIntegrate = false;
 
   template <class Exec>
   void forces(SoaParticles& p, const KernelConstants<float>& K, typename Exec::Partition& share,

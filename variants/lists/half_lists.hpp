@@ -16,7 +16,6 @@ namespace sph {
 /// SoA: CSR half lists (each pair once, under its smaller slot), the shared kernels, updates to both.
 struct HalfListTraversal : CsrLists<LaterSlots> {
   static constexpr bool kFullLists = false;
-  static constexpr bool kSimdIntegrate = false;
 
   template <class Exec>
   void forces(SoaParticles& p, const KernelConstants<float>& K, typename Exec::Partition&, PhaseStopwatch& watch) {

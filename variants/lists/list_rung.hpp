@@ -9,10 +9,10 @@
 // are deterministic functions of the previous order, so the lists, and with them every sum, are the same at any
 // thread count.
 //
-// Step: density, force (Traversal), then one pass that integrates (the shared leapfrog and walls), measures the
-// displacement since the build, and runs the state check's fast filter; a particle the filter flags is checked
-// exactly by common/check.hpp's check_particle, so the outcome is that of the shared check. The check phase
-// therefore costs nothing of its own: its time is inside integrate.
+// Step: density, force, then one pass that integrates (the shared leapfrog and walls), measures the displacement
+// since the build, and runs the state check's fast filter: all three passes are the Traversal's (the SELL one's in
+// Highway). A particle the filter flags is checked exactly by common/check.hpp's check_particle, so the outcome is
+// that of the shared check. The check phase therefore costs nothing of its own: its time is inside integrate.
 #pragma once
 
 #include <algorithm>
@@ -74,52 +74,19 @@ class ListRung final : public Simulation<float> {
     std::size_t first_bad = std::numeric_limits<std::size_t>::max();
     std::optional<CheckFailure> failure;
     share_.prepare(p.padded(), Exec::team());
-    // The SIMD traversals' records for the next force pass, written by this pass (taken once, before the threads).
-    float* records = nullptr;
-    if constexpr (Traversal::kSimdIntegrate) records = traversal_.records_to_write(p);
+    traversal_.begin_integrate(p);
     with_walls(params_.physics().walls, [&](auto walls) {
       Exec::region(share_.threads(), [&] {
         double thread_largest = 0;  // combined into largest below: a maximum, exact in any order
         Exec::for_my_share(share_, [&](std::size_t lo, std::size_t hi_padded) {
           const std::size_t hi = std::min(hi_padded, n);
           if (lo >= hi) return;
-          float chunk_largest = 0;
-          bool any_flagged = false;
-          if constexpr (Traversal::kSimdIntegrate) {
-            const SoaStreams streams{p.x.data(),  p.y.data(),  p.vx.data(),  p.vy.data(), p.vxh.data(), p.vyh.data(),
-                                     p.ax.data(), p.ay.data(), p.rho.data(), p.x0.data(), p.y0.data(),  records};
-            const IntegrateResult r = simd_integrate(streams, lo, hi, first, dt, decltype(walls)::value, filter);
-            chunk_largest = r.largest_displacement2;
-            any_flagged = r.flagged;
-          } else {
-            // Leapfrog as whole-array passes over the chunk (the starter's per-component arithmetic, so the
-            // same bits as integrate_particle), then walls, displacement and the filter.
-            const std::size_t m = hi - lo;
-            if (first) {
-              leapfrog_start_arrays(m, &p.x[lo], &p.vxh[lo], &p.vx[lo], &p.ax[lo], dt);
-              leapfrog_start_arrays(m, &p.y[lo], &p.vyh[lo], &p.vy[lo], &p.ay[lo], dt);
-            } else {
-              leapfrog_step_arrays(m, &p.x[lo], &p.vxh[lo], &p.vx[lo], &p.ax[lo], dt);
-              leapfrog_step_arrays(m, &p.y[lo], &p.vyh[lo], &p.vy[lo], &p.ay[lo], dt);
-            }
-            for (std::size_t i = lo; i < hi; ++i) {
-              if constexpr (decltype(walls)::value) {
-                // reflect_walls tests the four walls in the starter's order; inside the box it does nothing.
-                if (!(p.x[i] >= 0 && p.x[i] <= 1 && p.y[i] >= 0 && p.y[i] <= 1))
-                  reflect_walls<float>({{&p.x[i], &p.y[i]}, {&p.vx[i], &p.vy[i]}, {&p.vxh[i], &p.vyh[i]}});
-              }
-              const float dx = p.x[i] - p.x0[i], dy = p.y[i] - p.y0[i];
-              const float moved = dx * dx + dy * dy;
-              chunk_largest = moved > chunk_largest ? moved : chunk_largest;
-              any_flagged |= !filter.surely_fine(p.x[i], p.y[i], p.vx[i], p.vy[i], p.vxh[i], p.vyh[i], p.ax[i], p.ay[i],
-                                                 p.rho[i]) ||
-                             !(moved == moved);
-            }
-          }
+          const IntegrateResult r =
+              traversal_.template integrate_range<decltype(walls)::value>(p, lo, hi, first, dt, filter);
           // A NaN position fails the filter, so the exact check below reports it (a NaN displacement is
           // never the largest, but the run stops at that check).
-          thread_largest = std::max(thread_largest, static_cast<double>(chunk_largest));
-          if (any_flagged)
+          thread_largest = std::max(thread_largest, static_cast<double>(r.largest_displacement2));
+          if (r.flagged)
             for (std::size_t i = lo; i < hi; ++i)
               if (!filter.surely_fine(p.x[i], p.y[i], p.vx[i], p.vy[i], p.vxh[i], p.vyh[i], p.ax[i], p.ay[i], p.rho[i]))
                 note_exact_check(i, limits, first_bad, failure);

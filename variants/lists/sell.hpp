@@ -124,7 +124,6 @@ struct MemoryOrder {
 template <class RunOrder = MemoryOrder>
 struct SellTraversal {
   static constexpr bool kFullLists = true;
-  static constexpr bool kSimdIntegrate = true;  // the integrate-and-check pass in Highway too
   ChunkedRuns runs;
   SellLists lists;
   std::vector<float> records;    // (x, y, vx, vy) per particle, padding included (simd_kernels.hpp)
@@ -166,11 +165,19 @@ struct SellTraversal {
     Exec::region(share.threads(), [&] { force_pass<Exec>(p, S, share); });
   }
 
-  /// Where the integrate pass writes the next force pass's records (SoaStreams::records): they are then current.
-  float* records_to_write(const SoaParticles& p) {
+  /// The step's last pass over particles [lo, hi): Highway's integrate-and-check (simd_kernels.hpp), which also
+  /// writes the next force pass's records of those particles (begin_integrate takes them, once, before the threads:
+  /// they are then current).
+  void begin_integrate(const SoaParticles& p) {
     records.resize(4 * p.local());
     records_current = true;
-    return records.data();
+  }
+  template <bool Walls>
+  IntegrateResult integrate_range(SoaParticles& p, std::size_t lo, std::size_t hi, bool first, double dt,
+                                  const FilterLimits& filter) {
+    const SoaStreams streams{p.x.data(),  p.y.data(),  p.vx.data(),  p.vy.data(), p.vxh.data(), p.vyh.data(),
+                             p.ax.data(), p.ay.data(), p.rho.data(), p.x0.data(), p.y0.data(),  records.data()};
+    return simd_integrate(streams, lo, hi, first, dt, Walls, filter);
   }
 
   template <class Visit>
