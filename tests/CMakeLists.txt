@@ -45,11 +45,12 @@ set_tests_properties(MpiRanks.TheTwinsBytesAtAnyRankCountFailuresAndBadInput PRO
                      ENVIRONMENT "OMP_WAIT_POLICY=passive" RESOURCE_LOCK mpirun RUN_SERIAL TRUE)
 # Every rung's output bytes against tests/rung_bytes/<SIMD target>.sha256 (issue 24: what backs the pages' "no bit
 # changed"). Plain build only: sanitizers change no bit, and under them the 16,900-particle runs would take minutes.
-# RUN_SERIAL: it starts 3-thread and 4-rank runs, which beside another test on two cores only take longer.
+# Not RUN_SERIAL: most of its runs are one-thread, and beside it another test can use the other core (a CI run with
+# it serial spent 7.7 minutes on it alone). It takes the mpirun lock for its sph-mpi runs.
 if(NOT SPH_SANITIZE)
 add_test(NAME RungBytes.EveryRungWritesItsRecordedFile
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/rung_bytes.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
-set_tests_properties(RungBytes.EveryRungWritesItsRecordedFile PROPERTIES TIMEOUT 900 RESOURCE_LOCK mpirun RUN_SERIAL TRUE
+set_tests_properties(RungBytes.EveryRungWritesItsRecordedFile PROPERTIES TIMEOUT 1200 RESOURCE_LOCK mpirun
                      ENVIRONMENT "OMP_WAIT_POLICY=passive")
 endif()
 add_test(NAME Docs.FrontPageTableLinksAndMarkersAgreeWithTheResults
