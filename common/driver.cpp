@@ -188,7 +188,7 @@ RunSummary run_simulation(const Params& params, const RungInfo& info, RungFactor
       write_state_csv(params.final_state, observed, params);
     }
   }
-  summary.counters = sim->counters();
+  if (params.json) summary.counters = sim->counters();  // only --json prints them (NoState counts pairs for it)
   if (writer) writer->close();  // every frame was flushed as written; a failed run keeps them whole
   return summary;
 }

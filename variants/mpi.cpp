@@ -247,7 +247,6 @@ class SlabRung final : public Simulation<float> {
   void box_ranges() {
     const SoaParticles& p = particles_;
     const std::vector<std::uint32_t>& start = sort_.slots().box_start;
-    const std::size_t boxes = boxes_.boxes();
     box_begin_.assign(start.begin(), start.end() - 1);
     box_end_.assign(start.begin() + 1, start.end());
     std::uint32_t previous = std::numeric_limits<std::uint32_t>::max();
@@ -257,7 +256,7 @@ class SlabRung final : public Simulation<float> {
         ++box_end_[b];
         continue;
       }
-      if (box_begin_[b] != box_end_[b] || b >= boxes)
+      if (box_begin_[b] != box_end_[b])
         throw std::logic_error("MPI rung: box " + std::to_string(b) + " holds own particles and ghosts, or its " +
                                "ghosts are not consecutive");
       box_begin_[b] = static_cast<std::uint32_t>(g), box_end_[b] = static_cast<std::uint32_t>(g + 1);

@@ -63,6 +63,8 @@ struct CsrLists {
       leapfrog_step_arrays(m, &p.x[lo], &p.vxh[lo], &p.vx[lo], &p.ax[lo], dt);
       leapfrog_step_arrays(m, &p.y[lo], &p.vyh[lo], &p.vy[lo], &p.ay[lo], dt);
     }
+    const SoaStreams streams{p.x.data(),  p.y.data(),  p.vx.data(),  p.vy.data(), p.vxh.data(), p.vyh.data(),
+                             p.ax.data(), p.ay.data(), p.rho.data(), p.x0.data(), p.y0.data()};
     IntegrateResult r;
     for (std::size_t i = lo; i < hi; ++i) {
       if constexpr (Walls) {
@@ -70,12 +72,7 @@ struct CsrLists {
         if (!(p.x[i] >= 0 && p.x[i] <= 1 && p.y[i] >= 0 && p.y[i] <= 1))
           reflect_walls<float>({{&p.x[i], &p.y[i]}, {&p.vx[i], &p.vy[i]}, {&p.vxh[i], &p.vyh[i]}});
       }
-      const float dx = p.x[i] - p.x0[i], dy = p.y[i] - p.y0[i];
-      const float moved = dx * dx + dy * dy;
-      r.largest_displacement2 = moved > r.largest_displacement2 ? moved : r.largest_displacement2;
-      r.flagged |=
-          !filter.surely_fine(p.x[i], p.y[i], p.vx[i], p.vy[i], p.vxh[i], p.vyh[i], p.ax[i], p.ay[i], p.rho[i]) ||
-          !(moved == moved);
+      account_particle(streams, i, filter, r);
     }
     return r;
   }

@@ -400,12 +400,7 @@ IntegrateResult Integrate(const SoaStreams& s, std::size_t begin, std::size_t en
   for (; i < end; ++i) {  // the tail, one particle at a time
     integrate_one(s, i, first, dt, walls);
     if (s.records != nullptr) fill_records(s.x, s.y, s.vx, s.vy, i, i + 1, s.records);
-    const float dx = s.x[i] - s.x0[i], dy = s.y[i] - s.y0[i];
-    const float moved = dx * dx + dy * dy;
-    result.largest_displacement2 = moved > result.largest_displacement2 ? moved : result.largest_displacement2;
-    result.flagged |=
-        !f.surely_fine(s.x[i], s.y[i], s.vx[i], s.vy[i], s.vxh[i], s.vyh[i], s.ax[i], s.ay[i], s.rho[i]) ||
-        !(moved == moved);
+    account_particle(s, i, f, result);
   }
   return result;
 }

@@ -155,6 +155,17 @@ struct IntegrateResult {
   bool flagged = false;             // some particle failed the fast filter (or is NaN)
 };
 
+/// Adds particle i of the streams, just integrated, to r: its displacement since the build, and whether the fast
+/// filter flags it (a NaN displacement flags it too). The scalar passes' per-particle tail (the SIMD pass's and the
+/// CSR rungs' whole pass).
+inline void account_particle(const SoaStreams& s, std::size_t i, const FilterLimits& f, IntegrateResult& r) {
+  const float dx = s.x[i] - s.x0[i], dy = s.y[i] - s.y0[i];
+  const float moved = dx * dx + dy * dy;
+  r.largest_displacement2 = moved > r.largest_displacement2 ? moved : r.largest_displacement2;
+  r.flagged |= !f.surely_fine(s.x[i], s.y[i], s.vx[i], s.vy[i], s.vxh[i], s.vyh[i], s.ax[i], s.ay[i], s.rho[i]) ||
+               !(moved == moved);
+}
+
 /// Leapfrog (the start step when `first`) for particles [begin, end), with the starter's arithmetic bit for
 /// bit: every right-hand side in double from the float operands, rounded to float once (as
 /// common/integrate.hpp, which the tail and the tests compare against); then the walls (common/integrate.hpp,
