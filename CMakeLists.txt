@@ -53,7 +53,8 @@ add_library(sph_core STATIC
   common/registry.cpp
   common/scene.cpp
   common/sphview.cpp
-  common/validate.cpp)
+  common/validate.cpp
+  common/wcsph.cpp)
 target_include_directories(sph_core PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(sph_core PUBLIC OpenMP::OpenMP_CXX)
 
@@ -74,8 +75,8 @@ function(sph_rung ident report kind parent section precisions gate summary)
   if(NOT kind MATCHES "^(serial|parallel)$")
     message(FATAL_ERROR "sph_rung(${ident}): kind must be serial or parallel, got '${kind}'")
   endif()
-  if(NOT gate MATCHES "^(naive|f64)$")
-    message(FATAL_ERROR "sph_rung(${ident}): gate must be naive or f64, got '${gate}'")
+  if(NOT gate MATCHES "^(naive|f64|wcsph)$")
+    message(FATAL_ERROR "sph_rung(${ident}): gate must be naive, f64 or wcsph, got '${gate}'")
   endif()
   if(NOT EXISTS ${CMAKE_SOURCE_DIR}/variants/${ident}.cpp)
     message(FATAL_ERROR "sph_rung(${ident}): variants/${ident}.cpp does not exist")
@@ -152,6 +153,12 @@ const RungEntry& find_rung_entry(const std::string& ident) {
   for (const RungEntry& entry : all_rungs())
     if (entry.info == &info) return entry;
   throw std::logic_error("rung " + ident + " is catalogued but has no factory");
+}
+std::vector<RungEntry> rungs_of(Model model) {
+  std::vector<RungEntry> out;
+  for (const RungEntry& entry : all_rungs())
+    if (gate_model(entry.info->gate) == model) out.push_back(entry);
+  return out;
 }
 }  // namespace sph
 ]=] @ONLY)

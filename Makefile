@@ -27,7 +27,7 @@ comma := ,
 prepare = @mkdir -p $(OUT) $(FIG) && $(BUILD)/bin/sph-naive --list > $(OUT)/registry.tsv
 tables = tables in $(PAGES)
 
-.PHONY: all configure deps deps-plots test view movie plots sweep sweep-mpi headline spacing convergence bench accuracy validation stability bench-physics \
+.PHONY: all configure deps deps-plots test view movie plots sweep sweep-mpi headline spacing convergence bench accuracy validation validation-wcsph stability bench-physics \
         bench-bbox bench-kdtree bench-evict bench-skin bench-balance bench-curves cachegrind-curves bench-boxsize cachegrind cachegrind-all \
         format clean help
 
@@ -85,6 +85,7 @@ plots: deps-plots
 	  --to $(TO)/validation_simdpar)
 	$(call draw,$(FROM)/validation_rows/validation_dam_mm.csv,plots/validation.py $(FROM)/validation_rows \
 	  --to $(TO)/validation_rows)
+	$(call draw,$(FROM)/wcsph_still.csv,plots/wcsph.py $(FROM) --to $(TO))
 	$(call draw,$(FROM)/cachegrind/summary.csv,plots/cachegrind.py $(FROM)/cachegrind/summary.csv \
 	  -o $(TO)/cachegrind.png)
 	$(call draw,$(FROM)/convergence.csv,plots/convergence.py $(FROM)/convergence.csv -o $(TO)/convergence.png)
@@ -193,6 +194,16 @@ validation: all deps-plots
 	$(STUDY).validation $(BUILD) --results $(OUT) --readme $(PAGES)
 	$(PYTHON) plots/validation.py $(OUT) --to $(FIG)
 	@echo "$@: $(tables), figures $(FIG)/validation_*.png, data in $(OUT)/validation_*.csv"
+
+## make validation-wcsph: both physics models on still water, the dam-mm front and Buchner's wall pressure at
+##                  N = H/dp = 20, 40, 80 (LEVELS=...), convergence orders, wcsph's energy drift (~25 min on 2 cores);
+##                  OUT/wcsph_*.csv, FIG/wcsph_*.png, the wcsph tables (docs/wcsph.md)
+LEVELS ?= 20,40,80
+validation-wcsph: all deps-plots
+	$(prepare)
+	$(STUDY).wcsph $(BUILD) --levels $(LEVELS) --results $(OUT) --readme $(PAGES)
+	$(PYTHON) plots/wcsph.py $(OUT) --to $(FIG)
+	@echo "$@: $(tables), figures $(FIG)/wcsph_*.png, data in $(OUT)/wcsph_*.csv"
 
 ## make spacing: the kernel-to-spacing ratio (--spacing-ratio 1.3, 1.5, 2, 3): still-water slope, dam-mm front and the
 ##               cost per step (SimdPar for the physics; NoState and SimdPar timed); OUT/spacing.csv, the spacing table
@@ -393,7 +404,7 @@ cachegrind: all
 cachegrind-all: all deps-plots
 	$(prepare)
 	rm -f $(OUT)/cachegrind/summary.csv
-	for r in $$(cut -f1 $(OUT)/registry.tsv | grep -v '^#'); do \
+	for r in $$(grep -v '^#' $(OUT)/registry.tsv | awk -F'\t' '$$7 != "wcsph" {print $$1}'); do \
 	  $(STUDY).cachegrind $(BUILD) $$r $(H) $(STEPS) --out $(OUT)/cachegrind || exit 1; done
 	$(STUDY).cachegrind --table $(OUT)/cachegrind/summary.csv --readme $(PAGES)
 	$(PYTHON) plots/cachegrind.py $(OUT)/cachegrind/summary.csv --registry $(OUT)/registry.tsv -o $(FIG)/cachegrind.png

@@ -13,6 +13,7 @@
 #include "observables.hpp"
 #include "scene.hpp"
 #include "sphview.hpp"
+#include "wcsph.hpp"
 
 namespace sph {
 
@@ -72,9 +73,10 @@ std::string to_json(const RunSummary& s, const Params& p) {
   std::ostringstream out;
   const double particle_steps = static_cast<double>(s.n) * static_cast<double>(s.steps);
   out << "{\"variant\":" << json_string(s.variant) << ",\"precision\":" << json_string(s.precision)
-      << ",\"scene\":" << json_string(scene_name(p.scene)) << ",\"n\":" << s.n << ",\"h\":" << json_number(p.h)
-      << ",\"dt\":" << json_number(p.dt) << ",\"spacing_ratio\":" << json_number(p.spacing_ratio)
-      << ",\"steps\":" << s.steps << ",\"frames\":" << s.frames_written << ",\"steps_per_frame\":" << p.steps_per_frame
+      << ",\"scene\":" << json_string(scene_name(p.scene)) << ",\"physics\":" << json_string(model_name(p.model))
+      << ",\"n\":" << s.n << ",\"h\":" << json_number(p.h) << ",\"dt\":" << json_number(p.dt)
+      << ",\"spacing_ratio\":" << json_number(p.spacing_ratio) << ",\"steps\":" << s.steps
+      << ",\"frames\":" << s.frames_written << ",\"steps_per_frame\":" << p.steps_per_frame
       << ",\"threads\":" << s.threads << ",\"wall_s\":" << json_number(s.wall_s)
       << ",\"ns_per_particle_step\":" << json_number(particle_steps > 0 ? 1e9 * s.wall_s / particle_steps : 0)
       << ",\"particle_steps_per_s\":" << json_number(s.wall_s > 0 ? particle_steps / s.wall_s : 0)
@@ -109,7 +111,15 @@ RunSummary run_simulation(const Params& params, const RungInfo& info, RungFactor
 
   // Everything that can refuse the run happens before any work: the rung's own size limit (it knows n
   // once the particles are placed), then the output file; only then the O(n) mass normalisation.
-  ParticleState<Real> state = place_particles<Real>(params.scene, params.h, params.spacing_ratio);
+  const Model model = gate_model(info.gate);
+  if (params.model != model)
+    throw BadInput(std::string("--physics ") + model_name(params.model) + ": rung " + info.ident + " runs the " +
+                   model_name(model) + " model" +
+                   (model == Model::starter ? "; the wcsph model runs in sph-wcsph and sph-wcsph-f64"
+                                            : "; the starter's runs in every other rung (sph-naive, ...)"));
+  const bool wcsph = model == Model::wcsph;
+  ParticleState<Real> state =
+      wcsph ? wcsph_initial_state<Real>(params) : place_particles<Real>(params.scene, params.h, params.spacing_ratio);
   std::unique_ptr<Simulation<Real>> sim = make(RungConfig{params, state.n});
   // Every output path is checked before any of them is created: a run refused for one leaves no other behind.
   if (!params.observables.empty()) check_creatable(params.observables, "--observables");
@@ -127,8 +137,10 @@ RunSummary run_simulation(const Params& params, const RungInfo& info, RungFactor
   if (role.all_ok && !role.all_ok(open_error.empty()) && open_error.empty())
     throw std::runtime_error("rank 0 could not open the output files");
   if (!open_error.empty()) throw std::runtime_error(open_error);
-  normalise_mass(state, params);
-  perturb_positions(state, params.h, params.perturb, params.seed, params.spacing_ratio);
+  if (!wcsph) {  // the wcsph state is whole as placed (mass, hydrostatic density, perturbation)
+    normalise_mass(state, params);
+    perturb_positions(state, params.h, params.perturb, params.seed, params.spacing_ratio);
+  }
   summary.n = state.n;
   summary.mass = static_cast<double>(state.mass);
   sim->load(state);
@@ -201,9 +213,10 @@ int run_driver(int argc, const char* const* argv, const RungInfo& info, RungFact
   std::ostream& err = role.writes ? std::cerr : null_stream();
   Params params;
   try {
-    const CommandLine cl = parse_command_line(argc, argv);
+    const CommandLine cl = parse_command_line(argc, argv, gate_model(info.gate));
     if (cl.request == Request::help) {
-      out << usage(program) << "\nThis rung: " << info.report_name << " (" << info.summary << ")\n";
+      out << usage(program, gate_model(info.gate)) << "\nThis rung: " << info.report_name << " (" << info.summary
+          << ")\n";
       return kExitOk;
     }
     if (cl.request == Request::list) {
@@ -234,7 +247,7 @@ int run_driver(int argc, const char* const* argv, const RungInfo& info, RungFact
 
   if (summary.failure) {
     err << program << ": " << summary.failure->describe() << "\n";
-    if (params.acoustic_number() > kAcousticLimit)
+    if (params.model == Model::starter && params.acoustic_number() > kAcousticLimit)
       err << program << ": the time step is beyond the acoustic stability limit: c0*dt/h = " << params.acoustic_number()
           << " with c0 = sqrt(k) (stable runs stay below about " << kAcousticLimit << ", README 'Stability'); try -t "
           << kAcousticLimit * 0.8 * params.h / std::sqrt(params.k) << "\n";

@@ -10,6 +10,8 @@
 #include <stdexcept>
 
 #include "reference.hpp"
+#include "scene.hpp"
+#include "wcsph.hpp"
 
 namespace sph {
 
@@ -23,6 +25,44 @@ std::FILE* open_for_writing(const std::string& path) {
 
 }  // namespace
 
+double particle_pressure(double rho, const Params& params) {
+  if (params.model == Model::wcsph) return tait_pressure(rho, wcsph_constants(params));
+  return double(params.k) * (rho - double(params.rho0));
+}
+
+namespace {
+
+double elastic_energy_per_mass(double rho, const Params& params, const WcsphConstants& c) {
+  if (params.model == Model::wcsph) return tait_elastic_energy(rho, c);
+  const double rho0 = params.rho0;
+  return double(params.k) * (std::log(rho / rho0) + rho0 / rho - 1);
+}
+
+double model_spacing(const Params& params) {
+  return params.model == Model::wcsph ? wcsph_spacing(params)
+                                      : static_cast<double>(lattice_spacing(params.h, params.spacing_ratio));
+}
+
+}  // namespace
+
+template <class Real>
+double wall_sensor_pressure(const ParticleState<Real>& s, const Params& params, double x, double y) {
+  const WendlandC2<double> kernel(1.5 * model_spacing(params));
+  const WcsphConstants c = wcsph_constants(params);
+  double cover = 0, sum = 0;
+  for (std::size_t i = 0; i < s.n; ++i) {
+    const double dx = x - double(s.x[2 * i]), dy = y - double(s.x[2 * i + 1]);
+    const double r2 = dx * dx + dy * dy;
+    if (r2 >= kernel.support2) continue;
+    const double rho = s.rho[i];
+    const double wv = kernel.w(std::sqrt(r2)) * double(s.mass) / rho;
+    cover += wv;
+    sum += wv * (params.model == Model::wcsph ? tait_pressure(rho, c) : double(params.k) * (rho - double(params.rho0)));
+  }
+  if (!(cover >= kSensorMinCover)) return 0;
+  return std::fmax(0.0, sum / cover);
+}
+
 template <class Real>
 Observables observe(const ParticleState<Real>& s, const Params& params) {
   Observables o;
@@ -34,6 +74,9 @@ Observables observe(const ParticleState<Real>& s, const Params& params) {
   o.rho_min = std::numeric_limits<double>::infinity();
   o.rho_max = -std::numeric_limits<double>::infinity();
   double rel2 = 0;
+  const WcsphConstants c = wcsph_constants(params);
+  const double depth = params.physics().gravity ? wcsph_water_height(params.scene) : 0.0;
+  double sy = 0, sp = 0, syy = 0, syp = 0, deviation = 0;
   for (std::size_t i = 0; i < s.n; ++i) {
     const double x = s.x[2 * i], y = s.x[2 * i + 1];
     const double vx = s.v[2 * i], vy = s.v[2 * i + 1];
@@ -43,21 +86,39 @@ Observables observe(const ParticleState<Real>& s, const Params& params) {
     o.kinetic_energy += 0.5 * m * (vx * vx + vy * vy);
     o.potential_energy += m * g * y;
     o.x_max = std::fmax(o.x_max, x);
+    if (y >= kGaugeHeight) o.x_gauge = std::fmax(o.x_gauge, x);
     o.rho_mean += rho;
     o.rho_min = std::fmin(o.rho_min, rho);
     o.rho_max = std::fmax(o.rho_max, rho);
     rel2 += (rho / rho0 - 1) * (rho / rho0 - 1);
+    o.volume += m / rho;
+    o.y_mean += y;
+    o.elastic_energy += m * elastic_energy_per_mass(rho, params, c);
+    const double p = particle_pressure(rho, params);
+    sy += y, sp += p, syy += y * y, syp += y * p;
+    deviation += std::fabs(p - rho0 * g * (depth - y));
   }
   const double n = static_cast<double>(s.n);
   o.com_x /= n;
   o.com_y /= n;
   o.rho_mean /= n;
   o.rho_rel_rms = std::sqrt(rel2 / n);
+  o.y_mean /= n;
+  if (depth > 0 && g > 0) {
+    const double spread = n * syy - sy * sy;
+    o.pressure_slope = spread > 0 ? -(n * syp - sy * sp) / spread / (rho0 * g) : 0.0;
+    o.hydrostatic_error = deviation / n / (rho0 * g * depth);
+  }
+  if (depth > 0 && params.physics().walls) {
+    o.sensor_p1 = wall_sensor_pressure(s, params, 1.0, kSensorHeights[0] * depth);
+    o.sensor_p2 = wall_sensor_pressure(s, params, 1.0, kSensorHeights[1] * depth);
+  }
   return o;
 }
 
 template <class Real>
 void frame_densities(ParticleState<Real>& state, const Params& params) {
+  if (params.model == Model::wcsph) return;
   reference_density(state, params);
 }
 
@@ -91,8 +152,11 @@ ObservablesWriter::~ObservablesWriter() {
 }
 
 void ObservablesWriter::write(int frame, double t, std::size_t n, const Observables& o) {
-  std::fprintf(file_, "%d,%.9g,%zu,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", frame, t, n, o.com_x, o.com_y,
-               o.kinetic_energy, o.potential_energy, o.x_max, o.rho_mean, o.rho_min, o.rho_max, o.rho_rel_rms);
+  std::fprintf(file_,
+               "%d,%.9g,%zu,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n",
+               frame, t, n, o.com_x, o.com_y, o.kinetic_energy, o.potential_energy, o.x_max, o.rho_mean, o.rho_min,
+               o.rho_max, o.rho_rel_rms, o.volume, o.y_mean, o.elastic_energy, o.sensor_p1, o.sensor_p2, o.x_gauge,
+               o.pressure_slope, o.hydrostatic_error);
   std::fflush(file_);
 }
 
@@ -103,7 +167,7 @@ void write_state_csv(const std::string& path, const ParticleState<Real>& s, cons
   for (std::size_t i = 0; i < s.n; ++i) {
     const double rho = s.rho[i];
     std::fprintf(file, "%zu,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", i, double(s.x[2 * i]), double(s.x[2 * i + 1]),
-                 double(s.v[2 * i]), double(s.v[2 * i + 1]), rho, double(params.k) * (rho - double(params.rho0)));
+                 double(s.v[2 * i]), double(s.v[2 * i + 1]), rho, particle_pressure(rho, params));
   }
   if (std::fclose(file) != 0) throw std::runtime_error("cannot write '" + path + "'");
 }
@@ -112,6 +176,8 @@ template Observables observe<float>(const ParticleState<float>&, const Params&);
 template Observables observe<double>(const ParticleState<double>&, const Params&);
 template void frame_densities<float>(ParticleState<float>&, const Params&);
 template void frame_densities<double>(ParticleState<double>&, const Params&);
+template double wall_sensor_pressure<float>(const ParticleState<float>&, const Params&, double, double);
+template double wall_sensor_pressure<double>(const ParticleState<double>&, const Params&, double, double);
 template void write_state_csv<float>(const std::string&, const ParticleState<float>&, const Params&);
 template void write_state_csv<double>(const std::string&, const ParticleState<double>&, const Params&);
 

@@ -18,21 +18,52 @@ struct Observables {
   double potential_energy = 0;  // sum m g y (0 in a weightless run)
   double x_max = 0;             // the front: the largest x of any particle
   double rho_mean = 0, rho_min = 0, rho_max = 0;
-  double rho_rel_rms = 0;  // sqrt(mean((rho / rho0 - 1)^2))
+  double rho_rel_rms = 0;     // sqrt(mean((rho / rho0 - 1)^2))
+  double volume = 0;          // sum m / rho: the water's area in 2D
+  double y_mean = 0;          // mean particle height (the centre of mass's y, kept apart for the hydrostatic study)
+  double elastic_energy = 0;  // sum m e(rho), e' = p / rho^2 (starter: k [ln(rho/rho0) + rho0/rho - 1]; wcsph: Tait)
+  double sensor_p1 = 0;       // pressure on the right wall at 0.267 H (see wall_sensor_pressure)
+  double sensor_p2 = 0;       // ... and at 0.973 H: Buchner's (2002) sensor heights, H the scene's water height
+  double x_gauge = 0;         // a level gauge: the largest x of a particle at least kGaugeHeight above the floor
+  // Hydrostatics (meaningful at rest: the still scene), from every particle's pressure p under the run's model, with
+  // H the scene's water height (0 in a weightless scene: both 0):
+  double pressure_slope = 0;     // the least-squares slope of p against y, over -rho0 g (1 is hydrostatic)
+  double hydrostatic_error = 0;  // mean |p - rho0 g (H - y)| over rho0 g H
 };
+
+/// The level gauge's height: 2.5 cm, a tenth of dam-mm's column width (the front read where the water is at least
+/// this deep, not by its one leading particle).
+inline constexpr double kGaugeHeight = 0.025;
+
+/// The pressure of a particle of density rho under the run's model: k (rho - rho0) for the starter, Tait for wcsph.
+double particle_pressure(double rho, const Params& params);
+
+/// The heights of the two wall sensors as fractions of the scene's water height (Buchner's P1 and P2).
+inline constexpr double kSensorHeights[2] = {0.267, 0.973};
+/// A sensor reads 0 where the fluid covers less than this of its kernel (sum of W m / rho over the fluid).
+inline constexpr double kSensorMinCover = 0.25;
+
+/// The pressure a wall sensor at (x, y) reads, the same way for both models: a Shepard-normalised kernel sum of the
+/// fluid's pressures, sum p W m / rho over sum W m / rho, with a Wendland C2 kernel of support 3 dp (dp the model's
+/// particle spacing) centred on the wall face itself; 0 where the fluid covers less than kSensorMinCover of the
+/// kernel, and negative readings clipped to 0 (a wall sensor reads compression only).
+template <class Real>
+double wall_sensor_pressure(const ParticleState<Real>& state, const Params& params, double x, double y);
 
 /// The observables of a state whose densities are those of its positions (see frame_densities).
 template <class Real>
 Observables observe(const ParticleState<Real>& state, const Params& params);
 
 /// Recomputes state.rho for the state's positions with the O(n) reference (a rung's stored rho belongs
-/// to the positions of its last force evaluation, one step before the frame).
+/// to the positions of its last force evaluation, one step before the frame). Under wcsph the density is a state
+/// variable of its own (the continuity equation), advanced with the positions: nothing to do.
 template <class Real>
 void frame_densities(ParticleState<Real>& state, const Params& params);
 
 /// The CSV column names, in the order observables rows are written.
 inline constexpr const char* kObservablesHeader =
-    "frame,t,n,com_x,com_y,kinetic_energy,potential_energy,x_max,rho_mean,rho_min,rho_max,rho_rel_rms";
+    "frame,t,n,com_x,com_y,kinetic_energy,potential_energy,x_max,rho_mean,rho_min,rho_max,rho_rel_rms,volume,y_mean,"
+    "elastic_energy,sensor_p1,sensor_p2,x_gauge,pressure_slope,hydrostatic_error";
 
 /// One CSV row per frame, flushed as written (a run that stops early keeps whole rows).
 class ObservablesWriter {
@@ -55,7 +86,7 @@ class ObservablesWriter {
 /// naming `what` (the flag), the path and the reason.
 void check_creatable(const std::string& path, const std::string& what);
 
-/// The final state as CSV (id,x,y,vx,vy,rho,p with p = k (rho - rho0)), for profiles such as the
+/// The final state as CSV (id,x,y,vx,vy,rho,p with p = particle_pressure(rho)), for profiles such as the
 /// hydrostatic pressure of the `still` scene. Throws std::runtime_error when the file cannot be written.
 template <class Real>
 void write_state_csv(const std::string& path, const ParticleState<Real>& state, const Params& params);

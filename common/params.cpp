@@ -1,5 +1,6 @@
 #include "params.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -8,11 +9,21 @@
 
 #include "memory.hpp"
 #include "scene.hpp"
+#include "wcsph.hpp"
 
 namespace sph {
 
+const char* model_name(Model model) { return model == Model::wcsph ? "wcsph" : "starter"; }
+
 double Params::acoustic_number() const {
+  if (model == Model::wcsph) return wcsph_courant_number(*this);
   return std::sqrt(static_cast<double>(k)) * static_cast<double>(dt) / static_cast<double>(h);
+}
+
+void Params::use_wcsph() {
+  model = Model::wcsph;
+  spacing_ratio = kWcsphSpacingRatio;
+  dt = static_cast<float>(wcsph_default_dt(*this));
 }
 
 std::string Params::scene_description() const {
@@ -138,6 +149,32 @@ long long parse_integer(const std::string& flag, const std::string& text) {
   return value;
 }
 
+namespace {
+
+/// The wcsph model's own limits (common/wcsph.hpp): the scenes it runs, its spacing ratios, its time step.
+void validate_wcsph(const Params& p) {
+  if (!scene_runs_under(p.scene, Model::wcsph))
+    refuse("--scene", scene_name(p.scene),
+           std::string("a scene the wcsph model runs (") + wcsph_scene_names() +
+               "): this one starts in free fall, with no water height to set c0 and the hydrostatic start");
+  if (!(p.spacing_ratio >= kWcsphMinSpacingRatio && p.spacing_ratio <= kWcsphMaxSpacingRatio))
+    refuse("--spacing-ratio", format_value(p.spacing_ratio),
+           "1.4 <= R <= 2.5 under --physics wcsph (h over the spacing dp; where its pressure gradient is within 1%)");
+  if (scene_physics(p.scene).gravity && !(p.g > 0))
+    refuse("-g (gravity)", format_value(p.g), "g > 0 under --physics wcsph: c0 = 20 sqrt(g H) in a gravity scene");
+  const double courant = wcsph_courant_number(p);
+  if (!(courant <= kWcsphMaxCourant)) {
+    std::ostringstream accepted;
+    accepted << "c0 dt / h <= " << kWcsphMaxCourant << " under --physics wcsph, here " << courant
+             << " (c0 = " << wcsph_sound_speed(p) << " m/s): -t at most "
+             << kWcsphMaxCourant * p.h / wcsph_sound_speed(p) << "; leave -t out for the default, "
+             << wcsph_default_dt(p);
+    refuse("-t (time step dt)", format_value(p.dt), accepted.str());
+  }
+}
+
+}  // namespace
+
 void validate(const Params& p) {
   // Each test names the flag as the user typed it and states the accepted range.
   if (!(p.h > 0 && p.h <= 1)) refuse("-s (particle size h)", format_value(p.h), "0 < h <= 1");
@@ -156,6 +193,9 @@ void validate(const Params& p) {
   if (!(p.evict_margin >= 0 && p.evict_margin <= kMaxEvictMargin))
     refuse("--evict-margin", format_value(p.evict_margin), kEvictMarginRange);
   if (p.threads < 0) refuse("--threads", format_value(p.threads), "an integer >= 1");
+  if (!(p.alpha >= 0 && p.alpha <= kMaxAlpha)) refuse("--alpha", format_value(p.alpha), "0 <= alpha <= 1");
+  if (!(p.delta >= 0 && p.delta <= kMaxDelta)) refuse("--delta", format_value(p.delta), "0 <= delta <= 1");
+  if (p.model == Model::wcsph) validate_wcsph(p);
   if (static_cast<double>(p.frames) * p.steps_per_frame > 1e12)
     refuse("-F x -f (total steps)", format_value(static_cast<double>(p.frames) * p.steps_per_frame),
            "at most 1e12 steps");
@@ -167,7 +207,8 @@ void validate(const Params& p) {
   if (!(spacing > 1e-6f))
     refuse("-s (particle size h)", format_value(p.h), "h > 1e-6 x the spacing ratio (lattice spacing in float)");
 
-  const double particles = estimate_particle_count(p.scene, p.h, p.spacing_ratio);
+  const double particles = estimate_particle_count(p.scene, p.h, p.spacing_ratio) +
+                           (p.model == Model::wcsph ? 4.0 * wcsph_wall_layers(p) * (1 / wcsph_spacing(p) + 8) : 0.0);
   const double bytes = particles * kBytesPerParticleEstimate;
   const double budget = memory_budget_bytes();
   if (particles > 2147483647.0 || bytes > budget) {
@@ -179,9 +220,10 @@ void validate(const Params& p) {
   }
 }
 
-CommandLine parse_command_line(int argc, const char* const* argv) {
+CommandLine parse_command_line(int argc, const char* const* argv, Model rung_model) {
   CommandLine cl;
   Params& p = cl.params;
+  p.model = rung_model;
 
   struct Option {
     const char* short_name;  // "-s", or nullptr
@@ -205,6 +247,8 @@ CommandLine parse_command_line(int argc, const char* const* argv) {
   };
 
   bool gravity_given = false;
+  std::vector<std::string> given;  // the flags on the command line, as typed (short where there is one)
+  auto was_given = [&given](const char* flag) { return std::find(given.begin(), given.end(), flag) != given.end(); };
   const std::vector<Option> options = {
       {"-o", "--output", true,
        [&](const std::string& flag, const std::string& v) {
@@ -224,6 +268,18 @@ CommandLine parse_command_line(int argc, const char* const* argv) {
          gravity_given = true;
        }},
       {nullptr, "--scene", true, [&](const std::string&, const std::string& v) { p.scene = parse_scene(v); }},
+      {nullptr, "--physics", true,
+       [&](const std::string& flag, const std::string& v) {
+         if (v == "starter") {
+           p.model = Model::starter;
+         } else if (v == "wcsph") {
+           p.model = Model::wcsph;
+         } else {
+           refuse(flag, v, "starter (the default: the report's physics, bit-exact) or wcsph (common/wcsph.hpp)");
+         }
+       }},
+      {nullptr, "--alpha", true, real_into(p.alpha)},
+      {nullptr, "--delta", true, real_into(p.delta)},
       {nullptr, "--skin", true, rung_option},
       {nullptr, "--box-scale", true, rung_option},
       {nullptr, "--leaf-size", true, rung_option},
@@ -288,6 +344,23 @@ CommandLine parse_command_line(int argc, const char* const* argv) {
       throw BadInput(flag + " takes no value");
     }
     match->apply(flag, value);
+    given.push_back(flag);
+  }
+  // Each model reads its own flags; one given to the other model would be silently ignored, so say so instead.
+  if (p.model == Model::wcsph) {
+    for (const char* flag : {"-k", "-v"})
+      if (was_given(flag))
+        throw BadInput(
+            std::string(flag) +
+            " is the starter's; under --physics wcsph the stiffness is B = c0^2 rho0 / 7 with c0 = 20 sqrt(g H) "
+            "from the scene, and the viscosity is --alpha: drop " +
+            flag);
+    if (!was_given("--spacing-ratio")) p.spacing_ratio = kWcsphSpacingRatio;
+    if (!was_given("-t")) p.dt = static_cast<float>(wcsph_default_dt(p));
+  } else {
+    for (const char* flag : {"--alpha", "--delta"})
+      if (was_given(flag))
+        throw BadInput(std::string(flag) + " belongs to --physics wcsph; the starter's model has no such term");
   }
   // A weightless scene with -g would silently ignore it; say so instead.
   if (gravity_given && !scene_physics(p.scene).gravity && p.g != 0)
@@ -297,7 +370,7 @@ CommandLine parse_command_line(int argc, const char* const* argv) {
   return cl;
 }
 
-std::string usage(const std::string& program) {
+std::string usage(const std::string& program, Model rung_model) {
   std::ostringstream out;
   const Params d;
   out << "Usage: " << program << " [options]\n"
@@ -325,12 +398,23 @@ std::string usage(const std::string& program) {
         << terms << "]\n";
   }
   out << "                             -v 0 or -g 0 drops that term too (an inviscid kernel is compiled apart)\n"
+      << "      --physics MODEL        starter or wcsph (default: this rung's, " << model_name(rung_model) << ").\n"
+      << "                             starter: the report's model, bit-exact; wcsph: Wendland C2 kernel with\n"
+      << "                             support 2h, Tait equation of state (c0 = 20 sqrt(g H)), delta-SPH density\n"
+      << "                             diffusion, artificial viscosity, wall particles (docs/wcsph.md). Under wcsph\n"
+      << "                             -s is the smoothing length h, the spacing is dp = h / R, -k and -v are "
+         "refused,\n"
+      << "                             and -t defaults to c0 dt / h = 0.2 (at most 1). Scenes: dam, dam-mm, still,\n"
+      << "                             blob (an elliptical drop: v = (x - 1/2, 1/2 - y) per second), buchner\n"
+      << "      --alpha A              wcsph: artificial viscosity, 0 <= A <= 1 (default " << d.alpha << ")\n"
+      << "      --delta D              wcsph: delta-SPH density diffusion, 0 <= D <= 1 (default " << d.delta << ")\n"
       << "      --observables FILE     also write per-frame energies, centre of mass, front and density (CSV)\n"
       << "      --perturb EPS          move each initial coordinate by a uniform random amount in +-EPS lattice\n"
       << "                             spacings (after mass normalisation; for ensembles, e.g. 1e-6)\n"
       << "      --seed N               the perturbation's random seed (default 1)\n"
       << "      --spacing-ratio R      h over the initial lattice spacing (default 1.3, the starter's: about 4\n"
-      << "                             neighbours within h; 2: about 12, 3: about 28; 1 <= R <= 4)\n"
+      << "                             neighbours within h; 2: about 12, 3: about 28; 1 <= R <= 4); under wcsph\n"
+      << "                             default 1.5 (about 24 neighbours within 2h), 1.4 <= R <= 2.5\n"
       << "      --final-state FILE     also write the last frame's particles: id,x,y,vx,vy,rho,p (CSV;\n"
       << "                             after a failed check, the state it refused)\n"
       << "      --skin S               neighbour-list rungs: lists hold pairs within (1 + S) h and are rebuilt\n"

@@ -16,7 +16,12 @@ namespace sph {
 
 /// The scenes every rung can run (scene.cpp has their geometry and physics). `dam` is the starter's only
 /// scene; `drop` is its unused circle indicator; the others are ours.
-enum class Scene { dam, drop, dam_mm, still, blob };
+enum class Scene { dam, drop, dam_mm, still, blob, buchner };
+
+/// The physics model of a run (--physics): the starter's, bit-exact and the default, or the weakly compressible
+/// model of common/wcsph.hpp, which converges. A rung implements one of them (its registry gate says which).
+enum class Model { starter, wcsph };
+const char* model_name(Model model);
 
 /// The physics a run models. A scene declares it; a term whose coefficient is zero on the command line
 /// (-v 0, -g 0) is dropped too. Viscosity selects the compiled pair kernel (kernels.hpp, PairTerms);
@@ -36,6 +41,17 @@ Physics scene_physics(Scene scene);
 inline constexpr double kStarterSpacingRatio = 1.3;
 inline constexpr double kMinSpacingRatio = 1;
 inline constexpr double kMaxSpacingRatio = 4;
+/// Under wcsph, R = h / dp: 1.5 by default (about 24 neighbours within the support 2h). The accepted range is
+/// where the consistent pressure gradient on a linear field is within 1% on square and hexagonal lattices
+/// (tests/test_wcsph.cpp; 1.3 gives 0.974 on a square lattice).
+inline constexpr double kWcsphSpacingRatio = 1.5;
+inline constexpr double kWcsphMinSpacingRatio = 1.4;
+inline constexpr double kWcsphMaxSpacingRatio = 2.5;
+/// Under wcsph: Monaghan's artificial viscosity alpha (--alpha) and the delta-SPH coefficient (--delta).
+inline constexpr float kDefaultAlpha = 0.02f;
+inline constexpr float kMaxAlpha = 1;
+inline constexpr float kDefaultDelta = 0.1f;
+inline constexpr float kMaxDelta = 1;
 
 /// The KdTree rung's leaf capacity (--leaf-size) by default, and the largest accepted. See variants/kdtree.cpp
 /// for the choice.
@@ -75,12 +91,15 @@ struct Params {
   bool json = false;                            // --json: one JSON object as the last line of stdout
   bool write_output = true;                     // --no-output turns frame writing off (timing, Cachegrind)
   bool progress = false;                        // --progress: frame counter on stderr (also on when stderr is a tty)
+  Model model = Model::starter;                 // --physics
+  float alpha = kDefaultAlpha;                  // --alpha: wcsph's artificial viscosity
+  float delta = kDefaultDelta;                  // --delta: wcsph's density diffusion
 
   /// The terms this run computes: the scene's declaration, less any term whose coefficient is zero.
   [[nodiscard]] Physics physics() const {
     Physics p = scene_physics(scene);
     p.gravity = p.gravity && g != 0;
-    p.viscosity = p.viscosity && mu != 0;
+    p.viscosity = p.viscosity && (model == Model::wcsph ? alpha != 0 : mu != 0);
     return p;
   }
 
@@ -95,8 +114,13 @@ struct Params {
     return CheckLimits{static_cast<double>(dt), static_cast<double>(h), physics().walls};
   }
 
-  /// The acoustic (Courant) number c0 dt / h with c0 = sqrt(k): the step limit that binds (SPEC section 9).
+  /// The acoustic (Courant) number c0 dt / h with c0 = sqrt(k) (wcsph: its own c0): the step limit that binds
+  /// (SPEC section 9).
   [[nodiscard]] double acoustic_number() const;
+
+  /// Switches to the wcsph model with its defaults (R = 1.5, dt at Courant number 0.2), as `--physics wcsph` with
+  /// no -t or --spacing-ratio does; for code that builds Params directly (tests, benchmarks).
+  void use_wcsph();
 
   /// "dam at h = 0.05", for messages.
   [[nodiscard]] std::string scene_description() const;
@@ -119,15 +143,16 @@ struct CommandLine {
   Request request = Request::run;
 };
 
-/// Parses and validates argv; throws BadInput on the first bad flag or value, before any work.
-CommandLine parse_command_line(int argc, const char* const* argv);
+/// Parses and validates argv; throws BadInput on the first bad flag or value, before any work. `rung_model` is the
+/// model of the rung that parses (the default of --physics).
+CommandLine parse_command_line(int argc, const char* const* argv, Model rung_model = Model::starter);
 
 /// Range checks of SPEC section 8 on an already parsed Params (also used by code that builds Params
 /// directly, such as the tests and the benchmark harness).
 void validate(const Params& params);
 
 /// Usage text for `program` (the executable name).
-std::string usage(const std::string& program);
+std::string usage(const std::string& program, Model rung_model = Model::starter);
 
 /// Strict number parsing: the whole string must be a finite number. Throws BadInput naming `flag`.
 double parse_real(const std::string& flag, const std::string& text);

@@ -37,6 +37,9 @@ struct RungEntry {
   RungFactory<double> make_double;  // nullptr when the rung is float-only
 };
 const std::vector<RungEntry>& all_rungs();
+/// The rungs of one physics model (gate_model of their gate), in ladder order: the suites written for the starter's
+/// physics run rungs_of(Model::starter), so a rung of the other model is not judged by the wrong reference.
+std::vector<RungEntry> rungs_of(Model model);
 /// all_rungs() entry by ident; throws std::out_of_range naming the known idents.
 const RungEntry& find_rung_entry(const std::string& ident);
 

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "reference.hpp"
+#include "wcsph.hpp"
 
 namespace sph {
 
@@ -31,6 +32,9 @@ bool dam_mm_indicator(float x, float y) { return x < 0.25 && y < 0.5; }
 // A tank filled to kStillDepth across its whole width: at rest, p = rho0 g (H - y).
 bool still_indicator(float, float y) { return y < kStillDepth; }
 
+// Buchner's column, 2H wide and H high, in the tank scaled to the unit box.
+bool buchner_indicator(float x, float y) { return x < 2 * kBuchnerDepth && y < kBuchnerDepth; }
+
 // A disc of fluid in the middle of the box, weightless: only pressure (and viscosity) act on it.
 bool blob_indicator(float x, float y) { return circle_indicator(x, y, 0.5, 0.5); }
 
@@ -41,6 +45,7 @@ struct SceneEntry {
   double area;  // of the indicator's region, for the particle-count estimate
   Physics physics;
   const char* description;
+  bool wcsph = true;  // the wcsph model runs it
 };
 
 constexpr double kQuarterDiscArea = 3.14159265358979 * 0.0625;
@@ -52,7 +57,8 @@ const SceneEntry kScenes[] = {
      drop_indicator,
      kQuarterDiscArea,
      {true, true, true},
-     "the starter's unused circle: a disc of radius 0.25 at (0.5, 0.3) falling"},
+     "the starter's unused circle: a disc of radius 0.25 at (0.5, 0.3) falling",
+     false},
     {Scene::dam_mm,
      "dam-mm",
      dam_mm_indicator,
@@ -72,6 +78,13 @@ const SceneEntry kScenes[] = {
      {false, true, false},
      "a weightless disc of radius 0.25 at the centre, no walls: pressure and viscosity only; "
      "with no surface tension it spreads, and leaves the box near t = 0.4 (exit 3)"},
+    {Scene::buchner,
+     "buchner",
+     buchner_indicator,
+     2 * kBuchnerDepth* kBuchnerDepth,
+     {true, true, true},
+     "Buchner's (2002) dam break, a 2H x H column in a 5.366H tank scaled to the box (H = 0.186), "
+     "pressure sensors on the right wall"},
 };
 
 const SceneEntry& entry(Scene scene) {
@@ -85,6 +98,19 @@ bool indicator(Scene scene, float x, float y) { return entry(scene).indicator(x,
 }  // namespace
 
 const char* scene_name(Scene scene) { return entry(scene).name; }
+
+bool scene_contains(Scene scene, double x, double y) {
+  return entry(scene).indicator(static_cast<float>(x), static_cast<float>(y));
+}
+
+bool scene_runs_under(Scene scene, Model model) { return model == Model::starter || entry(scene).wcsph; }
+
+std::string wcsph_scene_names() {
+  std::string names;
+  for (const SceneEntry& e : kScenes)
+    if (e.wcsph) names += std::string(names.empty() ? "" : ", ") + e.name;
+  return names;
+}
 
 Physics scene_physics(Scene scene) { return entry(scene).physics; }
 
@@ -152,6 +178,7 @@ void perturb_positions(ParticleState<Real>& state, float h, double eps, unsigned
 
 template <class Real>
 ParticleState<Real> initial_state(const Params& params) {
+  if (params.model == Model::wcsph) return wcsph_initial_state<Real>(params);
   ParticleState<Real> state = place_particles<Real>(params.scene, params.h, params.spacing_ratio);
   normalise_mass(state, params);
   perturb_positions(state, params.h, params.perturb, params.seed, params.spacing_ratio);

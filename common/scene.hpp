@@ -12,6 +12,17 @@ namespace sph {
 
 /// Depth H of the `still` scene's water (its free surface at rest).
 inline constexpr double kStillDepth = 0.4;
+/// The `buchner` scene: Buchner's (2002) tank, 5.366 H long, scaled to the unit box, so H = 1 / 5.366; the column
+/// is 2H wide and H high against the left wall, the pressure sensors on the right wall (observables.hpp).
+inline constexpr double kBuchnerTankLength = 5.366;
+inline constexpr double kBuchnerDepth = 1 / kBuchnerTankLength;
+
+/// Whether (x, y) is inside the scene's initial fluid region (its indicator).
+bool scene_contains(Scene scene, double x, double y);
+/// Whether a model runs the scene (the wcsph model needs a water height or the blob's initial velocity).
+bool scene_runs_under(Scene scene, Model model);
+/// The scenes the wcsph model runs, comma-separated, for messages.
+std::string wcsph_scene_names();
 
 /// One line saying what the scene is, for --help and --list-scenes.
 const char* scene_description_text(Scene scene);
@@ -49,7 +60,7 @@ template <class Real>
 void perturb_positions(ParticleState<Real>& state, float h, double eps, unsigned seed,
                        double spacing_ratio = kStarterSpacingRatio);
 
-/// Both of the above: the initial state every rung starts from.
+/// Both of the above: the initial state every rung starts from (under wcsph, wcsph_initial_state).
 template <class Real>
 ParticleState<Real> initial_state(const Params& params);
 

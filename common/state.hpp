@@ -12,11 +12,12 @@ template <class Real>
 struct ParticleState {
   std::size_t n = 0;
   Real mass = 1;
-  std::vector<Real> rho;  // n
-  std::vector<Real> x;    // 2n positions
-  std::vector<Real> vh;   // 2n half-step velocities
-  std::vector<Real> v;    // 2n full-step velocities
-  std::vector<Real> a;    // 2n accelerations
+  std::vector<Real> rho;   // n
+  std::vector<Real> x;     // 2n positions
+  std::vector<Real> vh;    // 2n half-step velocities
+  std::vector<Real> v;     // 2n full-step velocities
+  std::vector<Real> a;     // 2n accelerations
+  std::vector<Real> drho;  // n density rates: only under --physics wcsph (continuity), empty otherwise
 
   explicit ParticleState(std::size_t count = 0) { resize(count); }
 
@@ -43,6 +44,8 @@ ParticleState<To> convert_state(const ParticleState<From>& from) {
   copy(from.vh, to.vh);
   copy(from.v, to.v);
   copy(from.a, to.a);
+  to.drho.resize(from.drho.size());
+  copy(from.drho, to.drho);
   return to;
 }
 

@@ -6,10 +6,21 @@
 
 #include "kernels.hpp"
 #include "reference.hpp"
+#include "wcsph.hpp"
 
 namespace sph {
 
-const char* gate_name(Gate gate) { return gate == Gate::naive ? "naive" : "f64"; }
+const char* gate_name(Gate gate) {
+  switch (gate) {
+    case Gate::naive:
+      return "naive";
+    case Gate::f64:
+      return "f64";
+    case Gate::wcsph:
+      return "wcsph";
+  }
+  return "?";
+}
 
 std::string SameStateErrors::describe() const {
   std::ostringstream out;
@@ -134,6 +145,45 @@ SameStateErrors f64_state_errors(Simulation<Real>& sim, const ParticleState<Real
   return e;
 }
 
+template <class Real>
+SameStateErrors wcsph_rate_errors(const ParticleState<Real>& got, const ParticleState<Real>& state, const Params& p) {
+  SameStateErrors e;
+  e.density_tolerance = kWcsphDensityRateTolerance;
+  e.acceleration_tolerance = kWcsphAccelerationTolerance;
+  if (got.n != state.n || got.drho.size() != state.n || got.a.size() != 2 * state.n) {
+    e.density = e.acceleration = INFINITY;
+    return e;
+  }
+  const WcsphConstants c = wcsph_constants(p);
+  const ParticleState<double> want_state = convert_state<double>(state);
+  WcsphRates<double> want;
+  wcsph_forces_with_scales(want_state, wcsph_wall_positions(p), c, want);
+  for (std::size_t i = 0; i < state.n; ++i) {
+    const double da = std::hypot(double(got.a[2 * i]) - want.a[2 * i], double(got.a[2 * i + 1]) - want.a[2 * i + 1]);
+    keep_largest(da / want.a_scale[i], e.acceleration);
+    // A particle with no neighbour moving relative to it has no rate scale: measure against the density itself.
+    const double rate_scale = want.drho_scale[i] > 0 ? want.drho_scale[i] : c.rho0 * c.c0 / c.h;
+    keep_largest(std::abs(double(got.drho[i]) - want.drho[i]) / rate_scale, e.density);
+  }
+  return e;
+}
+
+template <class Real>
+SameStateErrors wcsph_state_errors(Simulation<Real>& sim, const ParticleState<Real>& state, const Params& p) {
+  sim.load(state);
+  PhaseTimes times;
+  sim.compute_forces(times);
+  ParticleState<Real> got;
+  sim.store(got);
+  return wcsph_rate_errors(got, state, p);
+}
+
+template SameStateErrors wcsph_rate_errors<float>(const ParticleState<float>&, const ParticleState<float>&,
+                                                  const Params&);
+template SameStateErrors wcsph_rate_errors<double>(const ParticleState<double>&, const ParticleState<double>&,
+                                                   const Params&);
+template SameStateErrors wcsph_state_errors<float>(Simulation<float>&, const ParticleState<float>&, const Params&);
+template SameStateErrors wcsph_state_errors<double>(Simulation<double>&, const ParticleState<double>&, const Params&);
 template std::vector<double> pair_force_scale<float>(const ParticleState<float>&, const Params&);
 template std::vector<double> pair_force_scale<double>(const ParticleState<double>&, const Params&);
 template SameStateErrors compare_same_state<float>(const ParticleState<float>&, const ParticleState<float>&,

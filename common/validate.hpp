@@ -21,13 +21,22 @@ namespace sph {
 ///    warm dam float Naive is 4.5e-4 (n = 16,900) to 4.1e-3 (n = 1.08e6) off in acceleration
 ///    (results/limit.csv, column naive_f64_acceleration_error, make sweep SWEEP=large). So "within 2x" means "not
 ///    measurably less accurate than the starter", and any missing pair or wrong term (a 1e-2..1 error) still fails.
-enum class Gate { naive, f64 };
+///  - wcsph: a rung of the wcsph model (common/wcsph.hpp) against that model's double-precision reference on the
+///    same state: accelerations within kWcsphAccelerationTolerance and density rates within
+///    kWcsphDensityRateTolerance of the per-particle sums of their pair terms' magnitudes (docs/wcsph.md: float is
+///    about 1e-6 off; a missing wall or a wrong term is off by 1e-2 and more). The rung's gate also names its model.
+enum class Gate { naive, f64, wcsph };
 const char* gate_name(Gate gate);
 
 inline constexpr double kDensityTolerance = 1e-6;
 inline constexpr double kAccelerationTolerance = 1e-5;
 inline constexpr double kF64DensityTolerance = 1e-5;
 inline constexpr double kF64AccelerationTolerance = 1e-4;
+inline constexpr double kWcsphAccelerationTolerance = 1e-4;
+inline constexpr double kWcsphDensityRateTolerance = 1e-4;
+
+/// The physics model a rung implements: its gate says (a wcsph-gated rung runs wcsph, every other the starter's).
+inline Model gate_model(Gate gate) { return gate == Gate::wcsph ? Model::wcsph : Model::starter; }
 
 /// Errors of a rung's densities and accelerations, with the tolerances of the gate that measured them.
 struct SameStateErrors {
@@ -64,10 +73,20 @@ SameStateErrors same_state_errors(Simulation<Real>& sim, const ParticleState<Rea
 template <class Real>
 SameStateErrors f64_state_errors(Simulation<Real>& sim, const ParticleState<Real>& state, const Params& params);
 
-/// The comparison the gate names: same_state_errors for naive, f64_state_errors for f64.
+/// A wcsph rung's errors against the model's double reference for the same state (x, v and rho): `density` is the
+/// density rate's error, `acceleration` the acceleration's, each relative to its per-particle pair-term scale.
+template <class Real>
+SameStateErrors wcsph_state_errors(Simulation<Real>& sim, const ParticleState<Real>& state, const Params& params);
+/// The same comparison for rates computed elsewhere (got.a, got.drho for state's x, v, rho): for the tests' controls.
+template <class Real>
+SameStateErrors wcsph_rate_errors(const ParticleState<Real>& got, const ParticleState<Real>& state,
+                                  const Params& params);
+
+/// The comparison the gate names: same_state_errors for naive, f64_state_errors for f64, wcsph_state_errors for wcsph.
 template <class Real>
 SameStateErrors gated_state_errors(Gate gate, Simulation<Real>& sim, const ParticleState<Real>& state,
                                    const Params& params) {
+  if (gate == Gate::wcsph) return wcsph_state_errors(sim, state, params);
   return gate == Gate::naive ? same_state_errors(sim, state, params) : f64_state_errors(sim, state, params);
 }
 

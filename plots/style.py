@@ -80,7 +80,7 @@ class Rungs:
         if registry_path is None and near:
             guess = os.path.join(os.path.dirname(os.path.abspath(near)), "registry.tsv")
             registry_path = guess if os.path.exists(guess) else None
-        self.rows = registry.read(registry_path) if registry_path else []
+        self.rows = registry.read(registry_path, physics=None) if registry_path else []
         self.info = {r["ident"]: r for r in self.rows}
         self.order = {r["ident"]: i for i, r in enumerate(self.rows)}
         for ident in seen:

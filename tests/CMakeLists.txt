@@ -18,7 +18,8 @@ add_executable(sph_tests
   test_scenes.cpp
   test_stability.cpp
   test_reference.cpp
-  test_sphview.cpp)
+  test_sphview.cpp
+  test_wcsph.cpp)
 target_link_libraries(sph_tests PRIVATE sph_all_rungs sph_tools sph_core GTest::gtest GTest::gtest_main)
 target_compile_definitions(sph_tests PRIVATE
   SPH_BIN_DIR="${CMAKE_BINARY_DIR}/bin"

@@ -46,6 +46,7 @@ regenerate() {
   study ab_tables physics "$r/physics_cost.json" --csv "$tmp/physics_cost.csv" --readme "${pages[@]}"
   study skin "$r"/skin_{0.1,0.2,0.3,0.5,0.8}.json --csv "$tmp/skin.csv" --readme "${pages[@]}"
   study mpi - --from-csv "$r/mpi.csv" --readme "${pages[@]}"
+  study wcsph --tables "$r" --readme "${pages[@]}"
   study ab_tables rounds "$r"/narrow_ab/before_{1,2,3}.json --after "$r"/narrow_ab/after_{1,2,3}.json \
     --name narrow-ab --csv "$tmp/narrow_ab.csv" --readme "${pages[@]}"
   study ab_tables rounds "$r"/rebuild_ab/before_{1,2,3}.json --after "$r"/rebuild_ab/after_{1,2,3}.json \

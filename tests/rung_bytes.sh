@@ -37,12 +37,14 @@ expected="$source/tests/rung_bytes/$target.sha256"
 echo "SIMD target: $target; hashes: $expected"
 
 # The rungs and their kinds from the registry (`--list`: ident, report name, kind, ...; tab-separated).
-mapfile -t rungs < <("$bin/sph-naive" --list | awk -F'\t' '!/^#/ {print $1 "\t" $3 "\t" ($6 ~ /double/ ? "yes" : "no")}')
+mapfile -t rungs < <("$bin/sph-naive" --list |
+  awk -F'\t' '!/^#/ {print $1 "\t" $3 "\t" ($6 ~ /double/ ? "yes" : "no") "\t" $7}')
 [ "${#rungs[@]}" -gt 20 ] || { echo "FAIL: sph-naive --list gave ${#rungs[@]} rungs"; exit 1; }
 
 # The 16,900-particle case leaves out the rungs whose cost there is minutes (O(n^2) pair loops) or GiB (SingleAlloc's
 # grid with room for n in every box): their code is not what a refactor of the back half moves.
 slow_rungs=" naive binned singlealloc "
+# The wcsph model's rungs (gate wcsph) run its own default case only: its -s is another length (docs/wcsph.md).
 small=(-s 0.005 -t 5e-5 -F 5 -f 200)
 
 actual="$work/actual.sha256"
@@ -60,7 +62,7 @@ hash_run() {  # hash_run LABEL COMMAND...: runs it (output to $work/run.out) and
 }
 
 for entry in "${rungs[@]}"; do
-  IFS=$'\t' read -r ident kind has_double <<<"$entry"
+  IFS=$'\t' read -r ident kind has_double gate <<<"$entry"
   [ -n "$only" ] && [[ "$only" != *",$ident,"* ]] && continue
   threads=(1)
   [ "$kind" = parallel ] && threads=(1 2 3)
@@ -72,7 +74,7 @@ for entry in "${rungs[@]}"; do
     [ "$ident" = mpi ] && continue  # under mpirun, below
     for t in "${threads[@]}"; do
       hash_run "$ident $precision default threads=$t" env OMP_NUM_THREADS="$t" "$exe"
-      if [ "$quick" -eq 0 ] && [[ "$slow_rungs" != *" $ident "* ]]; then
+      if [ "$quick" -eq 0 ] && [[ "$slow_rungs" != *" $ident "* ]] && [ "$gate" != wcsph ]; then
         hash_run "$ident $precision h=0.005 threads=$t" env OMP_NUM_THREADS="$t" "$exe" "${small[@]}"
       fi
     done

@@ -45,7 +45,7 @@ inline const RungEntry& rung_entry(const std::string& ident) { return find_rung_
 /// is covered with no edit to a test).
 inline std::vector<std::string> rung_idents() {
   std::vector<std::string> idents;
-  for (const RungEntry& entry : all_rungs()) idents.push_back(entry.info->ident);
+  for (const RungEntry& entry : rungs_of(Model::starter)) idents.push_back(entry.info->ident);
   return idents;
 }
 

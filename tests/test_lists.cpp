@@ -106,7 +106,7 @@ TEST(ListsScenario, ListsAreRebuiltOnlyWhenTheSkinRuleFires) {
   // At rest nothing moves, so a list rung builds once (at load) however many steps it takes. Moving at
   // 0.149 h per step, the displacement is 0.149 h at the second force pass (under the trigger of 0.15 h)
   // and 0.298 h at the third: the rule fires at force passes 3, 5, ..., 19 of 20, nine times.
-  for (const RungEntry& entry : all_rungs()) {
+  for (const RungEntry& entry : rungs_of(Model::starter)) {
     const Params p = ballistic_params();
     auto sim = make_rung<float>(entry, p);
     ParticleState<float> still = racing_pairs(p, 0.0);

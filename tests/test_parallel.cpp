@@ -15,7 +15,7 @@ namespace {
 
 std::vector<std::string> parallel_idents() {
   std::vector<std::string> idents;
-  for (const RungEntry& entry : all_rungs())
+  for (const RungEntry& entry : rungs_of(Model::starter))
     if (entry.info->kind == RungKind::parallel) idents.push_back(entry.info->ident);
   return idents;
 }

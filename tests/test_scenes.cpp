@@ -134,7 +134,7 @@ TEST(ScenePhysics, EveryRungRunsTheInviscidKernelLikeTheReference) {
   Params p = scene_params(Scene::dam);
   const ParticleState<float> moving = fallen_dam<float>(p, 1500);  // velocities are not zero
   p.mu = 0;
-  for (const RungEntry& entry : all_rungs()) {
+  for (const RungEntry& entry : rungs_of(Model::starter)) {
     auto sim = make_rung<float>(entry, p);
     const SameStateErrors errors = gated_state_errors(entry.info->gate, *sim, moving, p);
     EXPECT_TRUE(errors.pass()) << entry.info->ident << ": " << errors.describe();
@@ -146,7 +146,7 @@ TEST(ScenePhysics, EveryRungRunsTheInviscidKernelLikeTheReference) {
 // blob declares no gravity: the pair forces are antisymmetric, so the total force is zero (to rounding,
 // against the sum of magnitudes), while a scene with gravity sums to -n g.
 TEST(ScenePhysics, WeightlessSceneConservesMomentum) {
-  for (const RungEntry& entry : all_rungs()) {
+  for (const RungEntry& entry : rungs_of(Model::starter)) {
     const Params p = scene_params(Scene::blob);
     auto sim = make_rung<float>(entry, p);
     sim->load(initial_state<float>(p));
@@ -170,7 +170,7 @@ TEST(ScenePhysics, WeightlessSceneConservesMomentum) {
 
 // A particle moving out through the floor: reflected where the scene has walls, left to go where not.
 TEST(ScenePhysics, WallsAreAppliedOnlyWhereTheSceneDeclaresThem) {
-  for (const RungEntry& entry : all_rungs()) {
+  for (const RungEntry& entry : rungs_of(Model::starter)) {
     for (Scene scene : {Scene::dam, Scene::blob}) {
       const Params p = scene_params(scene);
       ParticleState<float> s(1);

@@ -9,7 +9,8 @@
 # The gate is how every timing (and the ladder tests) validates the rung on a state before it is timed
 # (common/validate.hpp): naive = within 1e-6 / 1e-5 of Naive's own bits in the same precision (the starter's
 # arithmetic, at most in another summation order); f64 = within 1e-5 / 1e-4 of the double-precision reference
-# (rungs that change the arithmetic itself: float sqrt, fused multiply-add, one division for two).
+# (rungs that change the arithmetic itself: float sqrt, fused multiply-add, one division for two); wcsph = a rung of
+# the second physics model (common/wcsph.hpp), within 1e-4 of that model's double-precision reference.
 # The rung's code is variants/<ident>.cpp and must end with SPH_RUNG_FLOAT(<ident>, Template) or
 # SPH_RUNG_FLOAT_AND_DOUBLE(<ident>, Template) (or SPH_RUNG_FLOAT_TYPE(<ident>, Class)) to match the precisions
 # given here.
@@ -49,3 +50,6 @@ sph_rung(rows Rows parallel simdpar after float f64 "SimdPar with the boxes numb
 
 # Past one machine: distributed memory (README "On many machines: MPI"). sph-mpi runs under mpirun.
 sph_rung(mpi MPI parallel idorder after float f64 "IdOrder on slabs of grid columns, one per MPI rank: ghosts every step, migration at each rebuild, IdOrder's bits at any rank count")
+
+# A second physics model (--physics wcsph, docs/wcsph.md): the model that converges, beside the starter's.
+sph_rung(wcsph WCSPH parallel naive after float,double wcsph "another model, not an optimisation: Wendland C2 with support 2h, Tait, delta-SPH, artificial viscosity, wall particles; cell grid of 2h rebuilt every step, each particle sums its own neighbours")

@@ -96,7 +96,9 @@ TABLES = {"ladder": "study.summarise", "parallel": "study.summarise", "limit": "
           "boxsize": "study.boxsize", "evict": "study.evict", "kdtree": "study.ab_tables",
           "mpi": "study.mpi", "mpi-model": "study.mpi", "balance": "study.balance", "spacing": "study.spacing",
           "convergence": "study.convergence", "convergence-errors": "study.convergence",
-          "convergence-orders": "study.convergence"}  # every table a study writes
+          "convergence-orders": "study.convergence", "wcsph-still": "study.wcsph", "wcsph-front": "study.wcsph",
+          "wcsph-buchner": "study.wcsph", "wcsph-convergence": "study.wcsph", "wcsph-energy": "study.wcsph",
+          "wcsph-stability": "study.wcsph"}  # every table a study writes
 
 
 def check_pages(pages):

@@ -17,12 +17,18 @@ def parse(text):
             row = dict(zip(FIELDS, line.split("\t")))
             row["precisions"] = row.get("precisions", "float").split(",")
             row["in_report"] = bool(REPORT_SECTION.match(row.get("section", "")))
+            row["physics"] = "wcsph" if row.get("gate") == "wcsph" else "starter"  # the gate names the model
             rows.append(row)
     return rows
 
 
-def read(path=None, build=None):
-    """The registry from a TSV file (path), else from BUILD/bin/sph-naive --list; exits with a message if neither."""
+def read(path=None, build=None, physics="starter"):
+    """The registry from a TSV file (path), else from BUILD/bin/sph-naive --list; exits with a message if neither.
+    Only the rungs of one physics model (starter by default: the ladder's studies; None: every rung)."""
+    return [r for r in read_all(path, build) if physics is None or r["physics"] == physics]
+
+
+def read_all(path=None, build=None):
     if path:
         try:
             with open(path) as f:
