@@ -529,7 +529,8 @@ int main(int argc, char** argv) {
   const int processors = machine_processors();
   const int max_threads = options.max_threads > 0 ? options.max_threads : processors;
   std::vector<const RungEntry*> selected;
-  for (const RungEntry& entry : rungs_of(Model::starter)) {
+  for (const RungEntry& entry : all_rungs()) {  // entries of the static table: their addresses stay valid
+    if (gate_model(entry.info->gate) != Model::starter) continue;  // the wcsph model's rungs: issue 26
     if (options.rungs.empty() ||
         std::find(options.rungs.begin(), options.rungs.end(), entry.info->ident) != options.rungs.end())
       selected.push_back(&entry);

@@ -394,8 +394,9 @@ def tables(still_rows, front_rows, buchner_rows, convergence_rows, energy_rows, 
     lines = ["| scene | N = H/dp | seeds | seconds | largest stable c0 dt / h | what ended the first failing run |",
              "|---|---|---|---|---|---|"]
     for r in stability_rows:
+        failure = r["first_failure"].split(": |v|")[0].replace("|", "\\|") or "none up to 1.0, the largest -t accepts"
         lines.append(f"| {r['scene']} | {r['N'] or '(dp = 0.5/' + str(round(0.5 / float(r['dp']))) + ')'} | "
-                     f"{r['seeds']} | {r['seconds']} | {r['largest_stable_courant']} | {r['first_failure'] or '-'} |")
+                     f"{r['seeds']} | {r['seconds']} | {r['largest_stable_courant']} | {failure} |")
     out["wcsph-stability"] = lines
     return {name: "\n".join(body + ["", f"Measured by `make validation-wcsph` (study.wcsph), {stamp}."])
             for name, body in out.items()}
