@@ -251,6 +251,10 @@ int run_driver(int argc, const char* const* argv, const RungInfo& info, RungFact
       err << program << ": the time step is beyond the acoustic stability limit: c0*dt/h = " << params.acoustic_number()
           << " with c0 = sqrt(k) (stable runs stay below about " << kAcousticLimit << ", README 'Stability'); try -t "
           << kAcousticLimit * 0.8 * params.h / std::sqrt(params.k) << "\n";
+    if (params.model == Model::wcsph)
+      err << program << ": this run's c0 dt / h is " << params.acoustic_number()
+          << " (c0 = " << wcsph_sound_speed(params) << " m/s); the default -t is at " << kWcsphDefaultCourant
+          << ", and docs/wcsph.md's stability table has the largest stable value per scene\n";
     err << program << ": " << summary.frames_written << " whole frames were written"
         << (params.write_output ? " to " + params.output : std::string()) << " before it; exit " << kExitCheckFailed
         << "\n";
