@@ -47,7 +47,10 @@ def rates(path):
 
 
 def cell(value):
-    return "-" if value is None else f"{value:#.3g}"
+    if value is None:
+        return "-"
+    text = f"{value:#.3g}"  # three figures, trailing zeros kept (8.50), but no bare trailing point (102, not 102.)
+    return text[:-1] if text.endswith(".") else text
 
 
 def table(rungs, runs, n):
