@@ -111,8 +111,12 @@ def median_run(runs):
 def model(rows, h_model):
     """Step time and efficiency at MODEL_RANKS for MODEL_N_PER_RANK, from the measured compute rate (one rank)
     and ghosts per slab edge (two ranks) at h_model's size. Returns (rows, assumptions)."""
-    one = next(r for r in rows if r["study"] == "strong" and r["h"] == h_model and r["ranks"] == 1 and r["threads"] == 1)
-    two = next(r for r in rows if r["study"] == "strong" and r["h"] == h_model and r["ranks"] == 2 and r["threads"] == 1)
+    # The MPI rung's own rows (kind "mpi"): the first one-rank row of the size would be SimdPar's, whose compute rate
+    # is not the rung the model projects (41.7 against sph-mpi's 47.2 ns at 270,400 in results/mpi.csv).
+    def mpi_row(ranks):
+        return next(r for r in rows if r["study"] == "strong" and r["kind"] == "mpi" and r["h"] == h_model
+                    and r["ranks"] == ranks and r["threads"] == 1)
+    one, two = mpi_row(1), mpi_row(2)
     c = one["compute_ms"] * 1e-3 / one["n"]  # seconds per particle-step on one core
     # Two ranks have one edge, each side holding its neighbour's band: ghosts = 2 bands. A band is one column of
     # the list grid, the full water height: it grows as sqrt(n) (the column is R wide, R ~ h ~ 1 / sqrt(n)).
@@ -247,8 +251,8 @@ def retable(args):
             return csvfiles.read(path)
         except OSError as e:
             die(f"{path}: {e.strerror}")
-    rows, model_rows = read(args.from_csv), read(args.from_csv.replace(".csv", "_model.csv"))
-    if not rows or not model_rows:
+    rows = read(args.from_csv)
+    if not rows:
         die(f"{args.from_csv}: no rows")
     for r in rows:
         for k in ("ranks", "threads", "n", "steps", "reps"):
@@ -257,16 +261,9 @@ def retable(args):
             r[k] = float(r[k])
         r["bytes_per_step"] = float(r["bytes_per_step"]) if r["bytes_per_step"] else 0.0
         r["ghosts"] = int(r["ghosts"]) if r["ghosts"] else ""
-    for m in model_rows:
-        for k in m:
-            if k != "provenance":
-                m[k] = float(m[k])
-        m["ranks"] = int(m["ranks"])
-    first = model_rows[0]
-    assumptions = {"c_ns": first["c_ns"], "band_per_sqrt_n": first["band_per_sqrt_n"],
-                   "h": sorted({r["h"] for r in rows if r["study"] == "strong"})[1] if len(
-                       {r["h"] for r in rows if r["study"] == "strong"}) > 1 else rows[0]["h"]}
-    assumptions["n"] = next(r["n"] for r in rows if r["study"] == "strong" and r["h"] == assumptions["h"])
+    # The model again from the measured rows, as the sweep computes it (its _model.csv is the same numbers).
+    sizes = sorted({r["h"] for r in rows if r["study"] == "strong"}, reverse=True)
+    model_rows, assumptions = model(rows, sizes[len(sizes) // 2])
     scaling, projection = tables(rows, model_rows, assumptions, rows[0]["provenance"], rows[0]["cpu"],
                                  int(rows[0]["cores"]))
     if args.readme:
