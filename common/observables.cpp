@@ -25,12 +25,13 @@ std::FILE* open_for_writing(const std::string& path) {
 
 }  // namespace
 
-double particle_pressure(double rho, const Params& params) {
-  if (params.model == Model::wcsph) return tait_pressure(rho, wcsph_constants(params));
+namespace {
+
+/// p(rho) under the run's model, with the wcsph constants the caller computed once for its whole pass.
+double pressure_of(double rho, const Params& params, const WcsphConstants& c) {
+  if (params.model == Model::wcsph) return tait_pressure(rho, c);
   return double(params.k) * (rho - double(params.rho0));
 }
-
-namespace {
 
 double elastic_energy_per_mass(double rho, const Params& params, const WcsphConstants& c) {
   if (params.model == Model::wcsph) return tait_elastic_energy(rho, c);
@@ -45,6 +46,8 @@ double model_spacing(const Params& params) {
 
 }  // namespace
 
+double particle_pressure(double rho, const Params& params) { return pressure_of(rho, params, wcsph_constants(params)); }
+
 template <class Real>
 double wall_sensor_pressure(const ParticleState<Real>& s, const Params& params, double x, double y) {
   const WendlandC2<double> kernel(1.5 * model_spacing(params));
@@ -57,7 +60,7 @@ double wall_sensor_pressure(const ParticleState<Real>& s, const Params& params, 
     const double rho = s.rho[i];
     const double wv = kernel.w(std::sqrt(r2)) * double(s.mass) / rho;
     cover += wv;
-    sum += wv * (params.model == Model::wcsph ? tait_pressure(rho, c) : double(params.k) * (rho - double(params.rho0)));
+    sum += wv * pressure_of(rho, params, c);
   }
   if (!(cover >= kSensorMinCover)) return 0;
   return std::fmax(0.0, sum / cover);
@@ -94,7 +97,7 @@ Observables observe(const ParticleState<Real>& s, const Params& params) {
     o.volume += m / rho;
     o.y_mean += y;
     o.elastic_energy += m * elastic_energy_per_mass(rho, params, c);
-    const double p = particle_pressure(rho, params);
+    const double p = pressure_of(rho, params, c);
     sy += y, sp += p, syy += y * y, syp += y * p;
     deviation += std::fabs(p - rho0 * g * (depth - y));
   }
@@ -163,11 +166,12 @@ void ObservablesWriter::write(int frame, double t, std::size_t n, const Observab
 template <class Real>
 void write_state_csv(const std::string& path, const ParticleState<Real>& s, const Params& params) {
   std::FILE* file = open_for_writing(path);
+  const WcsphConstants c = wcsph_constants(params);
   std::fprintf(file, "id,x,y,vx,vy,rho,p\n");
   for (std::size_t i = 0; i < s.n; ++i) {
     const double rho = s.rho[i];
     std::fprintf(file, "%zu,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", i, double(s.x[2 * i]), double(s.x[2 * i + 1]),
-                 double(s.v[2 * i]), double(s.v[2 * i + 1]), rho, particle_pressure(rho, params));
+                 double(s.v[2 * i]), double(s.v[2 * i + 1]), rho, pressure_of(rho, params, c));
   }
   if (std::fclose(file) != 0) throw std::runtime_error("cannot write '" + path + "'");
 }

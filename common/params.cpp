@@ -246,7 +246,6 @@ CommandLine parse_command_line(int argc, const char* const* argv, Model rung_mod
     return [&target, to](const std::string&, const std::string&) { target = to; };
   };
 
-  bool gravity_given = false;
   std::vector<std::string> given;  // the flags on the command line, as typed (short where there is one)
   auto was_given = [&given](const char* flag) { return std::find(given.begin(), given.end(), flag) != given.end(); };
   const std::vector<Option> options = {
@@ -262,11 +261,7 @@ CommandLine parse_command_line(int argc, const char* const* argv, Model rung_mod
       {"-d", "--rho0", true, real_into(p.rho0)},
       {"-k", "--bulk-modulus", true, real_into(p.k)},
       {"-v", "--viscosity", true, real_into(p.mu)},
-      {"-g", "--gravity", true,
-       [&](const std::string& flag, const std::string& v) {
-         real_into(p.g)(flag, v);
-         gravity_given = true;
-       }},
+      {"-g", "--gravity", true, real_into(p.g)},
       {nullptr, "--scene", true, [&](const std::string&, const std::string& v) { p.scene = parse_scene(v); }},
       {nullptr, "--physics", true,
        [&](const std::string& flag, const std::string& v) {
@@ -363,7 +358,7 @@ CommandLine parse_command_line(int argc, const char* const* argv, Model rung_mod
         throw BadInput(std::string(flag) + " belongs to --physics wcsph; the starter's model has no such term");
   }
   // A weightless scene with -g would silently ignore it; say so instead.
-  if (gravity_given && !scene_physics(p.scene).gravity && p.g != 0)
+  if (was_given("-g") && !scene_physics(p.scene).gravity && p.g != 0)
     refuse("-g (gravity)", format_value(p.g),
            std::string("0 or no -g: scene ") + scene_name(p.scene) + " is weightless (it declares no gravity)");
   if (cl.request == Request::run) validate(p);

@@ -85,13 +85,24 @@ SameStateErrors compare_same_state(const ParticleState<Real>& got, const Particl
   return {density_error(got, want.rho), acceleration_error(got, want, p)};
 }
 
+namespace {
+
+/// What every gate judges: the rung loaded with `state`, one force evaluation, its state as it stores it.
 template <class Real>
-SameStateErrors same_state_errors(Simulation<Real>& sim, const ParticleState<Real>& state, const Params& p) {
+ParticleState<Real> forces_on(Simulation<Real>& sim, const ParticleState<Real>& state) {
   sim.load(state);
   PhaseTimes times;
   sim.compute_forces(times);
   ParticleState<Real> got;
   sim.store(got);
+  return got;
+}
+
+}  // namespace
+
+template <class Real>
+SameStateErrors same_state_errors(Simulation<Real>& sim, const ParticleState<Real>& state, const Params& p) {
+  const ParticleState<Real> got = forces_on(sim, state);
   if (got.n != state.n) return {INFINITY, INFINITY};
 
   ParticleState<Real> want = state;
@@ -126,11 +137,7 @@ SameStateErrors errors_against_double(const ParticleState<Real>& got_real, const
 
 template <class Real>
 SameStateErrors f64_state_errors(Simulation<Real>& sim, const ParticleState<Real>& state, const Params& p) {
-  sim.load(state);
-  PhaseTimes times;
-  sim.compute_forces(times);
-  ParticleState<Real> got;
-  sim.store(got);
+  const ParticleState<Real> got = forces_on(sim, state);
   SameStateErrors e;
   if (got.n == state.n) {
     e = errors_against_double(got, state, p);
@@ -170,11 +177,7 @@ SameStateErrors wcsph_rate_errors(const ParticleState<Real>& got, const Particle
 
 template <class Real>
 SameStateErrors wcsph_state_errors(Simulation<Real>& sim, const ParticleState<Real>& state, const Params& p) {
-  sim.load(state);
-  PhaseTimes times;
-  sim.compute_forces(times);
-  ParticleState<Real> got;
-  sim.store(got);
+  const ParticleState<Real> got = forces_on(sim, state);
   return wcsph_rate_errors(got, state, p);
 }
 

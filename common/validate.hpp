@@ -23,8 +23,9 @@ namespace sph {
 ///    measurably less accurate than the starter", and any missing pair or wrong term (a 1e-2..1 error) still fails.
 ///  - wcsph: a rung of the wcsph model (common/wcsph.hpp) against that model's double-precision reference on the
 ///    same state: accelerations within kWcsphAccelerationTolerance and density rates within
-///    kWcsphDensityRateTolerance of the per-particle sums of their pair terms' magnitudes (docs/wcsph.md: float is
-///    about 1e-6 off; a missing wall or a wrong term is off by 1e-2 and more). The rung's gate also names its model.
+///    kWcsphDensityRateTolerance of the per-particle sums of their pair terms' magnitudes (tests/test_wcsph.cpp holds
+///    the float rung's accelerations within 1e-5 on a released dam-mm column, and a model without its diffusion,
+///    its viscosity or its walls fails the gate on that state). The rung's gate also names its model.
 enum class Gate { naive, f64, wcsph };
 const char* gate_name(Gate gate);
 

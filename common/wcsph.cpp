@@ -102,12 +102,6 @@ void for_each_fluid_site(const Params& p, F&& f) {
 
 }  // namespace
 
-std::size_t wcsph_fluid_count(const Params& p) {
-  std::size_t n = 0;
-  for_each_fluid_site(p, [&](double, double) { ++n; });
-  return n;
-}
-
 template <class Real>
 ParticleState<Real> wcsph_initial_state(const Params& p) {
   const WcsphConstants c = wcsph_constants(p);

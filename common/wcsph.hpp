@@ -134,9 +134,6 @@ std::vector<double> wcsph_wall_positions(const Params& params);
 template <class Real>
 ParticleState<Real> wcsph_initial_state(const Params& params);
 
-/// The fluid particle count of a scene under wcsph, without placing anything.
-std::size_t wcsph_fluid_count(const Params& params);
-
 /// What one force pass computes for the fluid, and the walls' extrapolated state.
 template <class Real>
 struct WcsphRates {

@@ -63,9 +63,7 @@ class Wcsph : public StateVectorRung<Real> {
         }
       }
       // The density, advanced like the velocity: rho_half is the half-step value, rho the full-step estimate.
-      Real rho = s_.rho[i];
-      leapfrog_density(rho_half_[i], rho, s_.drho[i], dt, first);
-      s_.rho[i] = rho;
+      leapfrog_density(rho_half_[i], s_.rho[i], s_.drho[i], dt, first);
       if (walls && (x[0] < 0 || x[0] > 1 || x[1] < 0 || x[1] > 1)) {
         reflect_walls<Real>({{&x[0], &x[1]}, {&v[0], &v[1]}, {&vh[0], &vh[1]}});
         ++reflections_;
