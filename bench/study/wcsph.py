@@ -152,23 +152,38 @@ def worst_error(T, Z, table):
     return max(abs(interpolate(T, Z, t) / z - 1) for t, z in table if 0.8 <= t <= min(T[-1], 3.1))
 
 
+def ensemble(build, model, scene, depth, dp, seconds, frame_dt, tmp, members, label, columns):
+    """`members` runs of one case (the first unperturbed, the others perturbed by 1e-6 dp with seeds 1, 2, ...): the
+    frame times, per observables column one series per member, and the mean wall seconds of a run."""
+    series, cost = {c: [] for c in columns}, 0.0
+    for seed in range(members):
+        log(f"{label}: {model}, member {seed + 1} of {members}")
+        perturb = ["--perturb", "1e-6", "--seed", str(seed)] if seed else []
+        obs, _, summary = run(build, model, scene, depth, dp, seconds, frame_dt, tmp, perturb)
+        for c in columns:
+            series[c].append([r[c] for r in obs])
+        times = [r["t"] for r in obs]
+        cost += summary["wall_s"]
+    return times, series, cost / members
+
+
+def mean_of(series):
+    """The member-by-member mean of equally long series."""
+    return [sum(v) / len(series) for v in zip(*series)]
+
+
 def front(build, levels, members, tmp):
     series, summary_rows = [], []
     scale = math.sqrt(2 * G / MM_WIDTH)
     for N in levels:
         dp = MM_HEIGHT / N
         for model in COMPARED:
-            fronts, gauges, cost = [], [], 0.0
-            for seed in range(members):
-                log(f"dam-mm N = {N}: {model}, member {seed + 1} of {members}")
-                perturb = ["--perturb", "1e-6", "--seed", str(seed)] if seed else []
-                obs, _, summary = run(build, model, "dam-mm", MM_HEIGHT, dp, 3.2 / scale, 0.002, tmp, perturb)
-                T = [r["t"] * scale for r in obs]
-                fronts.append([r["x_max"] / MM_WIDTH for r in obs])
-                gauges.append([r["x_gauge"] / MM_WIDTH for r in obs])
-                cost += summary["wall_s"]
-            Z = [sum(z) / members for z in zip(*fronts)]
-            Zg = [sum(z) / members for z in zip(*gauges)]
+            times, runs, cost = ensemble(build, model, "dam-mm", MM_HEIGHT, dp, 3.2 / scale, 0.002, tmp, members,
+                                         f"dam-mm N = {N}", ("x_max", "x_gauge"))
+            T = [t * scale for t in times]
+            fronts = [[x / MM_WIDTH for x in run_] for run_ in runs["x_max"]]
+            gauges = [[x / MM_WIDTH for x in run_] for run_ in runs["x_gauge"]]
+            Z, Zg = mean_of(fronts), mean_of(gauges)
             series += [{"model": model, "N": N, "T": round(t, 4), "Z_mean": round(z, 4), "Z_min": round(min(zs), 4),
                         "Z_max": round(max(zs), 4), "Z_gauge_mean": round(zg, 4)}
                        for t, z, zs, zg in zip(T, Z, zip(*fronts), Zg)]
@@ -179,7 +194,7 @@ def front(build, levels, members, tmp):
                                  "error_koshizuka_oka": round(worst_error(T, Z, KOSHIZUKA_OKA), 4),
                                  "gauge_error_martin_moyce": round(worst_error(T, Zg, MARTIN_MOYCE), 4),
                                  "gauge_error_koshizuka_oka": round(worst_error(T, Zg, KOSHIZUKA_OKA), 4),
-                                 "wall_s": round(cost / members, 2)})
+                                 "wall_s": round(cost, 2)})
             log(f"  outside the band by {summary_rows[-1]['band_distance']:.1%} (gauge "
                 f"{summary_rows[-1]['band_distance_gauge']:.1%})")
     return series, summary_rows
@@ -207,18 +222,12 @@ def buchner(build, levels, members, tmp):
         dp = BUCHNER_DEPTH / N
         for model in COMPARED:
             runs = members if N == middle else 1
-            p1s, p2s, cost = [], [], 0.0
-            for seed in range(runs):
-                log(f"buchner N = {N}: {model}, member {seed + 1} of {runs}")
-                perturb = ["--perturb", "1e-6", "--seed", str(seed)] if seed else []
-                obs, _, summary = run(build, model, "buchner", BUCHNER_DEPTH, dp, 7.0 / scale, 0.02 / scale, tmp,
-                                      perturb)
-                ts = [r["t"] * scale for r in obs]
-                p1s.append([r["sensor_p1"] / unit for r in obs])
-                p2s.append([r["sensor_p2"] / unit for r in obs])
-                cost += summary["wall_s"]
-            P1 = [sum(p) / runs for p in zip(*p1s)]
-            P2 = [sum(p) / runs for p in zip(*p2s)]
+            times, sensors, cost = ensemble(build, model, "buchner", BUCHNER_DEPTH, dp, 7.0 / scale, 0.02 / scale,
+                                            tmp, runs, f"buchner N = {N}", ("sensor_p1", "sensor_p2"))
+            ts = [t * scale for t in times]
+            p1s = [[p / unit for p in run_] for run_ in sensors["sensor_p1"]]
+            p2s = [[p / unit for p in run_] for run_ in sensors["sensor_p2"]]
+            P1, P2 = mean_of(p1s), mean_of(p2s)
             series += [{"model": model, "N": N, "members": runs, "t_star": round(t, 4), "P1": round(a, 4),
                         "P1_min": round(min(a_), 4), "P1_max": round(max(a_), 4), "P2": round(b, 4),
                         "P2_min": round(min(b_), 4), "P2_max": round(max(b_), 4)}
@@ -227,7 +236,7 @@ def buchner(build, levels, members, tmp):
             late = [p for t, p in zip(ts, P2) if 4.6 <= t <= 7]
             summary_rows.append({"model": model, "N": N, "dp": round(dp, 6), "members": runs, **numbers,
                                  "P2_mean_4.6_7": round(sum(late) / len(late), 3) if late else float("nan"),
-                                 "wall_s": round(cost / runs, 2)})
+                                 "wall_s": round(cost, 2)})
             log(f"  impact t* {numbers['impact_t']}, peak {numbers['peak']} at {numbers['peak_t']}, plateau "
                 f"{numbers['plateau']}")
     exp1, exp2 = buchner_points()
