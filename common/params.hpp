@@ -43,7 +43,7 @@ inline constexpr double kMinSpacingRatio = 1;
 inline constexpr double kMaxSpacingRatio = 4;
 /// Under wcsph, R = h / dp: 1.5 by default (about 24 neighbours within the support 2h). The accepted range is
 /// where the consistent pressure gradient on a linear field is within 1% on square and hexagonal lattices
-/// (tests/test_wcsph.cpp; 1.3 gives 0.974 on a square lattice).
+/// (tests/test_wcsph.cpp; at 1.3 it is below 0.98 on a square lattice).
 inline constexpr double kWcsphSpacingRatio = 1.5;
 inline constexpr double kWcsphMinSpacingRatio = 1.4;
 inline constexpr double kWcsphMaxSpacingRatio = 2.5;

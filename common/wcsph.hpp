@@ -10,8 +10,8 @@
 //  - momentum: a_i = -sum_j m (p_i / rho_i^2 + p_j / rho_j^2 + Pi_ij) grad_i W_ij + g, with Monaghan's artificial
 //    viscosity Pi_ij = -alpha c0 h (v_ij . r_ij) / ((r^2 + 0.01 h^2) rho_ij) on approaching fluid pairs (--alpha);
 //    the walls are free-slip (no Pi_ij across a fluid-wall pair: with the wall at rest it would be a no-slip drag
-//    of order alpha c0 h, which made Buchner's front reach the far wall at t sqrt(g/H) = 2.58 instead of 2.4 at
-//    H / dp = 40);
+//    of order alpha c0 h, which made Buchner's front reach the far wall at t sqrt(g/H) = 2.58 instead of 2.41 at
+//    H / dp = 40, the experiment's being about 2.4; results/wcsph_trials/);
 //  - density: the continuity equation drho_i = sum_j m v_ij . grad_i W_ij, plus the delta-SPH diffusion of
 //    Fourtakas et al. (2019), 2 delta h c0 sum_j [(rho_j - rho_i) - rho0 g (y_i - y_j) / c0^2] F_ij m / rho_j
 //    (--delta; the hydrostatic part linearised, so no power per pair), between fluid particles only;
@@ -20,7 +20,7 @@
 //    fluid and at the walls: a free surface carries no tension, so a parcel that leaves the bulk (a splash, the film
 //    a falling column leaves on a wall, whose continuity density drops as it slides off the wall particles) does
 //    not pull on it (unclipped, a dam-mm run at 2a / dp = 80 blew up at t = 0.36 s when a two-particle film on the
-//    left wall reached rho = 120, p = -B; docs/wcsph.md);
+//    left wall reached rho = 119, p = -B; results/wcsph_trials/);
 //  - walls: layers of fixed particles outside the unit box (floor and side walls, ceil(2h / dp) deep), each given
 //    the pressure extrapolated from the fluid as in Adami, Hu & Adams (2012) and the density of that pressure;
 //  - time: the starter's leapfrog with the density advanced like the velocity, one force evaluation a step.

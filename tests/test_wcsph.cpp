@@ -79,7 +79,7 @@ TEST(WcsphKernel, PressureGradientIsWithinOnePercentOnBothLatticesAtTheDefaultRa
     EXPECT_GE(ratio, 0.99) << (hexagonal ? "hexagonal" : "square");
     EXPECT_LE(ratio, 1.01) << (hexagonal ? "hexagonal" : "square");
   }
-  // ... and across the accepted range, while below it (R = 1.3) the square lattice sees only 0.974 of it.
+  // ... and across the accepted range, while below it (R = 1.3) the square lattice sees less than 0.98 of it.
   for (double ratio : {kWcsphMinSpacingRatio, kWcsphMaxSpacingRatio})
     for (bool hexagonal : {false, true})
       EXPECT_GE(lattice_gradient_ratio(hexagonal, ratio), 0.99) << ratio << (hexagonal ? " hexagonal" : " square");
