@@ -61,7 +61,7 @@ target_link_libraries(sph_core PUBLIC OpenMP::OpenMP_CXX)
 # ---- the rung families' compiled code ----------------------------------------------------------------
 # The list family's Highway kernels, compiled for every x86-64 target and dispatched at run time
 # (variants/lists/simd_kernels.cpp). Every rung links this library; only the list family calls into it.
-add_library(sph_families STATIC variants/lists/simd_kernels.cpp)
+add_library(sph_families STATIC variants/lists/simd_kernels.cpp variants/lists/wcsph_kernels.cpp)
 target_link_libraries(sph_families PUBLIC sph_core hwy::hwy)
 
 # ---- the registry of rungs ---------------------------------------------------------------------------

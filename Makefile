@@ -27,7 +27,7 @@ comma := ,
 prepare = @mkdir -p $(OUT) $(FIG) && $(BUILD)/bin/sph-naive --list > $(OUT)/registry.tsv
 tables = tables in $(PAGES)
 
-.PHONY: all configure deps deps-plots test view movie plots sweep sweep-mpi headline spacing convergence bench accuracy validation validation-wcsph stability bench-physics \
+.PHONY: all configure deps deps-plots test view movie plots sweep sweep-mpi sweep-wcsph work-precision-models headline spacing convergence bench accuracy validation validation-wcsph stability bench-physics \
         bench-bbox bench-kdtree bench-evict bench-skin bench-balance bench-curves cachegrind-curves bench-boxsize cachegrind cachegrind-all \
         format clean help
 
@@ -74,7 +74,8 @@ draw = @if [ -e $(1) ]; then echo "$(PYTHON) $(2)"; $(PYTHON) $(2) || exit 1; \
         else echo "plots: no $(1), so not drawn"; fi
 plots: deps-plots
 	$(call draw,$(FROM)/sweep.csv,plots/ladder.py $(FROM)/sweep.csv --to $(TO))
-	$(call draw,$(FROM)/limit.csv,plots/limit.py $(FROM)/limit.csv -o $(TO)/limit.png)
+	$(call draw,$(FROM)/limit.csv,plots/limit.py $(FROM)/limit.csv \
+	  $(if $(wildcard $(FROM)/wcsph_limit.csv),--wcsph $(FROM)/wcsph_limit.csv) -o $(TO)/limit.png)
 	$(call draw,$(FROM)/accuracy.csv,plots/work_precision.py $(FROM)/accuracy.csv -o $(TO)/work_precision.png)
 	$(call draw,$(FROM)/accuracy_t0.03.csv,plots/work_precision.py $(FROM)/accuracy_t0.03.csv \
 	  -o $(TO)/work_precision_t0.03.png)
@@ -86,6 +87,8 @@ plots: deps-plots
 	$(call draw,$(FROM)/validation_rows/validation_dam_mm.csv,plots/validation.py $(FROM)/validation_rows \
 	  --to $(TO)/validation_rows)
 	$(call draw,$(FROM)/wcsph_still.csv,plots/wcsph.py $(FROM) --to $(TO))
+	$(call draw,$(FROM)/work_precision_models.csv,plots/work_precision_models.py $(FROM)/work_precision_models.csv \
+	  -o $(TO)/work_precision_models.png)
 	$(call draw,$(FROM)/cachegrind/summary.csv,plots/cachegrind.py $(FROM)/cachegrind/summary.csv \
 	  -o $(TO)/cachegrind.png)
 	$(call draw,$(FROM)/convergence.csv,plots/convergence.py $(FROM)/convergence.csv -o $(TO)/convergence.png)
@@ -235,6 +238,41 @@ convergence: all deps-plots
 	  --registry $(OUT)/registry.tsv --csv $(OUT)/convergence.csv --readme $(PAGES)
 	$(PYTHON) plots/convergence.py $(OUT)/convergence.csv --registry $(OUT)/registry.tsv -o $(FIG)/convergence.png
 	@echo "$@: $(tables), figures $(FIG)/convergence{,_order}.png, data in $(OUT)/convergence.csv"
+
+## make sweep-wcsph: the second physics model at the machine's limit: its reference rung (WCSPH) and its list rungs
+##             (WcsphSimd, WcsphPar) on the dam in motion (warmed 0.05 s by WcsphPar) at 67,600, 270,400 and 1,081,600
+##             fluid particles, cores calibrated next to every point as SWEEP=large does: OUT/wcsph_limit.{json,csv},
+##             wcsph_limit_probe.json, wcsph_limit_cores.json, the wcsph-limit table, FIG/limit.png redrawn with both
+##             models (about 15 minutes on 2 cores; WCSPH_LIMIT_SIZES, WCSPH_LIMIT_RUNGS, WCSPH_LIMIT_REPS)
+WCSPH_LIMIT_SIZES ?= 0.0028846,0.0014423,0.00072115
+WCSPH_LIMIT_RUNGS ?= wcsph,wcsphsimd,wcsphpar
+WCSPH_LIMIT_REPS  ?= 3
+WCSPH_LIMIT_WARM  ?= 0.05
+WCSPH_LIMIT_OUT   ?= $(OUT)/wcsph_limit
+sweep-wcsph: all deps-plots
+	$(prepare)
+	$(BUILD)/bin/sph_probe --core=0 > $(WCSPH_LIMIT_OUT)_probe.json
+	$(BUILD)/bin/sph_probe --core=1 >> $(WCSPH_LIMIT_OUT)_probe.json || true
+	SPH_CALIBRATION_OUT=$(WCSPH_LIMIT_OUT)_cores.json $(BUILD)/bin/sph_bench --physics=wcsph \
+	  --sizes=$(WCSPH_LIMIT_SIZES) --rungs=$(WCSPH_LIMIT_RUNGS) --progress --calibrate --pin-core=fastest \
+	  --warm-seconds=$(WCSPH_LIMIT_WARM) --window=40 \
+	  --benchmark_repetitions=$(WCSPH_LIMIT_REPS) --benchmark_report_aggregates_only=true \
+	  --benchmark_min_time=$(LIMIT_MIN_TIME) \
+	  --benchmark_enable_random_interleaving=true --benchmark_context=repetitions=$(WCSPH_LIMIT_REPS) \
+	  --benchmark_out=$(WCSPH_LIMIT_OUT).json --benchmark_out_format=json
+	$(STUDY).wcsph_limit $(WCSPH_LIMIT_OUT).json --probe $(WCSPH_LIMIT_OUT)_probe.json \
+	  --cores $(WCSPH_LIMIT_OUT)_cores.json --csv $(WCSPH_LIMIT_OUT).csv --readme $(PAGES)
+	@if [ -e $(LIMIT_OUT).csv ]; then $(PYTHON) plots/limit.py $(LIMIT_OUT).csv --wcsph $(WCSPH_LIMIT_OUT).csv \
+	  --registry $(OUT)/registry.tsv -o $(FIG)/limit.png; else echo "$@: no $(LIMIT_OUT).csv (make sweep SWEEP=large), so limit.png not redrawn"; fi
+	@echo "$@: the wcsph-limit table in $(PAGES), data in $(WCSPH_LIMIT_OUT).* and $(WCSPH_LIMIT_OUT)_*.json"
+
+## make work-precision-models: speed against error across the two models, from what validation-wcsph, sweep SWEEP=large
+##             and sweep-wcsph measured (runs nothing): OUT/work_precision_models.csv, the models-cost table and the
+##             front page's sentence, FIG/work_precision_models.png. MODELS_FROM: the folder holding those results (default OUT)
+work-precision-models: deps-plots
+	@mkdir -p $(OUT) $(FIG)
+	$(STUDY).models_cost $(or $(MODELS_FROM),$(OUT)) --csv $(OUT)/work_precision_models.csv --readme $(PAGES)
+	$(PYTHON) plots/work_precision_models.py $(OUT)/work_precision_models.csv -o $(FIG)/work_precision_models.png
 
 ## make sweep-mpi: the MPI rung (sph-mpi under mpirun, one thread per rank) at 1-4 ranks, strong scaling at each
 ##                 MPI_SIZES h and weak scaling from MPI_WEAK_H, beside its twin IdOrder and SimdPar on 1 and 2

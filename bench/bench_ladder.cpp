@@ -12,7 +12,11 @@
 //                       [--max-threads=N] [--max-step-seconds=S] [--scene=dam] [--progress]
 //                       [--calibrate] [--pin-core=K|fastest] [--warm-rung=static] [--warm-seconds=0.1] [--skin=S]
 //                       [--box-scale=S] [--spacing-ratio=R] [--leaf-size=L] [--evict-every=K] [--evict-margin=M]
-//                       [Google Benchmark flags]
+//                       [--physics=starter|wcsph] [Google Benchmark flags]
+// --physics: which model's rungs are timed (their gate's model; default starter). Under wcsph, h is the smoothing
+// length (the spacing h / 1.5 unless --spacing-ratio is given), dt the model's default (c0 dt / h = 0.2), the warm-up
+// WcsphPar's unless --warm-rung is given, n the fluid particles (the wall particles are reported beside it), and the
+// neighbours those within the support 2h.
 // --scene: any scene of --help (default dam, the report's workload); e.g. dam-mm, a small fluid body,
 // for BBox against NoState.
 // --calibrate: each core's one-thread rate (NoState, pinned) before and after, in the JSON context and in
@@ -47,6 +51,7 @@
 #include "common/registry.hpp"
 #include "common/scene.hpp"
 #include "common/validate.hpp"
+#include "common/wcsph.hpp"
 #include "variants/grids/box_pairs.hpp"
 #include "variants/lists/simd_kernels.hpp"
 
@@ -77,6 +82,9 @@ struct Options {
   std::string warm_rung = "static";      // --warm-rung: the rung that warms the dam up before timing
   double warm_seconds = kWarmupSeconds;  // --warm-seconds: how long it falls before timing
   std::string fault_rung;                // --fault=RUNG (a test hook): RUNG is built with h 1% too large
+  Model physics = Model::starter;        // --physics: whose rungs, and the workload's model
+  bool warm_rung_given = false;
+  bool spacing_ratio_given = false;
   // The rung options (set_rung_option): --skin, --box-scale, --spacing-ratio, --leaf-size, --evict-every,
   // --evict-margin. Only those fields are read.
   Params rung;
@@ -161,7 +169,7 @@ std::size_t& benchmark_point_count() {
 struct Workload {
   Params params;
   ParticleState<float> start;
-  double neighbours_per_particle = 0;       // others within h, on average (each pair counted for both)
+  double neighbours_per_particle = 0;       // others within h (wcsph: 2h), on average (each pair counted for both)
   double grid_candidates_per_particle = 0;  // pairs the half-shell over h-boxes tests, counted for both
 };
 
@@ -170,7 +178,10 @@ struct Workload {
 /// against the work the physics needs.
 void count_neighbours(Workload& w) {
   const std::size_t n = w.start.n;
-  w.neighbours_per_particle = static_cast<double>(find_neighbours(w.start, w.params.h).neighbours.size()) / n;
+  const bool wcsph = w.params.model == Model::wcsph;
+  const float support = wcsph ? 2 * w.params.h : w.params.h;
+  w.neighbours_per_particle = static_cast<double>(find_neighbours(w.start, support).neighbours.size()) / n;
+  if (wcsph) return;  // the report's half-shell is the starter's traversal
   const GridGeometry grid(w.params.grid_box_side());
   struct BoxCounts {
     std::vector<std::size_t> of;
@@ -194,13 +205,21 @@ const Workload& workload(float h, const Options& options) {
     slot->params.evict_every = options.rung.evict_every;
     slot->params.evict_margin = options.rung.evict_margin;
     slot->params.spacing_ratio = options.rung.spacing_ratio;
+    if (options.physics == Model::wcsph) {
+      slot->params.use_wcsph();  // the model's spacing ratio and its default dt at this h
+      if (options.spacing_ratio_given) {
+        slot->params.spacing_ratio = options.rung.spacing_ratio;
+        slot->params.dt = static_cast<float>(wcsph_default_dt(slot->params));
+      }
+    }
 #pragma omp parallel
     pin_to(-1);  // the warm-up runs on every core, whatever the last point was pinned to
     // Static on every core: all parallel rungs give the same bits at any thread count, so the warm state
     // is the same on every machine, and large sizes warm up in parallel.
     omp_set_num_threads(machine_processors());
-    std::unique_ptr<Simulation<float>> warm =
-        find_rung_entry(options.warm_rung).make_float(RungConfig{slot->params, 0});
+    const std::string& warm_rung =
+        options.physics == Model::wcsph && !options.warm_rung_given ? std::string("wcsphpar") : options.warm_rung;
+    std::unique_ptr<Simulation<float>> warm = find_rung_entry(warm_rung).make_float(RungConfig{slot->params, 0});
     warm->load(initial_state<float>(slot->params));
     PhaseTimes ignored;
     const long long steps = static_cast<long long>(options.warm_seconds / static_cast<double>(slot->params.dt) + 0.5);
@@ -399,7 +418,9 @@ void run_window(benchmark::State& bench, const RungEntry& entry, float h, int th
     bench.counters["capacity_rate"] = capacity;
   }
   bench.counters["neighbours_per_particle"] = w.neighbours_per_particle;
-  bench.counters["grid_candidates_per_particle"] = w.grid_candidates_per_particle;
+  if (w.params.model == Model::starter) bench.counters["grid_candidates_per_particle"] = w.grid_candidates_per_particle;
+  if (const auto walls = sim->counters(); walls.count("wall_particles") > 0)
+    bench.counters["wall_particles"] = walls.at("wall_particles");
   bench.counters["threads"] = threads;
   bench.counters["h"] = h;
   bench.counters["dt"] = w.params.dt;
@@ -461,6 +482,7 @@ Options parse_options(int& argc, char** argv) {
     try {
       if (equals != std::string::npos && set_rung_option(o.rung, arg.substr(0, equals), arg.substr(equals + 1))) {
         // a rung option, parsed and checked as the simulators do
+        if (arg.rfind("--spacing-ratio=", 0) == 0) o.spacing_ratio_given = true;
       } else if (arg.rfind("--sizes=", 0) == 0) {
         o.sizes.clear();
         for (const std::string& s : split(value("--sizes=")))
@@ -492,8 +514,16 @@ Options parse_options(int& argc, char** argv) {
                        omp_get_num_procs());
           std::exit(2);
         }
+      } else if (arg.rfind("--physics=", 0) == 0) {
+        const std::string v = value("--physics=");
+        if (v != "starter" && v != "wcsph") {
+          std::fprintf(stderr, "sph_bench: error: --physics got '%s'; accepted: starter, wcsph\n", v.c_str());
+          std::exit(2);
+        }
+        o.physics = v == "wcsph" ? Model::wcsph : Model::starter;
       } else if (arg.rfind("--warm-rung=", 0) == 0) {
         o.warm_rung = value("--warm-rung=");
+        o.warm_rung_given = true;
         find_rung(o.warm_rung);  // throws, naming the known rungs
       } else if (arg.rfind("--fault=", 0) == 0) {
         o.fault_rung = value("--fault=");
@@ -511,6 +541,11 @@ Options parse_options(int& argc, char** argv) {
     }
   }
   argc = kept;
+  if (o.warm_rung_given && gate_model(find_rung(o.warm_rung).gate) != o.physics) {
+    std::fprintf(stderr, "sph_bench: error: --warm-rung=%s is a rung of the other physics model than --physics=%s\n",
+                 o.warm_rung.c_str(), model_name(o.physics));
+    std::exit(2);
+  }
   if (o.window < 1) {
     std::fprintf(stderr, "sph_bench: error: --window must be >= 1\n");
     std::exit(2);
@@ -530,7 +565,7 @@ int main(int argc, char** argv) {
   const int max_threads = options.max_threads > 0 ? options.max_threads : processors;
   std::vector<const RungEntry*> selected;
   for (const RungEntry& entry : all_rungs()) {  // entries of the static table: their addresses stay valid
-    if (gate_model(entry.info->gate) != Model::starter) continue;  // the wcsph model's rungs: issue 26
+    if (gate_model(entry.info->gate) != options.physics) continue;  // --physics: one model's rungs
     if (options.rungs.empty() ||
         std::find(options.rungs.begin(), options.rungs.end(), entry.info->ident) != options.rungs.end())
       selected.push_back(&entry);
@@ -573,10 +608,15 @@ int main(int argc, char** argv) {
   benchmark::AddCustomContext("evict_every", std::to_string(options.rung.evict_every));
   benchmark::AddCustomContext("evict_margin", std::to_string(options.rung.evict_margin));
   benchmark::AddCustomContext("spacing_ratio", std::to_string(options.rung.spacing_ratio));
-  benchmark::AddCustomContext("workload",
-                              std::string(scene_name(options.scene)) + ", dt = 1e-4 * min(1, h / 1e-2), warmed " +
-                                  std::to_string(options.warm_seconds).substr(0, 5) + " s by " + options.warm_rung +
-                                  ", window of " + std::to_string(options.window) + " steps, no output");
+  const std::string warm_rung =
+      options.physics == Model::wcsph && !options.warm_rung_given ? "wcsphpar" : options.warm_rung;
+  benchmark::AddCustomContext("physics", model_name(options.physics));
+  benchmark::AddCustomContext(
+      "workload",
+      std::string(scene_name(options.scene)) +
+          (options.physics == Model::wcsph ? ", wcsph, dt = 0.2 h / c0" : ", dt = 1e-4 * min(1, h / 1e-2)") +
+          ", warmed " + std::to_string(options.warm_seconds).substr(0, 5) + " s by " + warm_rung + ", window of " +
+          std::to_string(options.window) + " steps, no output");
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   if (options.calibrate) {

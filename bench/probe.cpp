@@ -7,7 +7,9 @@
 // array that fits the core's caches (16,900 records of 16 bytes, the neighbours of each lane within 128 slots of
 // it, as a sorted list's are): ns per float fetched by the vector gather instruction (Highway's GatherIndex,
 // this machine's best target), and ns per 16-byte record fetched by one vector load. Best of 7 passes each.
-// Prints one JSON object.
+// And the core's measured float FMA peak: 12 independent chains of vector multiply-adds on registers (enough to
+// cover the FMA latency on every target), in GFLOP/s counting an FMA as two flops (the wcsph rungs' fraction of peak,
+// docs/wcsph_limit.md). Prints one JSON object.
 //
 //   build/bin/sph_probe [--core=K]
 #undef HWY_TARGET_INCLUDE
@@ -58,6 +60,24 @@ float RecordSum(const float* HWY_RESTRICT records, const std::int32_t* HWY_RESTR
 #endif
 }
 
+// `rounds` x 12 independent vector FMA chains; returns the sum (so nothing is optimised away) and sets `flops`.
+float FmaChains(std::size_t rounds, double* flops) {
+  const hn::ScalableTag<float> d;
+  const auto a = hn::Set(d, 0.999999f), b = hn::Set(d, 1e-7f);
+  auto c0 = hn::Set(d, 1.0f), c1 = c0, c2 = c0, c3 = c0, c4 = c0, c5 = c0;
+  auto c6 = c0, c7 = c0, c8 = c0, c9 = c0, c10 = c0, c11 = c0;
+  for (std::size_t r = 0; r < rounds; ++r) {
+    c0 = hn::MulAdd(c0, a, b), c1 = hn::MulAdd(c1, a, b), c2 = hn::MulAdd(c2, a, b), c3 = hn::MulAdd(c3, a, b);
+    c4 = hn::MulAdd(c4, a, b), c5 = hn::MulAdd(c5, a, b), c6 = hn::MulAdd(c6, a, b), c7 = hn::MulAdd(c7, a, b);
+    c8 = hn::MulAdd(c8, a, b), c9 = hn::MulAdd(c9, a, b), c10 = hn::MulAdd(c10, a, b), c11 = hn::MulAdd(c11, a, b);
+  }
+  *flops = 2.0 * 12 * static_cast<double>(hn::Lanes(d)) * static_cast<double>(rounds);
+  const auto sum =
+      hn::Add(hn::Add(hn::Add(c0, c1), hn::Add(c2, c3)),
+              hn::Add(hn::Add(hn::Add(c4, c5), hn::Add(c6, c7)), hn::Add(hn::Add(c8, c9), hn::Add(c10, c11))));
+  return hn::GetLane(hn::SumOfLanes(d, sum));
+}
+
 const char* TargetName() { return hwy::TargetName(HWY_TARGET); }
 
 }  // namespace HWY_NAMESPACE
@@ -68,6 +88,7 @@ HWY_AFTER_NAMESPACE();
 namespace probe {
 HWY_EXPORT(GatherSum);
 HWY_EXPORT(RecordSum);
+HWY_EXPORT(FmaChains);
 HWY_EXPORT(TargetName);
 
 // Best of 7 passes of f(), in ns per fetched item.
@@ -136,11 +157,15 @@ int main(int argc, char** argv) {
     for (std::size_t r = 0; r < rounds; ++r)
       sink += HWY_DYNAMIC_DISPATCH(probe::RecordSum)(records.data(), index.data(), fetches);
   });
+  double fma_flops = 0;
+  const double fma_ns = probe::best_ns(1, [&] { sink += HWY_DYNAMIC_DISPATCH(probe::FmaChains)(1 << 24, &fma_flops); });
   std::printf(
       "{\"core\": %d, \"triad_GBps\": %.2f, \"copy_GBps\": %.2f, \"simd_target\": \"%s\", "
-      "\"gather_ns_per_float\": %.3f, \"load_ns_per_record\": %.3f, \"checksum\": %.1f}\n",
+      "\"gather_ns_per_float\": %.3f, \"load_ns_per_record\": %.3f, \"fma_peak_GFLOPs\": %.1f, "
+      "\"checksum\": %.1f}\n",
       core, 3.0 * n * sizeof(float) / best_triad / 1e9, 2.0 * n * sizeof(float) / best_copy / 1e9,
-      HWY_DYNAMIC_DISPATCH(probe::TargetName)(), gather_ns, record_ns, check + (sink > 0 ? 0.0 : 1.0));
+      HWY_DYNAMIC_DISPATCH(probe::TargetName)(), gather_ns, record_ns, fma_flops / fma_ns,
+      check + (sink > 0 ? 0.0 : 1.0));
   return 0;
 }
 #endif  // HWY_ONCE

@@ -19,10 +19,12 @@ inline double seconds_since(WallClock::time_point start) {
 /// pair loops; `integrate`: leapfrog and walls; `check`: the state check; `output`: frame export and writing.
 /// The MPI rung's communication: `halo`: the ghosts' fields sent to the ranks that read them, every step;
 /// `migrate`: at a list rebuild, the column counts, the slabs' rebalance and the particles moved to their owners.
-enum class Phase : std::size_t { bin, lists, density, force, integrate, check, output, halo, migrate, count };
+/// The wcsph model (common/wcsph.hpp): `density` is its equation of state, once per particle, and `walls` the wall
+/// particles' pressure, extrapolated from the fluid; `force` is the one pass over the fluid's neighbours.
+enum class Phase : std::size_t { bin, lists, density, force, integrate, check, output, halo, migrate, walls, count };
 
-inline constexpr const char* kPhaseNames[] = {"bin",   "lists",  "density", "force",  "integrate",
-                                              "check", "output", "halo",    "migrate"};
+inline constexpr const char* kPhaseNames[] = {"bin",   "lists",  "density", "force",   "integrate",
+                                              "check", "output", "halo",    "migrate", "walls"};
 
 struct PhaseTimes {
   std::array<double, static_cast<std::size_t>(Phase::count)> seconds{};

@@ -219,10 +219,11 @@ void force_pass(const ParticleState<Real>& s, const std::vector<Real>& walls, co
   out.wall_rho.assign(nw, rho0);
   std::vector<Real> p(n);  // the equation of state, once per particle
   for (std::size_t i = 0; i < n; ++i) p[i] = static_cast<Real>(tait_pressure(rho[i], c));
+  lap(Phase::density);
 
-    // The walls: Adami et al.'s extrapolation, p_w = [sum_f p_f W + g sum_f rho_f (y_f - y_w) W] / sum_f W over the
-    // fluid within 2h (the walls are at rest, so the wall's own acceleration drops out), clipped at zero like the
-    // fluid's (the hydrostatic term can be negative where the fluid above the wall thins out).
+  // The walls: Adami et al.'s extrapolation, p_w = [sum_f p_f W + g sum_f rho_f (y_f - y_w) W] / sum_f W over the
+  // fluid within 2h (the walls are at rest, so the wall's own acceleration drops out), clipped at zero like the
+  // fluid's (the hydrostatic term can be negative where the fluid above the wall thins out).
 #pragma omp parallel for schedule(static)
   for (std::size_t w = 0; w < nw; ++w) {
     Real sum_w = 0, sum_pw = 0, sum_head = 0;
@@ -242,7 +243,7 @@ void force_pass(const ParticleState<Real>& s, const std::vector<Real>& walls, co
       out.wall_rho[w] = static_cast<Real>(tait_density(pw, c));
     }
   }
-  lap(Phase::density);
+  lap(Phase::walls);
 
   // The fluid: momentum, continuity and diffusion in one pass over each particle's neighbours.
 #pragma omp parallel for schedule(static)

@@ -26,6 +26,7 @@
 //  - time: the starter's leapfrog with the density advanced like the velocity, one force evaluation a step.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <numbers>
@@ -125,6 +126,28 @@ inline double tait_elastic_energy(double rho, const WcsphConstants& c) {
   return ratio > 1 ? c.B / c.rho0 * (r2 * r2 * r2 / 6 + 1 / ratio - 7.0 / 6.0) : 0.0;
 }
 
+/// The density advanced like the velocity in the starter's leapfrog: `half` is the half-step value, `full` the
+/// full-step estimate (every wcsph rung's integrator).
+template <class Real>
+inline void leapfrog_density(Real& half, Real& full, Real rate, double dt, bool first) {
+  if (first) {
+    half = full + rate * dt / 2;
+    full = full + rate * dt;
+  } else {
+    half = half + rate * dt;
+    full = half + rate * dt / 2;
+  }
+}
+
+/// The step this state allows (the CFL and force conditions, kWcsphLimitCourant and kWcsphLimitForce), from the
+/// largest speed squared and acceleration squared over the fluid. The run's -t is fixed: a rung reports the
+/// smallest limit and the steps above it (counters dt_limit_min, steps_over_dt_limit_total).
+inline double wcsph_step_limit(const WcsphConstants& c, double largest_speed2, double largest_acceleration2) {
+  return std::min(
+      kWcsphLimitCourant * c.h / (c.c0 + std::sqrt(largest_speed2)),
+      largest_acceleration2 > 0 ? kWcsphLimitForce * std::sqrt(c.h / std::sqrt(largest_acceleration2)) : INFINITY);
+}
+
 /// The fixed wall particles of a scene: positions (x0, y0, x1, y1, ...), outside the unit box; none without walls.
 std::vector<double> wcsph_wall_positions(const Params& params);
 
@@ -149,7 +172,7 @@ struct WcsphRates {
 /// The reference force pass, O(n) with a cell grid of side 2h, OpenMP over particles (each particle sums its own
 /// neighbours in a fixed order, so the result does not depend on the thread count). `state` supplies x, v, rho
 /// (fluid); `walls` the wall positions in Real. Real = double is this model's ground truth. With a stopwatch, the
-/// grid is charged to `bin`, the equation of state and the walls' extrapolation to `density`, the fluid pass to
+/// grid is charged to `bin`, the equation of state to `density`, the walls' extrapolation to `walls`, the fluid pass to
 /// `force`.
 template <class Real>
 void wcsph_forces(const ParticleState<Real>& state, const std::vector<Real>& walls, const WcsphConstants& c,

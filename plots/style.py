@@ -24,12 +24,14 @@ plt.rcParams.update({"axes.grid": True, "grid.alpha": 0.3, "legend.fontsize": 7.
                      "figure.dpi": DPI})
 
 
-def arguments(doc, source, output):
+def arguments(doc, source, output, extra=None):
     """The command line of a figure script that draws one figure from one results file: SOURCE [--registry TSV]
-    -o OUTPUT (default `output`)."""
+    -o OUTPUT (default `output`); extra(parser), when given, adds the script's own options."""
     import argparse
     ap = argparse.ArgumentParser(description=doc, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument(source)
+    if extra:
+        extra(ap)
     ap.add_argument("--registry", help="the rung registry TSV (default: registry.tsv in the results folder)")
     ap.add_argument("-o", "--output", default=output, help=f"the figure (default {output})")
     return ap.parse_args()

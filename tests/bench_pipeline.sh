@@ -83,6 +83,47 @@ grep -q '| `nostate` |' "$work/README.md" || { echo "the limit table replaced th
 if "$build/bin/sph_bench" --pin-core=7 --benchmark_min_time=0.01 > /dev/null 2>&1; then echo "--pin-core=7 accepted"; exit 1; fi
 if "$build/bin/sph_bench" --warm-rung=bogus --benchmark_min_time=0.01 > /dev/null 2>&1; then echo "--warm-rung=bogus accepted"; exit 1; fi
 
+# The wcsph model's limit study (make sweep-wcsph) at tiny sizes: its rungs only, its workload (n fluid particles,
+# wall particles beside them), the CSV with phases timed apart and % of capacity, the table and targets, limit.png
+# with both models' panels; then speed against error across the models (make work-precision-models) from the curated
+# validation results with this run's rates. A starter rung under --physics=wcsph, or the other model's warm rung, is
+# refused before any work.
+echo '{"core": 0, "triad_GBps": 30.0, "copy_GBps": 30.0, "fma_peak_GFLOPs": 100.0, "checksum": 0}' > "$work/wprobe.json"
+SPH_CALIBRATION_OUT="$work/wcores.json" "$build/bin/sph_bench" --physics=wcsph --sizes=0.03,0.02 \
+  --rungs=wcsph,wcsphsimd,wcsphpar --window=4 --calibrate --pin-core=fastest --warm-seconds=0.005 \
+  --benchmark_min_time=0.01 --benchmark_repetitions=2 --benchmark_report_aggregates_only=true \
+  --benchmark_out="$work/wlimit.json" --benchmark_out_format=json > /dev/null 2> "$work/wlimit.log" \
+  || { echo "sph_bench --physics=wcsph failed"; tail -5 "$work/wlimit.log"; exit 1; }
+grep -q '"physics": "wcsph"' "$work/wlimit.json" || { echo "no physics in the context"; exit 1; }
+grep -q '"wall_particles"' "$work/wlimit.json" || { echo "no wall particles counted"; exit 1; }
+grep -q '"name": "nostate' "$work/wlimit.json" && { echo "a starter rung timed under --physics=wcsph"; exit 1; }
+printf '<!-- wcsph-limit-table:begin -->\n<!-- wcsph-limit-table:end -->\n<!-- wcsph-limit-targets-table:begin -->\n<!-- wcsph-limit-targets-table:end -->\n<!-- models-cost-table:begin -->\n<!-- models-cost-table:end -->\n<!-- models-cost-finding-table:begin -->\n<!-- models-cost-finding-table:end -->\n' > "$work/wcsph.md"
+study wcsph_limit "$work/wlimit.json" --probe "$work/wprobe.json" --cores "$work/wcores.json" \
+  --csv "$work/wcsph_limit.csv" --readme "$work/wcsph.md" > /dev/null
+awk -F, 'NR == 1 { for (i = 1; i <= NF; ++i) col[$i] = i }
+         NR > 1 && $col["rung"] == "wcsphpar" && $col["threads"] == 2 && $col["pct_of_capacity"] == "" { exit 1 }
+         NR > 1 && $col["rung"] == "wcsphsimd" && ($col["walls_ms_per_step"] == "" || $col["wall_particles"] == "") { exit 1 }' \
+  "$work/wcsph_limit.csv" || { echo "wcsph_limit.csv lacks % of capacity, the wall phase or the wall count"; exit 1; }
+grep -q "^- One thread, >= 20 M particle-steps/s" "$work/wcsph.md" || { echo "no wcsph targets line"; exit 1; }
+grep -q "^The wcsph model at the machine's limit" "$work/wcsph.md" || { echo "no wcsph targets summary"; exit 1; }
+/usr/bin/python3 "$src/plots/limit.py" "$work/limit.csv" --wcsph "$work/wcsph_limit.csv" --registry "$work/registry.tsv" \
+  -o "$work/plots/limit_both.png" > /dev/null || { echo "plots/limit.py --wcsph failed"; exit 1; }
+[ -s "$work/plots/limit_both.png" ] || { echo "missing limit.png with both models"; exit 1; }
+mkdir -p "$work/models"
+cp "$src"/results/wcsph_still.csv "$src"/results/wcsph_front_summary.csv "$work/models/"
+cp "$work/limit.csv" "$work/wcsph_limit.csv" "$work/models/"
+study models_cost "$work/models" --csv "$work/models/wp.csv" --readme "$work/wcsph.md" > /dev/null \
+  || { echo "study.models_cost failed"; exit 1; }
+grep -q "^wcsph,wcsph" "$work/models/wp.csv" && grep -q "^starter,simd" "$work/models/wp.csv" \
+  || { echo "models cost: a model's fast rung missing"; cat "$work/models/wp.csv"; exit 1; }
+grep -q "^Speed against error across the models" "$work/wcsph.md" || { echo "no models-cost sentence"; exit 1; }
+/usr/bin/python3 "$src/plots/work_precision_models.py" "$work/models/wp.csv" -o "$work/plots/wpm.png" > /dev/null
+[ -s "$work/plots/wpm.png" ] || { echo "missing work_precision_models.png"; exit 1; }
+if "$build/bin/sph_bench" --physics=wcsph --warm-rung=simdpar --benchmark_min_time=0.01 > /dev/null 2>&1; then
+  echo "--physics=wcsph --warm-rung=simdpar accepted"; exit 1; fi
+if "$build/bin/sph_bench" --physics=sph --benchmark_min_time=0.01 > /dev/null 2>&1; then
+  echo "--physics=sph accepted"; exit 1; fi
+
 # The skin study at a tiny size.
 for s in 0.2 0.5; do
   "$build/bin/sph_bench" --sizes=0.07 --rungs=verlet,simd --skin=$s --window=4 --benchmark_min_time=0.01 \

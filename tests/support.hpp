@@ -2,6 +2,7 @@
 #pragma once
 
 #include <gtest/gtest.h>
+#include <omp.h>
 #include <sys/wait.h>
 
 #include <cstdio>
@@ -18,6 +19,17 @@
 #include "common/scene.hpp"
 
 namespace sph::test {
+
+/// Restores the OpenMP thread count a test changed.
+class ThreadCount {
+ public:
+  ThreadCount() : saved_(omp_get_max_threads()) {}
+  ~ThreadCount() { omp_set_num_threads(saved_); }
+  void set(int threads) const { omp_set_num_threads(threads); }
+
+ private:
+  int saved_;
+};
 
 struct CommandResult {
   int exit_status = -1;  // the process's exit code; 128 + signal when it was killed

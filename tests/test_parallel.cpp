@@ -20,17 +20,6 @@ std::vector<std::string> parallel_idents() {
   return idents;
 }
 
-/// Restores the OpenMP thread count a test changed.
-class ThreadCount {
- public:
-  ThreadCount() : saved_(omp_get_max_threads()) {}
-  ~ThreadCount() { omp_set_num_threads(saved_); }
-  void set(int threads) const { omp_set_num_threads(threads); }
-
- private:
-  int saved_;
-};
-
 class Parallel : public ::testing::TestWithParam<std::string> {
  protected:
   [[nodiscard]] const RungEntry& entry() const { return rung_entry(GetParam()); }

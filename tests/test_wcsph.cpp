@@ -1,8 +1,11 @@
 // The wcsph model (common/wcsph.hpp): its operators on lattices, a still column, the float rung against the double
 // reference with controls that must fail, the neighbour set, and the command line's refusals.
+#include <omp.h>
+
 #include <cmath>
 #include <filesystem>
 #include <numbers>
+#include <optional>
 
 #include "common/observables.hpp"
 #include "common/validate.hpp"
@@ -160,15 +163,75 @@ ParticleState<float> released_column(const Params& p, int steps) {
   return convert_state<float>(state);
 }
 
-TEST(WcsphGate, FloatRungAgreesWithTheDoubleReferenceAndWrongTermsFail) {
+/// Every float rung of the model: the reference's float build and the list rungs (variants/wcsphsimd.cpp, ...).
+std::vector<std::string> wcsph_idents() {
+  std::vector<std::string> idents;
+  for (const RungEntry& entry : rungs_of(Model::wcsph)) idents.push_back(entry.info->ident);
+  return idents;
+}
+
+class WcsphRung : public ::testing::TestWithParam<std::string> {
+ protected:
+  [[nodiscard]] const RungEntry& entry() const { return rung_entry(GetParam()); }
+};
+
+TEST_P(WcsphRung, AgreesWithTheDoubleReferenceOnAReleasedColumn) {
   const Params p = wcsph_params(Scene::dam_mm, 0.02f);
   const ParticleState<float> moving = released_column(p, 1500);
-  auto sim = make_rung<float>(rung_entry("wcsph"), p);
+  auto sim = make_rung<float>(entry(), p);
   const SameStateErrors errors = gated_state_errors(Gate::wcsph, *sim, moving, p);
   EXPECT_TRUE(errors.pass()) << errors.describe();
   EXPECT_LT(errors.acceleration, 1e-5) << errors.describe();  // the margin the page states
+  EXPECT_LT(errors.density, 1e-5) << errors.describe();
+}
 
-  // Negative controls: the same state through a wrong model must fail the gate.
+TEST_P(WcsphRung, FindsEveryPairWithinTheSupport) {
+  const Params p = wcsph_params(Scene::dam_mm, 0.03f);
+  const ParticleState<float> moving = released_column(p, 800);
+  auto sim = make_rung<float>(entry(), p);
+  sim->load(moving);
+  EXPECT_EQ(sim->interacting_pairs(), brute_force_pairs(moving, 2 * p.h));
+}
+
+// The dam-mm column for 400 steps (the lists rebuilt on the way: the rebuild count is asserted where reported), with
+// the state compared bit for bit at 1-4 threads, and the step's rates gated against the reference at the end.
+TEST_P(WcsphRung, SameBitsAtOneToFourThreadsThroughRebuilds) {
+  const ThreadCount threads;
+  const Params p = wcsph_params(Scene::dam_mm, 0.03f);
+  std::optional<ParticleState<float>> first;
+  for (int t = 1; t <= 4; ++t) {
+    threads.set(t);
+    auto sim = make_rung<float>(entry(), p);
+    sim->load(initial_state<float>(p));
+    PhaseTimes times;
+    for (int step = 0; step < 400; ++step) ASSERT_FALSE(timed_step(*sim, step == 0, p.dt, times)) << step;
+    const Counters counters = sim->counters();
+    if (counters.count("rebuilds_total")) {
+      EXPECT_GT(counters.at("rebuilds_total"), 3) << "the lists were rebuilt";
+    }
+    ParticleState<float> state;
+    sim->store(state);
+    if (!first) {
+      first = state;
+      continue;
+    }
+    EXPECT_EQ(state.x, first->x) << t << " threads";
+    EXPECT_EQ(state.v, first->v) << t << " threads";
+    EXPECT_EQ(state.rho, first->rho) << t << " threads";
+    EXPECT_EQ(state.drho, first->drho) << t << " threads";
+    if (entry().info->kind == RungKind::serial) break;
+  }
+  auto sim = make_rung<float>(entry(), p);
+  const SameStateErrors errors = gated_state_errors(Gate::wcsph, *sim, *first, p);
+  EXPECT_TRUE(errors.pass()) << errors.describe();
+}
+
+INSTANTIATE_TEST_SUITE_P(Wcsph, WcsphRung, ::testing::ValuesIn(wcsph_idents()));
+
+// Negative controls: the same state through a wrong model must fail the gate.
+TEST(WcsphGate, WrongTermsFail) {
+  const Params p = wcsph_params(Scene::dam_mm, 0.02f);
+  const ParticleState<float> moving = released_column(p, 1500);
   auto rates_with = [&](const Params& wrong, bool walls) {
     ParticleState<float> got = moving;
     std::vector<float> wall_xy;
@@ -188,14 +251,6 @@ TEST(WcsphGate, FloatRungAgreesWithTheDoubleReferenceAndWrongTermsFail) {
   no_viscosity.alpha = 0;
   EXPECT_FALSE(rates_with(no_viscosity, true).pass()) << "artificial viscosity left out";
   EXPECT_FALSE(rates_with(p, false).pass()) << "walls left out";
-}
-
-TEST(WcsphGate, FindsEveryPairWithinTheSupport) {
-  const Params p = wcsph_params(Scene::dam_mm, 0.03f);
-  const ParticleState<float> moving = released_column(p, 800);
-  auto sim = make_rung<float>(rung_entry("wcsph"), p);
-  sim->load(moving);
-  EXPECT_EQ(sim->interacting_pairs(), brute_force_pairs(moving, 2 * p.h));
 }
 
 // ---- the command line ----------------------------------------------------------------------------------------

@@ -72,8 +72,7 @@ class Wcsph : public StateVectorRung<Real> {
       a2_max = std::max(a2_max, double(a[0]) * double(a[0]) + double(a[1]) * double(a[1]));
     }
     // The step this state allows (common/wcsph.hpp): the run's -t is fixed, so report when it was above it.
-    const double limit = std::min(kWcsphLimitCourant * c_.h / (c_.c0 + std::sqrt(v2_max)),
-                                  a2_max > 0 ? kWcsphLimitForce * std::sqrt(c_.h / std::sqrt(a2_max)) : INFINITY);
+    const double limit = wcsph_step_limit(c_, v2_max, a2_max);
     dt_limit_min_ = std::min(dt_limit_min_, limit);
     if (dt > limit) ++steps_over_limit_;
     watch.lap(Phase::integrate);
@@ -92,16 +91,6 @@ class Wcsph : public StateVectorRung<Real> {
   }
 
  private:
-  static void leapfrog_density(Real& half, Real& full, Real rate, double dt, bool first) {
-    if (first) {
-      half = full + rate * dt / 2;
-      full = full + rate * dt;
-    } else {
-      half = half + rate * dt;
-      full = half + rate * dt / 2;
-    }
-  }
-
   WcsphConstants c_;
   std::vector<Real> walls_;
   std::vector<Real> rho_half_;

@@ -152,6 +152,30 @@ def findings(points, rungs, sizes, one_thread, capacity, bandwidth, record_ns=No
     return out
 
 
+def rate_table(points, rungs, sizes, one_thread, capacity, tail, extra):
+    """The limit tables' rows: M particle-steps/s per rung (and thread count) and n, parallel points with % of
+    capacity, then the columns `tail` filled by extra(the rung's point at its largest n)."""
+    head = " | ".join(f"n = {n:,}" for n in sizes)
+    lines = [f"| rung | {head} | " + " | ".join(tail) + " |", "|---" * (len(sizes) + 1 + len(tail)) + "|"]
+    for r in rungs:
+        for t in sorted({t for rr, t, _ in points if rr == r}):
+            cells, last = [], None
+            for n in sizes:
+                b = points.get((r, t, n))
+                if not b:
+                    cells.append("-")
+                    continue
+                last = b
+                cell = f"{b['particle_steps_per_s'] / 1e6:.1f}"
+                if t > 1 and (r, n) in one_thread:
+                    cell += f" ({100 * efficiency(b, one_thread[(r, n)], capacity):.0f}%)"
+                cells.append(cell)
+            label = f"`{r}`" + (f", {t} threads" if t > 1 else "")
+            lines.append(f"| {label} | " + " | ".join(cells) + " | " + " | ".join(extra(last) if last else
+                                                                                ["-"] * len(tail)) + " |")
+    return lines
+
+
 def target_lines(lines, points, sizes, ctx):
     """The front page's short form: the one-thread target and the 2-thread target of the rung fastest on one
     thread at the largest n, as the findings state them, with the run's provenance."""
@@ -162,15 +186,16 @@ def target_lines(lines, points, sizes, ctx):
              f"{ctx.get('date', '')[:10]}, this VM; [docs/limit.md](docs/limit.md) has the table):"] + picked)
 
 
-def main():
-    ap = cli.parser(__doc__)
+def read_run(doc):
+    """A limit study's command line (JSON --probe --cores --csv --readme) and what it names: (args, context,
+    points, skipped, probes, cores)."""
+    ap = cli.parser(doc)
     ap.add_argument("json")
     ap.add_argument("--probe", required=True)
     ap.add_argument("--cores", required=True)
     ap.add_argument("--csv", required=True)
     add_pages_argument(ap)
     args = ap.parse_args()
-
     ctx, points, skipped = load(args.json)
     if not points:
         sys.exit(f"{args.json}: no median results in it")
@@ -178,6 +203,11 @@ def main():
         probes = [json.loads(line) for line in f if line.strip()]
     with open(args.cores) as f:
         cores = json.load(f)
+    return args, ctx, points, skipped, probes, cores
+
+
+def main():
+    args, ctx, points, skipped, probes, cores = read_run(__doc__)
     before, after = cores["core_rates_before"], cores["core_rates_after"]
     rates = [(a + b) / 2 for a, b in zip(before, after)]
     one_core = ctx.get("one_thread_core", "any")
@@ -232,35 +262,15 @@ def main():
 
     # The table: M particle-steps/s per rung and n (one thread on the faster core; parallel rungs also on
     # every core, with % of capacity).
-    head = " | ".join(f"n = {n:,}" for n in sizes)
-    lines = [f"| rung | {head} | candidates per particle | ns per pair | rebuilds per step | bytes per particle |",
-             "|---" * (len(sizes) + 5) + "|"]
-    for r in rungs:
-        for t in sorted({t for rr, t, _ in points if rr == r}):
-            cells, last = [], None
-            for n in sizes:
-                b = points.get((r, t, n))
-                if not b:
-                    cells.append("-")
-                    continue
-                last = b
-                rate = b["particle_steps_per_s"]
-                cell = f"{rate / 1e6:.1f}"
-                if t > 1 and (r, n) in one_thread:
-                    cell += f" ({100 * efficiency(b, one_thread[(r, n)], capacity):.0f}%)"
-                cells.append(cell)
-            extra = []
-            if last:
-                candidates = last.get("listed_per_particle", last.get("grid_candidates_per_particle", 0))
-                extra.append(f"{candidates:.1f}")
-                per_pair = 1e9 / last["particle_steps_per_s"] / max(last.get("neighbours_per_particle", 1), 1e-9)
-                extra.append(f"{per_pair:.1f}")
-                extra.append(f"{last['rebuilds_per_step']:.3f}" if "rebuilds_per_step" in last else "-")
-                extra.append(f"{last['bytes_per_particle']:.0f}" if "bytes_per_particle" in last else "-")
-            else:
-                extra = ["-"] * 4
-            label = f"`{r}`" + (f", {t} threads" if t > 1 else "")
-            lines.append(f"| {label} | " + " | ".join(cells) + " | " + " | ".join(extra) + " |")
+    def extra(last):
+        candidates = last.get("listed_per_particle", last.get("grid_candidates_per_particle", 0))
+        per_pair = 1e9 / last["particle_steps_per_s"] / max(last.get("neighbours_per_particle", 1), 1e-9)
+        return [f"{candidates:.1f}", f"{per_pair:.1f}",
+                f"{last['rebuilds_per_step']:.3f}" if "rebuilds_per_step" in last else "-",
+                f"{last['bytes_per_particle']:.0f}" if "bytes_per_particle" in last else "-"]
+
+    lines = rate_table(points, rungs, sizes, one_thread, capacity,
+                       ["candidates per particle", "ns per pair", "rebuilds per step", "bytes per particle"], extra)
     best = max(((b["particle_steps_per_s"], r, n) for (r, t, n), b in points.items() if t == 1))
     lines.append("")
     lines.append(

@@ -106,24 +106,11 @@ class ListRung final : public Simulation<float> {
   }
 
   void store(ParticleState<float>& out) const override {
-    const SoaParticles& p = current_;
-    out.resize(p.n);
+    store_particles(current_, out);
     out.mass = mass_;
-    for (std::size_t s = 0; s < p.n; ++s) {
-      const std::uint32_t i = p.ids[s];
-      out.x[2 * i] = p.x[s], out.x[2 * i + 1] = p.y[s];
-      out.v[2 * i] = p.vx[s], out.v[2 * i + 1] = p.vy[s];
-      out.vh[2 * i] = p.vxh[s], out.vh[2 * i + 1] = p.vyh[s];
-      out.a[2 * i] = p.ax[s], out.a[2 * i + 1] = p.ay[s];
-      out.rho[i] = p.rho[s];
-    }
   }
 
-  void positions(std::vector<float>& xy) const override {
-    const SoaParticles& p = current_;
-    xy.resize(2 * p.n);
-    for (std::size_t s = 0; s < p.n; ++s) xy[2 * p.ids[s]] = p.x[s], xy[2 * p.ids[s] + 1] = p.y[s];
-  }
+  void positions(std::vector<float>& xy) const override { store_positions(current_, xy); }
 
   [[nodiscard]] std::vector<std::pair<std::uint32_t, std::uint32_t>> interacting_pairs() override {
     if (skin_.needs_rebuild(largest_displacement2_)) untimed([&](PhaseStopwatch& watch) { rebuild(watch); });

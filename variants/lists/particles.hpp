@@ -89,6 +89,25 @@ inline void load_particle(SoaParticles& p, std::size_t s, const ParticleState<fl
   p.rho[s] = state.rho[i];
 }
 
+/// The owned particles [0, p.n) into a state in original order (every field but the density rate).
+inline void store_particles(const SoaParticles& p, ParticleState<float>& out) {
+  out.resize(p.n);
+  for (std::size_t s = 0; s < p.n; ++s) {
+    const std::uint32_t i = p.ids[s];
+    out.x[2 * i] = p.x[s], out.x[2 * i + 1] = p.y[s];
+    out.v[2 * i] = p.vx[s], out.v[2 * i + 1] = p.vy[s];
+    out.vh[2 * i] = p.vxh[s], out.vh[2 * i + 1] = p.vyh[s];
+    out.a[2 * i] = p.ax[s], out.a[2 * i + 1] = p.ay[s];
+    out.rho[i] = p.rho[s];
+  }
+}
+
+/// The owned particles' positions in original order (a frame of the output file).
+inline void store_positions(const SoaParticles& p, std::vector<float>& xy) {
+  xy.resize(2 * p.n);
+  for (std::size_t s = 0; s < p.n; ++s) xy[2 * p.ids[s]] = p.x[s], xy[2 * p.ids[s] + 1] = p.y[s];
+}
+
 /// The state check's failure with the smallest original index among the particles [0, p.n) (those the filter flags,
 /// when one is given), as a rung that checks in original order reports it, whatever order the slots are in.
 inline std::optional<CheckFailure> first_failure(const SoaParticles& p, const CheckLimits& limits,
