@@ -47,6 +47,9 @@ def main():
     else:
         fig, ax = plt.subplots(figsize=(8, 5.2))
     rungs, idents, sizes = draw_rates(ax, rows, args.registry, args.csv)
+    # Log axes before any limit is set: a top set on the linear axes left a bottom at or below zero, which the log
+    # scale then collapsed (every point drawn at the top edge, as the figure was until this was fixed).
+    style.logxy(ax, ylabel="M particle-steps / s")
     roof, per_step = style.number(rows[0]["roof_M_particle_steps_per_s"]), rows[0]["roof_bytes_per_particle_step"]
     if roof == roof:  # no SIMD rows: no roof
         ax.axhline(roof, color="black", linewidth=1.5)
@@ -56,7 +59,6 @@ def main():
     for level, text in ((50, "target: 50 M/s per core"), (100, "100 M/s")):
         ax.axhline(level, color="grey", linestyle=":", linewidth=1)
         ax.text(sizes[-1], level * 1.04, text, fontsize=8, ha="right", color="grey")
-    style.logxy(ax, ylabel="M particle-steps / s")
     ax.set_title("Dam break in motion: every rung against the targets and the memory roof\n"
                  f"(one thread on the faster core; dashed: all cores; commit {rows[0].get('git_commit', '?')})")
     if wcsph:

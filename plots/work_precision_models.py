@@ -37,8 +37,9 @@ def main():
         style.logxy(ax, xlabel="seconds on one core (fastest rung)", ylabel="error")
         ax.set_title(title, fontsize=9)
         ax.legend(fontsize=8)
-    fig.suptitle("Speed against error across the models (each run costed at its model's fastest one-thread rate; "
-                 f"{rows[0].get('provenance', '')})", fontsize=9)
+    fig.suptitle("Speed against error across the models: each run costed at its model's fastest one-thread rate\n"
+                 f"(errors: {rows[0].get('provenance', '')}; rates: "
+                 + "; ".join(sorted({r.get('rate_provenance', '?') for r in rows})) + ")", fontsize=9)
     style.save(fig, args.output)
 
 

@@ -69,8 +69,10 @@ def main():
     folder = args.results.rstrip("/")
     still = csvfiles.read(f"{folder}/wcsph_still.csv")
     front = csvfiles.read(f"{folder}/wcsph_front_summary.csv")
-    tables = {"starter": rates(csvfiles.read(f"{folder}/limit.csv"), FAST["starter"]),
-              "wcsph": rates(csvfiles.read(f"{folder}/wcsph_limit.csv"), FAST["wcsph"])}
+    limit_rows = {"starter": csvfiles.read(f"{folder}/limit.csv"), "wcsph": csvfiles.read(f"{folder}/wcsph_limit.csv")}
+    tables = {m: rates(rows, FAST[m]) for m, rows in limit_rows.items()}
+    rates_from = {m: f"commit `{rows[0].get('git_commit', '?')}`, {rows[0].get('date', '')[:10]}"
+                  for m, rows in limit_rows.items() if rows}
     for model, table in tables.items():
         if not table:
             sys.exit(f"study.models_cost: no one-thread rate of {' or '.join(FAST[model])} in {folder}")
@@ -97,8 +99,9 @@ def main():
     fast = {m: "/".join(sorted({rung for _, _, rung in t})) for m, t in tables.items()}
     for row in out:
         row["fast_rung"] = fast[row["model"]]
+        row["rate_provenance"] = rates_from[row["model"]]
     cols = ["model", "fast_rung", "case", "N", "n", "particle_steps", "rate_M_per_s", "seconds_one_core", "error",
-            "error_against", "provenance"]
+            "error_against", "provenance", "rate_provenance"]
     csvfiles.write(args.csv, out, cols)
     print(f"wrote {args.csv}")
 
@@ -111,7 +114,7 @@ def main():
                   "T = 0.8-3.1. Cost: the run's particle-steps over its model's fastest one-thread rate "
                   "(interpolated in n, held outside the sweeps' sizes). Sources: "
                   + "; ".join(sorted({row["provenance"] for row in out}))
-                  + "; rates from limit.csv and wcsph_limit.csv (the rung names in the table)."]
+                  + f"; rates from limit.csv ({rates_from['starter']}) and wcsph_limit.csv ({rates_from['wcsph']})."]
     finding = [sentence(out)]
     if args.readme:
         splice(args.readme, "models-cost", "\n".join(lines), "Speed against error across the models",
