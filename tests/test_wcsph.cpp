@@ -11,6 +11,7 @@
 #include "common/validate.hpp"
 #include "common/wcsph.hpp"
 #include "support.hpp"
+#include "variants/lists/wcsph_kernels.hpp"
 
 namespace sph::test {
 namespace {
@@ -74,6 +75,28 @@ double lattice_gradient_ratio(bool hexagonal, double ratio) {
   WcsphRates<double> rates;
   wcsph_forces(s, {}, c, rates);
   return rates.a[2 * centre + 1] / (-gradient / s.rho[centre]);
+}
+
+// The list rungs' float equation of state (variants/lists/wcsph_kernels.hpp) against the double formula, from rho0 to
+// 5% above it, where the free surface's densities sit within 1e-5 of rho0; the plain float formula is the control.
+TEST(WcsphKernel, FloatTaitKeepsItsDigitsAtTheSurface) {
+  Params p;
+  p.scene = Scene::dam;
+  p.use_wcsph();
+  const WcsphConstants c = wcsph_constants(p);
+  const auto rho0 = static_cast<float>(c.rho0), B = static_cast<float>(c.B);
+  const auto inv_rho0 = static_cast<float>(1 / c.rho0);
+  double worst = 0, worst_plain = 0;
+  for (float rho = std::nextafter(rho0, 2 * rho0); rho < 1.05f * rho0; rho = std::nextafter(rho * 1.0001f, rho0 * 2)) {
+    const double want = tait_pressure(rho, c);
+    worst = std::max(worst, std::abs(tait_pressure_float(rho, rho0, inv_rho0, B) - want) / want);
+    const float ratio = rho * inv_rho0, r2 = ratio * ratio;
+    worst_plain = std::max(worst_plain, std::abs(double(B * (r2 * r2 * r2 * ratio - 1)) - want) / want);
+  }
+  EXPECT_LT(worst, 1e-6);
+  EXPECT_GT(worst_plain, 1e-3) << "the plain float formula was expected to lose digits near rho0";
+  EXPECT_EQ(tait_pressure_float(rho0, rho0, inv_rho0, B), 0.0f);
+  EXPECT_EQ(tait_pressure_float(0.99f * rho0, rho0, inv_rho0, B), 0.0f) << "clipped below rho0";
 }
 
 TEST(WcsphKernel, PressureGradientIsWithinOnePercentOnBothLatticesAtTheDefaultRatio) {

@@ -9,14 +9,15 @@
 //  - One pass over the fluid's neighbours a step, not two: continuity and momentum both read the state the step
 //    starts from, so the density rate, the pressure gradient, the viscosity and the diffusion are summed together
 //    (variants/lists/wcsph_kernels.cpp).
-//  - Three short passes before it, each timed as its own phase: the equation of state once per particle, p / rho^2
-//    and 1 / rho written into the pair kernel's 32-byte records (phase `density`); the walls' pressure extrapolated
-//    from the fluid around them (phase `walls`).
+//  - Two short passes before it, each timed as its own phase: the equation of state once per particle, p / rho^2
+//    and 1 / rho written into the pair kernel's two 16-byte records (phase `density`); the walls' pressure extrapolated
+//    from the fluid's records around them (phase `walls`, on a partition of its own resized by measured time).
 //  - Walls: the wall particles are fixed, so they are kept apart from the fluid (not sorted, never integrated):
-//    each rebuild lists, for every wall particle, the fluid slots within R (its extrapolation's), and, transposed,
-//    for every fluid particle near a wall its wall particles. A wall is about 1% of the particles and is touched by a
-//    few per cent of the fluid, so both are scalar loops; a fluid particle's wall terms are added after its fluid
-//    sum, in wall order, so the sums are still a function of the lists alone.
+//    the boxes along the walls know their candidate walls from construction; each rebuild lists, for every fluid
+//    particle of those boxes, its walls within R, and, transposed, for every wall its fluid slots (its
+//    extrapolation's). A wall is about 1% of the particles and is touched by a few per cent of the fluid, so both
+//    are scalar loops; a fluid particle's wall terms are added after its fluid sum, in wall order, so the sums are
+//    still a function of the lists alone.
 //  - The density is state: it is sorted with the particles at a rebuild, and its half-step value (the leapfrog's)
 //    follows by original index.
 // Every pass writes only its own particles (or its own walls), so the same bits at any thread count.
@@ -84,6 +85,7 @@ class WcsphListRung final : public Simulation<float> {
     wall_p_.assign(wall_x_.size(), 0.0f);
     wall_rho_.assign(wall_x_.size(), static_cast<float>(c_.rho0));
     wall_pressure_term_.assign(wall_x_.size(), 0.0f);
+    bin_walls();
   }
 
   void load(const ParticleState<float>& state) override {
@@ -104,17 +106,24 @@ class WcsphListRung final : public Simulation<float> {
     SoaParticles& p = current_;
     share_.prepare(p.padded(), Exec::team());
     share_.rebalance();
+    // The walls' own partition, resized by each thread's measured time like the fluid's: the walls next to the fluid
+    // have long lists and the rest none, so equal counts would not be equal work.
+    wall_share_.prepare((wall_x_.size() + kSimdGroup - 1) / kSimdGroup * kSimdGroup, Exec::team());
+    wall_share_.rebalance();
     if (skin_.needs_rebuild(largest_displacement2_)) rebuild(watch);
-    records_.resize(kWcsphRecordFloats * p.padded());
+    kinematic_.resize(kWcsphRecordFloats * p.padded());
+    state_.resize(kWcsphRecordFloats * p.padded());
     const WcsphFluidStreams streams{
-        p.x.data(),      p.y.data(),  p.vx.data(), p.vy.data(), p.rho.data(), pressure_term_.data(),
-        records_.data(), p.ax.data(), p.ay.data(), drho_.data()};
+        p.x.data(),        p.y.data(),    p.vx.data(), p.vy.data(), p.rho.data(), pressure_term_.data(),
+        kinematic_.data(), state_.data(), p.ax.data(), p.ay.data(), drho_.data()};
     Exec::region(share_.threads(), [&] {
       Exec::for_my_share(share_, [&](std::size_t lo, std::size_t hi) { equation_of_state(lo, hi); });
       Exec::barrier();  // the walls read the fluid's pressures across ranges
       Exec::master([&] { watch.lap(Phase::density); });
-      Exec::for_chunks(wall_x_.size(), kWallChunk, [&](std::size_t lo, std::size_t hi) { extrapolate_walls(lo, hi); });
-      Exec::master([&] { watch.lap(Phase::walls); });  // for_chunks ended with a barrier
+      Exec::for_my_share(wall_share_,
+                         [&](std::size_t lo, std::size_t hi) { extrapolate_walls(lo, std::min(hi, wall_x_.size())); });
+      Exec::barrier();  // the fluid pass reads every wall's pressure
+      Exec::master([&] { watch.lap(Phase::walls); });
       Exec::for_my_share(share_, [&](std::size_t lo, std::size_t hi) {
         simd_wcsph_fluid(lists_, streams, lo / kSimdGroup, hi / kSimdGroup, K_);
         add_wall_terms(lo, hi);
@@ -141,15 +150,14 @@ class WcsphListRung final : public Simulation<float> {
       Exec::for_my_share(share_, [&](std::size_t lo, std::size_t hi_padded) {
         const std::size_t hi = std::min(hi_padded, n);
         if (lo >= hi) return;
-        // The density first (the leapfrog's filter below reads it), then the kinematics, the walls, the
-        // displacement and the check's filter in the list family's pass (simd_kernels.hpp).
-        for (std::size_t i = lo; i < hi; ++i) {
-          leapfrog_density(rho_half_[i], p.rho[i], drho_[i], dt, first);
-          my_acceleration2 = std::max(my_acceleration2, double(p.ax[i]) * p.ax[i] + double(p.ay[i]) * p.ay[i]);
-        }
+        // The kinematics, the walls, the displacement and the check's filter in the list family's pass
+        // (simd_kernels.hpp), then the density's leapfrog with the step limit's maxima (wcsph_kernels.hpp), whose
+        // non-finite densities are flagged for the exact check too.
         mine = simd_integrate(streams, lo, hi, first, dt, walls, filter);
-        for (std::size_t i = lo; i < hi; ++i)
-          my_speed2 = std::max(my_speed2, double(p.vx[i]) * p.vx[i] + double(p.vy[i]) * p.vy[i]);
+        const WcsphStepMaxima m = simd_wcsph_density_step(rho_half_.data(), p.rho.data(), drho_.data(), p.vx.data(),
+                                                          p.vy.data(), p.ax.data(), p.ay.data(), lo, hi, dt, first);
+        mine.flagged = mine.flagged || m.flagged;
+        my_speed2 = m.speed2, my_acceleration2 = m.acceleration2;
       });
       Exec::critical([&] {  // maxima and an or: exact in any order
         largest = std::max(largest, static_cast<double>(mine.largest_displacement2));
@@ -212,10 +220,9 @@ class WcsphListRung final : public Simulation<float> {
     std::size_t bytes = 0;
     const SoaParticles& p = current_;
     for (const std::vector<float>* f : std::initializer_list<const std::vector<float>*>{
-             &p.x,     &p.y,       &p.vx,    &p.vy,           &p.vxh,
-             &p.vyh,   &p.ax,      &p.ay,    &p.rho,          &p.x0,
-             &p.y0,    &rho_half_, &drho_,   &pressure_term_, &records_,
-             &wall_x_, &wall_y_,   &wall_p_, &wall_rho_,      &wall_pressure_term_})
+             &p.x,        &p.y,    &p.vx,    &p.vy,    &p.vxh,     &p.vyh,     &p.ax,
+             &p.ay,       &p.rho,  &p.x0,    &p.y0,    &rho_half_, &drho_,     &pressure_term_,
+             &kinematic_, &state_, &wall_x_, &wall_y_, &wall_p_,   &wall_rho_, &wall_pressure_term_})
       bytes += f->capacity() * sizeof(float);
     bytes += p.ids.capacity() * sizeof(std::uint32_t) + sort_.bytes() + boxes_.bytes();
     stats.list_bytes =
@@ -233,51 +240,41 @@ class WcsphListRung final : public Simulation<float> {
   }
 
  private:
-  static constexpr std::size_t kWallChunk = 256;  // wall particles per chunk of the wall pass
-
   /// A fluid particle with wall particles within R: its slot and its run in fluid_walls_.
   struct NearWall {
     std::uint32_t slot, begin, end;
   };
 
-  // Tait once per particle (padding included: inert, zero pressure), and the pair kernel's records. In float,
-  // (rho / rho0)^7 - 1 loses the digits that matter near the free surface (rho within 1e-5 of rho0: a development run
-  // had 7e-4 of the gate's scale there), so it is expanded in d = rho / rho0 - 1, whose rho - rho0 is exact:
-  // (1 + d)^7 - 1 = d (7 + 21 d + 35 d^2 + 35 d^3 + 21 d^4 + 7 d^5 + d^6).
+  // Tait once per particle (padding included: inert, zero pressure; tait_pressure_float says why it is expanded),
+  // and the pair kernel's records (variants/lists/wcsph_kernels.cpp).
   void equation_of_state(std::size_t lo, std::size_t hi) {
     const SoaParticles& p = current_;
-    const auto B = static_cast<float>(c_.B), rho0 = static_cast<float>(c_.rho0);
-    const auto inv_rho0 = static_cast<float>(1 / c_.rho0);
-    for (std::size_t i = lo; i < hi; ++i) {
-      const float rho = p.rho[i], d = (rho - rho0) * inv_rho0;
-      const float series = 7 + d * (21 + d * (35 + d * (35 + d * (21 + d * (7 + d)))));
-      const float pressure = d > 0 ? B * (d * series) : 0.0f;  // tait_pressure
-      const float inv_rho = 1 / rho;
-      pressure_term_[i] = pressure * inv_rho * inv_rho;
-      float* record = &records_[kWcsphRecordFloats * i];
-      record[0] = p.x[i], record[1] = p.y[i], record[2] = p.vx[i], record[3] = p.vy[i];
-      record[4] = rho, record[5] = pressure_term_[i], record[6] = inv_rho, record[7] = 0;
-    }
+    simd_wcsph_state(p.x.data(), p.y.data(), p.vx.data(), p.vy.data(), p.rho.data(), lo, hi,
+                     static_cast<float>(c_.rho0), static_cast<float>(c_.B), pressure_term_.data(), kinematic_.data(),
+                     state_.data());
   }
 
-  // Adami et al.'s extrapolation for walls [lo, hi) (common/wcsph.cpp has the formula and why it is clipped).
+  // Adami et al.'s extrapolation for walls [lo, hi) (common/wcsph.cpp has the formula and why it is clipped), from the
+  // fluid's records: a neighbour's position and its density and p / rho^2 in two 16-byte records, not four streams.
   void extrapolate_walls(std::size_t lo, std::size_t hi) {
-    const SoaParticles& p = current_;
     const auto g = static_cast<float>(c_.g);
     for (std::size_t w = lo; w < hi; ++w) {
       float sum_w = 0, sum_pw = 0, sum_head = 0;
       for (std::uint32_t e = wall_start_[w]; e < wall_start_[w + 1]; ++e) {
-        const std::uint32_t k = wall_fluid_[e];
-        const float dx = wall_x_[w] - p.x[k], dy = wall_y_[w] - p.y[k];
+        const float* at = &kinematic_[kWcsphRecordFloats * wall_fluid_[e]];
+        const float* record = &state_[kWcsphRecordFloats * wall_fluid_[e]];
+        const float dx = wall_x_[w] - at[0], dy = wall_y_[w] - at[1];
         const float r2 = dx * dx + dy * dy;
         if (r2 >= kernel_.support2) continue;
         const float wk = kernel_.w(std::sqrt(r2));
-        const float pk = pressure_term_[k] * p.rho[k] * p.rho[k];
-        sum_w += wk, sum_pw += pk * wk, sum_head += p.rho[k] * (-dy) * wk;
+        const float rho = record[0], pk = record[1] * rho * rho;
+        sum_w += wk, sum_pw += pk * wk, sum_head += rho * (-dy) * wk;
       }
       float pw = 0;
       if (sum_w > 0) pw = std::max(0.0f, (sum_pw + g * sum_head) / sum_w);
-      const auto rho = static_cast<float>(tait_density(pw, c_));
+      // The density of that pressure; most walls have no fluid near them (p = 0, rho = rho0), and the power costs
+      // more than the rest of a wall's work.
+      const auto rho = pw > 0 ? static_cast<float>(tait_density(pw, c_)) : static_cast<float>(c_.rho0);
       wall_p_[w] = pw, wall_rho_[w] = rho, wall_pressure_term_[w] = pw / (rho * rho);
     }
   }
@@ -337,37 +334,56 @@ class WcsphListRung final : public Simulation<float> {
     watch.lap(Phase::lists);
   }
 
-  // Each wall particle's fluid slots within R (the 3 x 3 boxes around the box its position clamps to: the clamp is
-  // monotone and a box is at least R wide, so none is missed), then the transpose: each fluid particle's walls.
+  // Each wall particle's box neighbourhood, once: the walls are fixed. A wall is listed as a candidate of the 3 x 3
+  // boxes around the box its position clamps to (the clamp is monotone and a box is at least R wide, so no fluid
+  // particle within R of it lies elsewhere); only the boxes along the walls get any.
+  void bin_walls() {
+    const std::size_t boxes = boxes_.boxes();
+    std::vector<std::vector<std::uint32_t>> of_box(boxes);
+    const int top = boxes_.columns() - 1;
+    for (std::size_t w = 0; w < wall_x_.size(); ++w) {
+      const int c = boxes_.column_of(wall_x_[w]), r = boxes_.column_of(wall_y_[w]);
+      for (int rr = std::max(0, r - 1); rr <= std::min(top, r + 1); ++rr)
+        for (int cc = std::max(0, c - 1); cc <= std::min(top, c + 1); ++cc)
+          of_box[boxes_.rank(cc, rr)].push_back(static_cast<std::uint32_t>(w));
+    }
+    box_wall_start_.assign(boxes + 1, 0);
+    for (std::size_t b = 0; b < boxes; ++b) {
+      box_wall_start_[b + 1] = box_wall_start_[b] + static_cast<std::uint32_t>(of_box[b].size());
+      box_walls_.insert(box_walls_.end(), of_box[b].begin(), of_box[b].end());
+    }
+  }
+
+  // At a rebuild: each fluid particle's walls within R, from its box's candidates (boxes in rank order, so the
+  // particles near a wall come out in slot order, each one's walls in wall order); then the transpose, each wall's
+  // fluid slots (in slot order), for the extrapolation. Only the particles of the boxes along the walls are visited.
   void list_walls(const ListBuildInput& in) {
     const SoaParticles& p = current_;
+    near_wall_.clear();
+    fluid_walls_.clear();
+    for (std::size_t b = 0; b + 1 < box_wall_start_.size(); ++b) {
+      const std::uint32_t first = box_wall_start_[b], last = box_wall_start_[b + 1];
+      if (first == last) continue;
+      for (std::uint32_t t = in.box_start[b]; t < in.end_of(static_cast<std::uint32_t>(b)); ++t) {
+        const auto begin = static_cast<std::uint32_t>(fluid_walls_.size());
+        for (std::uint32_t e = first; e < last; ++e) {
+          const std::uint32_t w = box_walls_[e];
+          const float dx = p.x[t] - wall_x_[w], dy = p.y[t] - wall_y_[w];
+          if (dx * dx + dy * dy < in.r2_list) fluid_walls_.push_back(w);
+        }
+        const auto end = static_cast<std::uint32_t>(fluid_walls_.size());
+        if (end > begin) near_wall_.push_back({t, begin, end});
+      }
+    }
     const std::size_t walls = wall_x_.size();
     wall_start_.assign(walls + 1, 0);
-    wall_fluid_.clear();
-    for (std::size_t w = 0; w < walls; ++w) {
-      const int c = boxes_.column_of(wall_x_[w]), r = boxes_.column_of(wall_y_[w]), top = boxes_.columns() - 1;
-      for (int rr = std::max(0, r - 1); rr <= std::min(top, r + 1); ++rr)
-        for (int cc = std::max(0, c - 1); cc <= std::min(top, c + 1); ++cc) {
-          const std::uint32_t b = boxes_.rank(cc, rr);
-          for (std::uint32_t t = in.box_start[b]; t < in.end_of(b); ++t) {
-            const float dx = wall_x_[w] - p.x[t], dy = wall_y_[w] - p.y[t];
-            if (dx * dx + dy * dy < in.r2_list) wall_fluid_.push_back(t);
-          }
-        }
-      wall_start_[w + 1] = static_cast<std::uint32_t>(wall_fluid_.size());
-    }
-    // The transpose by counting: per fluid slot, its walls in wall order.
-    std::vector<std::uint32_t>& count = by_slot_;
-    count.assign(p.n + 1, 0);
-    for (std::uint32_t t : wall_fluid_) ++count[t + 1];
-    for (std::size_t s = 1; s <= p.n; ++s) count[s] += count[s - 1];
-    near_wall_.clear();
-    for (std::size_t s = 0; s < p.n; ++s)
-      if (count[s + 1] > count[s]) near_wall_.push_back({static_cast<std::uint32_t>(s), count[s], count[s + 1]});
-    fluid_walls_.resize(wall_fluid_.size());
-    for (std::size_t w = 0; w < walls; ++w)
-      for (std::uint32_t e = wall_start_[w]; e < wall_start_[w + 1]; ++e)
-        fluid_walls_[count[wall_fluid_[e]]++] = static_cast<std::uint32_t>(w);
+    for (std::uint32_t w : fluid_walls_) ++wall_start_[w + 1];
+    for (std::size_t w = 1; w <= walls; ++w) wall_start_[w] += wall_start_[w - 1];
+    std::vector<std::uint32_t>& fill = wall_fill_;
+    fill.assign(wall_start_.begin(), wall_start_.end() - 1);
+    wall_fluid_.resize(fluid_walls_.size());
+    for (const NearWall& near : near_wall_)
+      for (std::uint32_t e = near.begin; e < near.end; ++e) wall_fluid_[fill[fluid_walls_[e]]++] = near.slot;
   }
 
   Params params_;
@@ -377,18 +393,20 @@ class WcsphListRung final : public Simulation<float> {
   SkinRule skin_;
   BoxRanks boxes_;
   SoaParticles current_;
-  std::vector<float> rho_half_, drho_, pressure_term_, records_;  // per slot (padded)
-  std::vector<float> by_id_;                                      // the rebuild's scratch: rho_half by original index
+  std::vector<float> rho_half_, drho_, pressure_term_;  // per slot (padded)
+  std::vector<float> kinematic_, state_;                // the pair kernel's records (wcsph_kernels.hpp), per slot
+  std::vector<float> by_id_;                            // the rebuild's scratch: rho_half by original index
   ChunkedRuns runs_;
   SellLists lists_;
   std::size_t listed_ = 0;
   // The walls: fixed positions, and each step's extrapolated pressure, density and p / rho^2.
   std::vector<float> wall_x_, wall_y_, wall_p_, wall_rho_, wall_pressure_term_;
-  std::vector<std::uint32_t> wall_start_, wall_fluid_;  // per wall: its fluid slots (CSR)
-  std::vector<NearWall> near_wall_;                     // fluid particles with walls, in slot order
-  std::vector<std::uint32_t> fluid_walls_;              // their walls, run by run
-  std::vector<std::uint32_t> by_slot_;                  // the transpose's counts
-  typename Exec::Partition share_, list_share_;
+  std::vector<std::uint32_t> wall_start_, wall_fluid_;     // per wall: its fluid slots (CSR)
+  std::vector<NearWall> near_wall_;                        // fluid particles with walls, in slot order
+  std::vector<std::uint32_t> fluid_walls_;                 // their walls, run by run
+  std::vector<std::uint32_t> wall_fill_;                   // the transpose's fill cursors, per wall
+  std::vector<std::uint32_t> box_wall_start_, box_walls_;  // per box: the walls that may lie within R (CSR)
+  typename Exec::Partition share_, list_share_, wall_share_;
   typename Exec::Sort sort_;
   double largest_displacement2_ = 0;
   bool checked_ = false;
