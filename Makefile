@@ -28,7 +28,7 @@ prepare = @mkdir -p $(OUT) $(FIG) && $(BUILD)/bin/sph-naive --list > $(OUT)/regi
 tables = tables in $(PAGES)
 
 .PHONY: all configure deps deps-plots test view movie plots sweep sweep-mpi sweep-wcsph work-precision-models headline spacing convergence bench accuracy validation validation-wcsph stability bench-physics \
-        bench-bbox bench-kdtree bench-evict bench-skin bench-balance bench-curves cachegrind-curves bench-boxsize cachegrind cachegrind-all \
+        bench-bbox bench-kdtree bench-evict bench-skin bench-skin-wcsph bench-balance bench-curves cachegrind-curves bench-boxsize cachegrind cachegrind-all \
         format clean help
 
 all: configure
@@ -320,6 +320,19 @@ bench-skin: all
 	  --benchmark_out_format=json || exit 1; done
 	$(STUDY).skin $(foreach s,$(SKINS),$(OUT)/skin_$(s).json) --csv $(OUT)/skin.csv --readme $(PAGES)
 	@echo "$@: $(tables), data in $(OUT)/skin*.{json,csv}"
+
+## make bench-skin-wcsph: the skin of the wcsph model's lists (R = 2h + skin h) against time per step (WcsphSimd at
+##                  67,600 fluid particles, warmed 0.05 s); OUT/wcsph_skin_*.json, OUT/wcsph_skin.csv, the wcsph-skin table
+WCSPH_SKINS ?= 0.15 0.3 0.5
+bench-skin-wcsph: all
+	$(prepare)
+	for s in $(WCSPH_SKINS); do $(BUILD)/bin/sph_bench --physics=wcsph --rungs=wcsphsimd --sizes=0.0028846 --skin=$$s \
+	  --window=40 --warm-seconds=0.05 --pin-core=fastest --benchmark_repetitions=5 --benchmark_report_aggregates_only=true \
+	  --benchmark_min_time=0.2 --benchmark_enable_random_interleaving=true --benchmark_out=$(OUT)/wcsph_skin_$$s.json \
+	  --benchmark_out_format=json || exit 1; done
+	$(STUDY).skin $(foreach s,$(WCSPH_SKINS),$(OUT)/wcsph_skin_$(s).json) --name wcsph-skin --csv $(OUT)/wcsph_skin.csv \
+	  --readme $(PAGES)
+	@echo "$@: $(tables), data in $(OUT)/wcsph_skin*.{json,csv}"
 
 ## make bench-physics: what viscosity and walls cost when compiled in: OUT/physics_cost.{json,csv}, the physics table
 bench-physics: all

@@ -47,6 +47,10 @@ regenerate() {
   study skin "$r"/skin_{0.1,0.2,0.3,0.5,0.8}.json --csv "$tmp/skin.csv" --readme "${pages[@]}"
   study mpi - --from-csv "$r/mpi.csv" --readme "${pages[@]}"
   study wcsph --tables "$r" --readme "${pages[@]}"
+  study wcsph_limit "$r/wcsph_limit.json" --probe "$r/wcsph_limit_probe.json" --cores "$r/wcsph_limit_cores.json" \
+    --csv "$tmp/wcsph_limit.csv" --readme "${pages[@]}"
+  study skin "$r"/wcsph_skin_{0.15,0.3,0.5}.json --name wcsph-skin --csv "$tmp/wcsph_skin.csv" --readme "${pages[@]}"
+  study models_cost "$r" --csv "$tmp/work_precision_models.csv" --readme "${pages[@]}"
   study ab_tables rounds "$r"/narrow_ab/before_{1,2,3}.json --after "$r"/narrow_ab/after_{1,2,3}.json \
     --name narrow-ab --csv "$tmp/narrow_ab.csv" --readme "${pages[@]}"
   study ab_tables rounds "$r"/rebuild_ab/before_{1,2,3}.json --after "$r"/rebuild_ab/after_{1,2,3}.json \

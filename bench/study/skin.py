@@ -14,6 +14,8 @@ def main():
     ap = cli.parser(__doc__)
     ap.add_argument("json", nargs="+")
     ap.add_argument("--csv", required=True)
+    ap.add_argument("--name", default="skin", help="the table's marker name (default skin; make bench-skin-wcsph: "
+                                                    "wcsph-skin)")
     add_pages_argument(ap)
     args = ap.parse_args()
     rows, ctx = [], {}
@@ -52,7 +54,7 @@ def main():
                  + f". n = {rows[0]['n']:,}, one thread on core {rows[0]['one_thread_core']}, medians; commit "
                  f"`{rows[0]['git_commit']}`, {rows[0]['date']}.")
     if args.readme:
-        splice(args.readme, "skin", "\n".join(lines), "Neighbour-list skin (make bench-skin)", "study.skin")
+        splice(args.readme, args.name, "\n".join(lines), "Neighbour-list skin (make bench-skin)", "study.skin")
 
 
 if __name__ == "__main__":

@@ -97,6 +97,13 @@ class WcsphListRung final : public Simulation<float> {
     pressure_term_.assign(p.padded(), 0.0f);
     checked_ = false;
     untimed([&](PhaseStopwatch& watch) { rebuild(watch); });
+    // Headroom for the lists, touched now: a later rebuild whose lists are a little longer would otherwise
+    // reallocate, copy and fault in tens of MB inside a timed step (a development run at 270,400: the first rebuild
+    // after a load took 45 ms in the layout instead of 3).
+    // Growing and shrinking back keeps the lists as they are.
+    const std::size_t narrow = lists_.narrow.size(), wide = lists_.wide.size();
+    lists_.narrow.resize(narrow * 5 / 4 + 1024), lists_.narrow.resize(narrow);
+    lists_.wide.resize(wide * 5 / 4 + 1024), lists_.wide.resize(wide);
   }
 
   void compute_forces(PhaseTimes& times) override {
