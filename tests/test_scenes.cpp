@@ -214,8 +214,14 @@ const std::vector<FrontSample> kKoshizukaOka = {{0, 1.000},     {0.381, 1.111}, 
 // tables. The front is one leading particle, and chaos moves it: single runs that differ only in
 // rounding (five rungs, three 1e-6-spacing perturbations) were measured 5.7% to 10.2% off at their worst
 // point. So the assertion is on the mean of a four-run ensemble (the unperturbed run and three
-// perturbed at the rounding level), the quantity that does not depend on the last bit.
-TEST(Validation, DamMmFrontFollowsMartinMoyceAndKoshizukaOka) {
+// perturbed at the rounding level), the quantity that does not depend on the last bit. Run for NoState and for the
+// rungs whose runs the pages' validation figures come from (ParBin, SimdPar, Rows: docs/validation.md, limit.md).
+class Validation : public ::testing::TestWithParam<std::string> {
+ protected:
+  [[nodiscard]] const RungEntry& entry() const { return rung_entry(GetParam()); }
+};
+
+TEST_P(Validation, DamMmFrontFollowsMartinMoyceAndKoshizukaOka) {
   const double a = 0.25, time_scale = std::sqrt(2 * 9.8 / a);
   std::vector<ObservedRun<float>> ensemble;
   for (unsigned seed = 0; seed < 4; ++seed) {
@@ -223,7 +229,7 @@ TEST(Validation, DamMmFrontFollowsMartinMoyceAndKoshizukaOka) {
     p.dt = 5e-5f;
     p.perturb = seed == 0 ? 0.0 : 1e-6;
     p.seed = seed;
-    ensemble.push_back(run_observed<float>(rung_entry("nostate"), p, 6000, 20));  // t = 0.3, T = 2.66
+    ensemble.push_back(run_observed<float>(entry(), p, 6000, 20));  // t = 0.3, T = 2.66
     ASSERT_FALSE(ensemble.back().failure) << ensemble.back().failure->describe();
   }
   auto simulated_Z = [&](const ObservedRun<float>& run, double T) -> double {
@@ -262,9 +268,9 @@ TEST(Validation, DamMmFrontFollowsMartinMoyceAndKoshizukaOka) {
 // and about four neighbours per particle, so its pressure is not rho0 g (H - y): at h = 2e-2 the fitted
 // slope is about 3 rho0 g and the offset is large (`make validation` plots and reports it). The test
 // asserts the sign and a loose magnitude band as a regression guard, not agreement.
-TEST(Validation, StillWaterStaysPutAndPressureRisesWithDepth) {
+TEST_P(Validation, StillWaterStaysPutAndPressureRisesWithDepth) {
   Params p = scene_params(Scene::still, 2e-2f);
-  const auto run = run_observed<float>(rung_entry("nostate"), p, 12000, 500);
+  const auto run = run_observed<float>(entry(), p, 12000, 500);
   ASSERT_FALSE(run.failure) << run.failure->describe();
   double peak = 0;
   std::size_t peak_at = 0;
@@ -293,6 +299,8 @@ TEST(Validation, StillWaterStaysPutAndPressureRisesWithDepth) {
   EXPECT_GT(ratio, 0.5);
   EXPECT_LT(ratio, 5.0);
 }
+
+INSTANTIATE_TEST_SUITE_P(QuotedRungs, Validation, ::testing::Values("nostate", "parbin", "simdpar", "rows"));
 
 }  // namespace
 }  // namespace sph::test

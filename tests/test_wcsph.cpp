@@ -116,9 +116,12 @@ TEST(WcsphKernel, PressureGradientIsWithinOnePercentOnBothLatticesAtTheDefaultRa
 
 // H / dp = 20, 0.3 s (about 2,000 steps): the column keeps hydrostatic pressure within a few %, its volume and
 // height, and no particle reaches a wall face (the safety-net reflection never fires).
-TEST(WcsphStill, ColumnStaysHydrostaticAndInsideTheWalls) {
+// Every rung of the model (the reference and the list rungs whose runs the limit page times) holds still water.
+class WcsphStillRung : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(WcsphStillRung, ColumnStaysHydrostaticAndInsideTheWalls) {
   const Params p = wcsph_params(Scene::still, 0.03f);
-  const RungEntry& entry = rung_entry("wcsph");
+  const RungEntry& entry = rung_entry(GetParam());
   const long long steps = static_cast<long long>(0.3 / p.dt);
   const ObservedRun<float> run = run_observed<float>(entry, p, steps, steps);
   ASSERT_FALSE(run.failure) << run.failure->describe();
@@ -146,8 +149,13 @@ TEST(WcsphStill, ColumnStaysHydrostaticAndInsideTheWalls) {
   sim->load(initial_state<float>(p));
   PhaseTimes times;
   for (int step = 0; step < 200; ++step) ASSERT_FALSE(timed_step(*sim, step == 0, p.dt, times));
-  EXPECT_EQ(sim->counters().at("wall_reflections_total"), 0);
+  const Counters counters = sim->counters();  // the rungs that count reflections (the reference) report none
+  if (counters.count("wall_reflections_total")) {
+    EXPECT_EQ(counters.at("wall_reflections_total"), 0);
+  }
 }
+
+INSTANTIATE_TEST_SUITE_P(Wcsph, WcsphStillRung, ::testing::Values("wcsph", "wcsphsimd", "wcsphpar"));
 
 // The starter's model in the same tank settles at several times the hydrostatic slope: the known defect, asserted
 // so that a change to it is seen (docs/wcsph.md).
