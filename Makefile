@@ -27,7 +27,7 @@ comma := ,
 prepare = @mkdir -p $(OUT) $(FIG) && $(BUILD)/bin/sph-naive --list > $(OUT)/registry.tsv
 tables = tables in $(PAGES)
 
-.PHONY: all configure deps deps-plots test view movie plots sweep sweep-mpi sweep-wcsph work-precision-models headline spacing convergence bench accuracy validation validation-wcsph stability bench-physics \
+.PHONY: all configure deps deps-plots test view movie plots sweep sweep-mpi sweep-wcsph work-precision-models accuracy-wcsph headline spacing convergence bench accuracy validation validation-wcsph stability bench-physics \
         bench-bbox bench-kdtree bench-evict bench-skin bench-skin-wcsph bench-balance bench-curves cachegrind-curves bench-boxsize cachegrind cachegrind-all \
         format clean help
 
@@ -81,6 +81,8 @@ plots: deps-plots
 	  -o $(TO)/work_precision_t0.03.png)
 	$(call draw,$(FROM)/accuracy_limit_t0.03.csv,plots/work_precision.py $(FROM)/accuracy_limit_t0.03.csv \
 	  -o $(TO)/work_precision_limit_t0.03.png)
+	$(call draw,$(FROM)/accuracy_wcsph.csv,plots/work_precision.py $(FROM)/accuracy_wcsph.csv \
+	  -o $(TO)/work_precision_wcsph.png)
 	$(call draw,$(FROM)/validation_dam_mm.csv,plots/validation.py $(FROM) --to $(TO))
 	$(call draw,$(FROM)/validation_simdpar/validation_dam_mm.csv,plots/validation.py $(FROM)/validation_simdpar \
 	  --to $(TO)/validation_simdpar)
@@ -189,6 +191,18 @@ accuracy: all deps-plots
 	$(PYTHON) plots/work_precision.py $(OUT)/accuracy_t0.03.csv --registry $(OUT)/registry.tsv \
 	  -o $(FIG)/work_precision_t0.03.png
 	@echo "$@: $(tables), figures $(FIG)/work_precision{,_t0.03}.png, data in $(OUT)/accuracy{,_t0.03}.csv"
+
+## make accuracy-wcsph: the same work-precision study for the wcsph model's rungs (WCSPH float and double, WcsphSimd,
+##                  WcsphPar) against its double build at c0 dt / h = 0.05: OUT/accuracy_wcsph.csv, the accuracy-wcsph
+##                  table, FIG/work_precision_wcsph.png (about 6 minutes; ACC_WCSPH_SIZES)
+ACC_WCSPH_SIZES ?= 0.02,0.01
+accuracy-wcsph: all deps-plots
+	$(prepare)
+	$(STUDY).accuracy $(BUILD) --physics wcsph --sizes $(ACC_WCSPH_SIZES) --max-run-seconds $(ACC_MAX_RUN_S) \
+	  --registry $(OUT)/registry.tsv --csv $(OUT)/accuracy_wcsph.csv --readme $(PAGES)
+	$(PYTHON) plots/work_precision.py $(OUT)/accuracy_wcsph.csv --registry $(OUT)/registry.tsv \
+	  -o $(FIG)/work_precision_wcsph.png
+	@echo "$@: $(tables), figure $(FIG)/work_precision_wcsph.png, data in $(OUT)/accuracy_wcsph.csv"
 
 ## make validation: dam-mm against Martin & Moyce and Koshizuka & Oka, still against hydrostatics;
 ##                  OUT/validation_*.csv, FIG/validation_*.png, the validation table

@@ -3,7 +3,8 @@
 
     plots/work_precision.py results/accuracy.csv [--registry results/registry.tsv] -o plots/work_precision.png
 
-Log error (RMS position difference from sph-naive-f64, lattice spacings, at the CSV's t_eval) against
+Log error (RMS position difference from sph-naive-f64, or the wcsph model's sph-wcsph-f64 for a CSV of
+`make accuracy-wcsph` (its physics column), lattice spacings, at the CSV's t_eval) against
 log wall seconds per simulated second, one panel per h: one colour per rung (the shared style), the
 marker's shape is the time step (c0 dt/h), filled for float and open for double; the Pareto front
 (dashed) and the noise floor of the 1e-6-perturbed ensemble (grey band).
@@ -38,6 +39,9 @@ def main():
     rungs = style.Rungs(args.registry, near=args.csv, seen=[r["rung"] for r in rows])
     idents = rungs.sort(r["rung"] for r in ok)
     t_eval, threads = ok[0]["t_eval"], int(max(r["threads"] for r in ok))
+    wcsph = rows[0].get("physics") == "wcsph"
+    reference = "sph-wcsph-f64" if wcsph else "sph-naive-f64"
+    target = "make accuracy-wcsph" if wcsph else "make accuracy"
     sizes = sorted({r["h"] for r in ok}, reverse=True)
 
     fig, axes = plt.subplots(1, len(sizes), figsize=(6.5 * len(sizes), 5.8), squeeze=False)
@@ -62,7 +66,7 @@ def main():
             xs += [p["error"], p["error"]]
             ys += [ys[-1] if ys else p["s_per_sim_s"], p["s_per_sim_s"]]
         ax.plot(xs, ys, "k--", lw=1.2)
-        style.logxy(ax, "error: RMS position difference from sph-naive-f64 (lattice spacings)",
+        style.logxy(ax, f"error: RMS position difference from {reference} (lattice spacings)",
                     f"wall seconds per simulated second ({threads} threads for parallel rungs)")
         ax.set_title(f"dam, h = {h:g} (n = {here[0]['n']}), error at t = {t_eval:g} s")
     handles = [plt.Line2D([], [], color=rungs.colour(i), marker="o", ls="-", label=rungs.name(i)) for i in idents]
@@ -73,7 +77,7 @@ def main():
                 plt.Line2D([], [], color="k", ls="--", label="Pareto front"),
                 plt.Rectangle((0, 0), 1, 1, color="0.85", label="noise floor (1e-6 spacing ensemble)")]
     fig.legend(handles=handles, loc="center left", bbox_to_anchor=(1.0, 0.5), fontsize=8, frameon=False)
-    fig.suptitle("Work-precision (make accuracy): rungs x float/double x time step")
+    fig.suptitle(f"Work-precision ({target}): rungs x float/double x time step")
     style.save(fig, args.output)
 
 

@@ -34,6 +34,7 @@ regenerate() {
   study limit "$r/limit.json" --probe "$r/limit_probe.json" --cores "$r/limit_cores.json" --csv "$tmp/limit.csv" \
     --readme "${pages[@]}"
   study accuracy - --from-csv "$r/accuracy.csv" --readme "${pages[@]}"
+  study accuracy - --from-csv "$r/accuracy_wcsph.csv" --readme "${pages[@]}"
   study cachegrind --table "$r/cachegrind/summary.csv" --readme "${pages[@]}"
   study convergence --from-csv "$r/convergence.csv" --readme "${pages[@]}"
   study evict --table "$r"/evict_K*_M*.json --csv "$tmp/evict.csv" --readme "${pages[@]}"

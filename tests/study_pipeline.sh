@@ -17,7 +17,7 @@ mkdir -p "$work/plots" "$work/results"
 mv "$work/results.tsv" "$work/results/registry.tsv"
 reg=(--registry "$work/results/registry.tsv")
 # Only the generated sections: the scripts must find their markers and leave the rest alone.
-for m in accuracy validation stability physics bbox spacing convergence convergence-errors convergence-orders; do
+for m in accuracy accuracy-wcsph validation stability physics bbox spacing convergence convergence-errors convergence-orders; do
   printf 'before %s\n<!-- %s-table:begin -->\n<!-- %s-table:end -->\nafter %s\n' "$m" "$m" "$m" "$m"
 done > "$work/README.md"
 
@@ -36,6 +36,14 @@ grep -q "after accuracy" "$work/README.md" || fail "study.accuracy damaged the R
 study accuracy "$build" --from-csv "$work/results/accuracy.csv" --readme "$work/run/README.md" \
   2> /dev/null || fail "study.accuracy --from-csv"
 grep -q "noise floor" "$work/run/README.md" || fail "no table in the run page from --from-csv"
+# accuracy of the second model: its rungs only, its own reference, its own table
+study accuracy "$build" --physics wcsph --sizes 0.1 --members 2 --repeats 1 --t-eval 0.01 --courant 0.2 \
+  "${reg[@]}" --csv "$work/results/accuracy_wcsph.csv" --readme "$work/README.md" 2> "$work/accw.log" \
+  || { cat "$work/accw.log"; fail "study.accuracy --physics wcsph"; }
+cut -d, -f1 "$work/results/accuracy_wcsph.csv" | sort -u | tr '\n' ' ' | grep -q "^rung wcsph wcsphpar wcsphsimd $" \
+  || fail "accuracy_wcsph.csv's rungs are not the wcsph model's: $(cut -d, -f1 "$work/results/accuracy_wcsph.csv" | sort -u | tr '\n' ' ')"
+grep -q ',ok,' "$work/results/accuracy_wcsph.csv" || fail "no ok wcsph row"
+grep -q "sph-wcsph-f64" "$work/README.md" || fail "the accuracy-wcsph table was not written"
 ! study accuracy "$build" --rungs no-such-rung "${reg[@]}" --csv "$work/x.csv" 2> "$work/err.log" \
   || fail "study.accuracy accepted an unknown rung"
 grep -q "unknown rung" "$work/err.log" || fail "no message for an unknown rung"
@@ -82,7 +90,7 @@ study ab_tables physics "$work/physics.json" --csv "$work/results/physics.csv" \
   --readme "$work/README.md" > /dev/null 2>&1 || fail "study.ab_tables physics"
 grep -q 'viscous / inviscid' "$work/README.md" || fail "physics table not written"
 ! "$build/bin/sph_bench_physics" --sizes=abc > /dev/null 2>&1 || fail "sph_bench_physics accepted --sizes=abc"
-for m in accuracy validation stability physics bbox spacing convergence convergence-errors convergence-orders; do
+for m in accuracy accuracy-wcsph validation stability physics bbox spacing convergence convergence-errors convergence-orders; do
   grep -q "^before $m" "$work/README.md" && grep -q "^after $m" "$work/README.md" || fail "the page around $m damaged"
 done
 

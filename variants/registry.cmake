@@ -53,5 +53,5 @@ sph_rung(mpi MPI parallel idorder after float f64 "IdOrder on slabs of grid colu
 
 # A second physics model (--physics wcsph, docs/wcsph.md): the model that converges, beside the starter's.
 sph_rung(wcsph WCSPH parallel naive after float,double wcsph "another model, not an optimisation: Wendland C2 with support 2h, Tait, delta-SPH, artificial viscosity, wall particles; cell grid of 2h rebuilt every step, each particle sums its own neighbours")
-sph_rung(wcsphsimd WcsphSimd serial wcsph after float wcsph "WCSPH on Rows' lists: sorted by box row, full lists within 2h + skin h in sliced ELLPACK, one fused Highway pass (momentum, continuity, diffusion) over 32-byte records; walls kept apart with lists of their own")
+sph_rung(wcsphsimd WcsphSimd serial wcsph after float wcsph "WCSPH on Rows' lists: sorted by box row, full lists within 2h + skin h in sliced ELLPACK, one fused Highway pass (momentum, continuity, diffusion) over two 16-byte records a particle; walls kept apart with lists of their own")
 sph_rung(wcsphpar WcsphPar parallel wcsphsimd after float wcsph "WcsphSimd on every core: one contiguous range of particles per thread, resized by its measured rate; the rebuild and the wall pass parallel too")

@@ -6,7 +6,8 @@
 // at 1, 2, 3 or 4 threads.
 //
 // Expect: close to the machine's capacity (the sum of the cores' one-thread rates) at n >= 67,600.
-// Measured: docs/wcsph_limit.md (results/wcsph_limit.csv, make sweep-wcsph).
+// Measured: 89%, 93% and 97% of the capacity on 2 threads at 67,600, 270,400 and 1,081,600 fluid particles
+// (docs/wcsph_limit.md, results/wcsph_limit.csv, make sweep-wcsph).
 
 #include "variants/lists/wcsph_list_rung.hpp"
 #include "variants/simdpar.hpp"

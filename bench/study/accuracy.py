@@ -4,6 +4,11 @@
                                     [--members 8] [--repeats 3] [--max-run-seconds 60] [--threads 2]
                                     [--csv build/results/accuracy.csv] [--readme PAGE ...] [--registry TSV]
     python3 -m study.accuracy BUILD --from-csv results/accuracy.csv --readme PAGE ...   # the table again, no runs
+    python3 -m study.accuracy BUILD --physics wcsph ...   # the second model's rungs against its own reference
+
+With --physics wcsph the rungs are the wcsph model's, the reference is its double build (sph-wcsph-f64, the same
+c0 dt / h = 0.05), c0 = 20 sqrt(g H) with the dam's H = 0.5, h is the smoothing length and the lattice spacing the
+errors are counted in is h / 1.5; the table is written under the marker accuracy-wcsph.
 
 For each size h (scene dam):
   1. the reference: sph-reference-f64, which is sph-naive-f64 bit for bit at O(n) cost (asserted by
@@ -35,6 +40,11 @@ from study.provenance import machine as provenance
 
 C0_OF_K = math.sqrt  # c0 = sqrt(k) (SPEC section 9)
 K_DEFAULT = 1e3
+# Per model: the reference executable, c0 (the dam scene's), the spacing ratio h / dp, the table's marker.
+MODELS = {"starter": {"reference": "sph-reference-f64", "c0": C0_OF_K(K_DEFAULT), "ratio": 1.3, "marker": "accuracy",
+                      "reference_words": "sph-naive-f64's arithmetic (sph-reference-f64"},
+          "wcsph": {"reference": "sph-wcsph-f64", "c0": 20 * math.sqrt(9.8 * 0.5), "ratio": 1.5,
+                    "marker": "accuracy-wcsph", "reference_words": "the wcsph model's double build (sph-wcsph-f64"}}
 REFERENCE_COURANT = 0.05
 log = cli.logger("accuracy")
 
@@ -44,9 +54,9 @@ def run(cmd, timeout=None):
     return r.returncode, r.stdout, r.stderr
 
 
-def steps_for(t_eval, h, courant):
+def steps_for(t_eval, h, courant, c0=C0_OF_K(K_DEFAULT)):
     """Whole steps that reach t_eval exactly with c0 dt / h at most `courant`."""
-    dt_max = courant * h / C0_OF_K(K_DEFAULT)
+    dt_max = courant * h / c0
     steps = max(2, math.ceil(t_eval / dt_max - 1e-9))
     return steps, t_eval / steps
 
@@ -68,9 +78,11 @@ def compute_seconds(summary):
     return max(summary["wall_s"] - summary["phases_s"]["output"], 1e-9)
 
 
-def compare(build, a, b, h):
-    """sph-compare's JSON summary of two runs (error at the last frame: final_rms, final_max)."""
-    code, stdout, stderr = run([runner.exe(build, "sph-compare"), "--json", "-s", repr(h), a, b])
+def compare(build, a, b, h, ratio=None):
+    """sph-compare's JSON summary of two runs (error at the last frame: final_rms, final_max), in spacings h / ratio
+    (the starter's 1.3 when not given)."""
+    code, stdout, stderr = run([runner.exe(build, "sph-compare"), "--json", "-s", repr(h), a, b]
+                               + (["--spacing-ratio", repr(ratio)] if ratio else []))
     if code != 0:
         raise RuntimeError(f"sph-compare {a} {b}: {stderr.strip()}")
     return json.loads(stdout)
@@ -79,7 +91,7 @@ def compare(build, a, b, h):
 BUDGETS = (0.03, 0.1, 0.3, 1.0)  # error budgets in lattice spacings for the README's guidance
 
 
-def guidance(rows, floors, t_eval, prov, threads):
+def guidance(rows, floors, t_eval, prov, threads, model="starter"):
     """Per h and error budget: the fastest point within the budget, and whether that budget is above the
     noise floor at all (below it, no configuration is measurably better than another)."""
     lines = ["| h | n | noise floor (spacings) | error budget (spacings) | fastest within it | "
@@ -102,16 +114,17 @@ def guidance(rows, floors, t_eval, prov, threads):
                          f"({best['precision']}) | {best['courant']:.3f} | {best['error']:.2g} | "
                          f"{best['s_per_sim_s']:.3g} |")
     lines.append("")
-    lines.append(f"Measured by `make accuracy` (study.accuracy): error at t = {t_eval} s against "
-                 f"sph-naive-f64's arithmetic (sph-reference-f64, c0 dt/h = {REFERENCE_COURANT}); time is the median of "
+    target = "make accuracy" if model == "starter" else "make accuracy-wcsph"
+    lines.append(f"Measured by `{target}` (study.accuracy): error at t = {t_eval} s against "
+                 f"{MODELS[model]['reference_words']}, c0 dt/h = {REFERENCE_COURANT}); time is the median of "
                  f"the repeats, {threads} threads for parallel rungs; {prov['cpu']} ({prov['cores']} cores), "
                  f"{prov['compiler']}, commit `{prov['git_commit']}`, {prov['date']}.")
     return "\n".join(lines)
 
 
-def write_table(pages, ok, floors, t_eval, prov, threads):
-    splice(pages, "accuracy", guidance(ok, floors, t_eval, prov, threads), f"Accuracy: error at t = {t_eval:g} s "
-           "against time (make accuracy)", "study.accuracy")
+def write_table(pages, ok, floors, t_eval, prov, threads, model="starter"):
+    splice(pages, MODELS[model]["marker"], guidance(ok, floors, t_eval, prov, threads, model),
+           f"Accuracy: error at t = {t_eval:g} s against time (study.accuracy)", "study.accuracy")
 
 
 def retable(args):
@@ -131,10 +144,11 @@ def retable(args):
     floors = {r["h"]: (r["noise_floor_lo"], r["noise_floor_hi"]) for r in ok}
     prov = {k: rows[0][k] for k in ("git_commit", "compiler", "cpu", "cores", "date")}
     t_eval, threads = ok[0]["t_eval"], int(max(r["threads"] for r in ok))
+    model = rows[0].get("physics") or "starter"
     if args.readme:
-        write_table(args.readme, ok, floors, t_eval, prov, threads)
+        write_table(args.readme, ok, floors, t_eval, prov, threads, model)
     else:
-        print(guidance(ok, floors, t_eval, prov, threads))
+        print(guidance(ok, floors, t_eval, prov, threads, model))
 
 
 def main():
@@ -149,6 +163,7 @@ def main():
     ap.add_argument("--max-run-seconds", type=float, default=60)
     ap.add_argument("--threads", type=int, default=os.cpu_count())
     ap.add_argument("--csv", default="build/results/accuracy.csv")
+    ap.add_argument("--physics", choices=sorted(MODELS), default="starter", help="whose rungs and reference")
     add_pages_argument(ap)
     registry.add_argument(ap)
     ap.add_argument("--from-csv", help="write the table again from an earlier --csv, running nothing")
@@ -164,10 +179,11 @@ def main():
     if any(not (0 < h <= 1) for h in sizes) or any(c <= 0 for c in courants) or args.t_eval <= 0:
         sys.exit("accuracy: error: need 0 < h <= 1, c0 dt/h > 0 and t-eval > 0")
     bin_dir = os.path.join(args.build, "bin")
-    absent = runner.missing(args.build, ["sph-reference-f64", "sph-compare"])
+    model = MODELS[args.physics]
+    absent = runner.missing(args.build, [model["reference"], "sph-compare"])
     if absent:
         sys.exit(f"accuracy: error: {absent} not found: build first (make)")
-    rungs = registry.read(args.registry, build=args.build)
+    rungs = registry.read(args.registry, build=args.build, physics=args.physics)
     if args.rungs != "all":
         wanted = args.rungs.split(",")
         unknown = [w for w in wanted if w not in {r["ident"] for r in rungs}]
@@ -178,20 +194,20 @@ def main():
     rows, floors = [], {}
     with tempfile.TemporaryDirectory(prefix="sph-accuracy-") as tmp:
         for h in sizes:
-            steps, dt = steps_for(args.t_eval, h, REFERENCE_COURANT)
+            steps, dt = steps_for(args.t_eval, h, REFERENCE_COURANT, model["c0"])
             ref = os.path.join(tmp, f"ref-{h}.out")
-            log(f"h = {h}: reference sph-reference-f64, {steps} steps of dt = {dt:.4g}")
-            summary, err = simulate(os.path.join(bin_dir, "sph-reference-f64"), h, steps, dt, ref)
+            log(f"h = {h}: reference {model['reference']}, {steps} steps of dt = {dt:.4g}")
+            summary, err = simulate(os.path.join(bin_dir, model["reference"]), h, steps, dt, ref)
             if err:
                 sys.exit(f"accuracy: error: the reference run failed at h = {h}: {err}")
             member_errors = []
             for seed in range(1, args.members + 1):
                 out = os.path.join(tmp, f"member-{h}-{seed}.out")
-                _, err = simulate(os.path.join(bin_dir, "sph-reference-f64"), h, steps, dt, out,
+                _, err = simulate(os.path.join(bin_dir, model["reference"]), h, steps, dt, out,
                                   ["--perturb", "1e-6", "--seed", str(seed)])
                 if err:
                     sys.exit(f"accuracy: error: ensemble member {seed} failed at h = {h}: {err}")
-                member_errors.append(compare(args.build, ref, out, h)["final_rms"])
+                member_errors.append(compare(args.build, ref, out, h, model["ratio"])["final_rms"])
                 os.remove(out)
             floors[h] = (min(member_errors), max(member_errors))
             log(f"h = {h}: noise floor {floors[h][0]:.3g} .. {floors[h][1]:.3g} spacings ({args.members} members)")
@@ -203,13 +219,13 @@ def main():
                     exe = os.path.join(bin_dir, f"sph-{rung['ident']}" + ("-f64" if precision == "double" else ""))
                     threads = args.threads if rung["kind"] == "parallel" else 1
                     for courant in sorted(courants):
-                        n_steps, run_dt = steps_for(args.t_eval, h, courant)
+                        n_steps, run_dt = steps_for(args.t_eval, h, courant, model["c0"])
                         row = {"rung": rung["ident"], "precision": precision, "h": h, "courant_target": courant,
-                               "courant": C0_OF_K(K_DEFAULT) * run_dt / h, "dt": run_dt, "steps": n_steps,
+                               "courant": model["c0"] * run_dt / h, "dt": run_dt, "steps": n_steps,
                                "t_eval": args.t_eval, "threads": threads, "n": "", "error": "", "error_max": "",
                                "error_com": "", "error_front": "",
                                "s_per_sim_s": "", "noise_floor_lo": floors[h][0], "noise_floor_hi": floors[h][1],
-                               "status": "ok", **prov}
+                               "status": "ok", "physics": args.physics, **prov}
                         if too_slow:
                             row["status"] = too_slow
                             rows.append(row)
@@ -228,7 +244,7 @@ def main():
                                             f"over --max-run-seconds {args.max_run_seconds}")
                                 break
                         if row["status"] == "ok" and seconds:
-                            data = compare(args.build, ref, out, h)
+                            data = compare(args.build, ref, out, h, model["ratio"])
                             row["error"] = data["final_rms"]
                             row["error_max"] = data["final_max"]
                             row["error_com"] = data["per_frame"]["com_diff"][-1]
@@ -243,7 +259,7 @@ def main():
     if not ok:
         sys.exit("accuracy: error: no point ran")
     if args.readme:
-        write_table(args.readme, ok, floors, args.t_eval, prov, args.threads)
+        write_table(args.readme, ok, floors, args.t_eval, prov, args.threads, args.physics)
 
 
 if __name__ == "__main__":
