@@ -2,8 +2,8 @@
 //
 // Delta against WcsphSimd: the execution policy, Serial -> Threads (variants/simdpar.hpp, SimdPar's idea): each
 // thread one contiguous range of particles, resized by its measured rate; the rebuild's sort and list build on the
-// team; the wall pass in static chunks of walls. Every pass writes only its own particles or walls, so the same bits
-// at 1, 2, 3 or 4 threads.
+// team; the wall pass on a partition of the walls of its own, resized the same way. Every pass writes only its own
+// particles or walls, so the same bits at 1, 2, 3 or 4 threads.
 //
 // Expect: close to the machine's capacity (the sum of the cores' one-thread rates) at n >= 67,600.
 // Measured: 89%, 93% and 97% of the capacity on 2 threads at 67,600, 270,400 and 1,081,600 fluid particles
