@@ -152,6 +152,16 @@ def findings(points, rungs, sizes, one_thread, capacity, bandwidth, record_ns=No
     return out
 
 
+def with_measures(row, b, phases, counters):
+    """A CSV row given a point's phases (ms per step) and those of its counters it has (4 significant digits)."""
+    for p in phases:
+        row[f"{p}_ms_per_step"] = f"{1e3 * b.get('s_per_step_' + p, 0):.4f}"
+    for k in counters:
+        if k in b:
+            row[k] = f"{b[k]:.4g}"
+    return row
+
+
 def rate_table(points, rungs, sizes, one_thread, capacity, tail, extra):
     """The limit tables' rows: M particle-steps/s per rung (and thread count) and n, parallel points with % of
     capacity, then the columns `tail` filled by extra(the rung's point at its largest n)."""
@@ -249,14 +259,10 @@ def main():
             row["x_nostate"] = f"{rate / nostate[n]['particle_steps_per_s']:.2f}"
         if t > 1 and (r, n) in one_thread:
             row["pct_of_capacity"] = f"{100 * efficiency(b, one_thread[(r, n)], capacity):.0f}"
-        for p in PHASES:
-            row[f"{p}_ms_per_step"] = f"{1e3 * b.get('s_per_step_' + p, 0):.4f}"
-        for k in ("listed_per_particle", "slots_per_particle", "wide_slot_fraction", "rebuilds_per_step", "bytes_per_particle", "list_bytes_per_particle",
-                  "density_error", "acceleration_error", "naive_f64_acceleration_error", "neighbours_per_particle",
-                  "grid_candidates_per_particle", "core_rate", "capacity_rate"):
-            if k in b:
-                row[k] = f"{b[k]:.4g}"
-        rows.append(row)
+        rows.append(with_measures(row, b, PHASES, (
+            "listed_per_particle", "slots_per_particle", "wide_slot_fraction", "rebuilds_per_step", "bytes_per_particle",
+            "list_bytes_per_particle", "density_error", "acceleration_error", "naive_f64_acceleration_error",
+            "neighbours_per_particle", "grid_candidates_per_particle", "core_rate", "capacity_rate")))
     csvfiles.write(args.csv, rows, cols)
     print(f"wrote {args.csv}")
 

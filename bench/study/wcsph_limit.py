@@ -13,7 +13,7 @@ and the targets' short form (wcsph-limit-targets) for the front page.
 import sys
 
 from study import csvfiles
-from study.limit import efficiency, rate_table, read_run
+from study.limit import efficiency, rate_table, read_run, with_measures
 from study.pages import splice
 
 PHASES = ["bin", "lists", "density", "walls", "force", "integrate", "check"]
@@ -82,14 +82,10 @@ def main():
             gflops = FLOPS_PER_SLOT * b["slots_per_particle"] * rate / 1e9
             row["gflops"] = f"{gflops:.3g}"
             row["pct_of_fma_peak"] = f"{100 * gflops * 1e9 / (peak * t):.1f}"
-        for p in PHASES:
-            row[f"{p}_ms_per_step"] = f"{1e3 * b.get('s_per_step_' + p, 0):.4f}"
-        for k in ("wall_particles", "neighbours_per_particle", "listed_per_particle", "slots_per_particle",
-                  "rebuilds_per_step", "bytes_per_particle", "list_bytes_per_particle", "density_error",
-                  "acceleration_error", "core_rate", "capacity_rate"):
-            if k in b:
-                row[k] = f"{b[k]:.4g}"
-        rows.append(row)
+        rows.append(with_measures(row, b, PHASES, (
+            "wall_particles", "neighbours_per_particle", "listed_per_particle", "slots_per_particle",
+            "rebuilds_per_step", "bytes_per_particle", "list_bytes_per_particle", "density_error",
+            "acceleration_error", "core_rate", "capacity_rate")))
     csvfiles.write(args.csv, rows, cols)
     print(f"wrote {args.csv}")
 

@@ -82,8 +82,6 @@ class WcsphListRung final : public Simulation<float> {
     const std::vector<double> walls = wcsph_wall_positions(params_);
     for (std::size_t w = 0; w < walls.size() / 2; ++w)
       wall_x_.push_back(static_cast<float>(walls[2 * w])), wall_y_.push_back(static_cast<float>(walls[2 * w + 1]));
-    wall_p_.assign(wall_x_.size(), 0.0f);
-    wall_rho_.assign(wall_x_.size(), static_cast<float>(c_.rho0));
     wall_pressure_term_.assign(wall_x_.size(), 0.0f);
     bin_walls();
   }
@@ -227,9 +225,8 @@ class WcsphListRung final : public Simulation<float> {
     std::size_t bytes = 0;
     const SoaParticles& p = current_;
     for (const std::vector<float>* f : std::initializer_list<const std::vector<float>*>{
-             &p.x,        &p.y,    &p.vx,    &p.vy,    &p.vxh,     &p.vyh,     &p.ax,
-             &p.ay,       &p.rho,  &p.x0,    &p.y0,    &rho_half_, &drho_,     &pressure_term_,
-             &kinematic_, &state_, &wall_x_, &wall_y_, &wall_p_,   &wall_rho_, &wall_pressure_term_})
+             &p.x, &p.y, &p.vx, &p.vy, &p.vxh, &p.vyh, &p.ax, &p.ay, &p.rho, &p.x0, &p.y0, &rho_half_, &drho_,
+             &pressure_term_, &kinematic_, &state_, &wall_x_, &wall_y_, &wall_pressure_term_})
       bytes += f->capacity() * sizeof(float);
     bytes += p.ids.capacity() * sizeof(std::uint32_t) + sort_.bytes() + boxes_.bytes();
     stats.list_bytes =
@@ -282,7 +279,7 @@ class WcsphListRung final : public Simulation<float> {
       // The density of that pressure; most walls have no fluid near them (p = 0, rho = rho0), and the power costs
       // more than the rest of a wall's work.
       const auto rho = pw > 0 ? static_cast<float>(tait_density(pw, c_)) : static_cast<float>(c_.rho0);
-      wall_p_[w] = pw, wall_rho_[w] = rho, wall_pressure_term_[w] = pw / (rho * rho);
+      wall_pressure_term_[w] = pw / (rho * rho);  // all the fluid pass reads of a wall
     }
   }
 
@@ -406,8 +403,8 @@ class WcsphListRung final : public Simulation<float> {
   ChunkedRuns runs_;
   SellLists lists_;
   std::size_t listed_ = 0;
-  // The walls: fixed positions, and each step's extrapolated pressure, density and p / rho^2.
-  std::vector<float> wall_x_, wall_y_, wall_p_, wall_rho_, wall_pressure_term_;
+  // The walls: fixed positions, and each step's p / rho^2 of the extrapolated pressure.
+  std::vector<float> wall_x_, wall_y_, wall_pressure_term_;
   std::vector<std::uint32_t> wall_start_, wall_fluid_;     // per wall: its fluid slots (CSR)
   std::vector<NearWall> near_wall_;                        // fluid particles with walls, in slot order
   std::vector<std::uint32_t> fluid_walls_;                 // their walls, run by run
