@@ -9,10 +9,10 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
-# Floating point: bit-exactness with the starter's output (SPEC section 7) needs IEEE float and double
-# arithmetic exactly as written. -ffp-contract=off forbids fusing a*b+c into an FMA (GCC fuses by default
-# whenever the target has FMA); -fno-fast-math keeps reassociation and reciprocal tricks off. We do not
-# use -march=native: it would enable FMA and AVX code paths that differ between machines. x86-64 GCC
+# Floating point: bit-exactness with the starter's output (docs/physics.md, the arithmetic a bit-exact port keeps)
+# needs IEEE float and double arithmetic exactly as written. -ffp-contract=off forbids fusing a*b+c into an FMA
+# (GCC fuses by default whenever the target has FMA); -fno-fast-math keeps reassociation and reciprocal tricks off.
+# We do not use -march=native: it would enable FMA and AVX code paths that differ between machines. x86-64 GCC
 # evaluates float in SSE registers, so there is no excess precision to worry about.
 # -O2 -g: optimised, with line tables so that cg_annotate can attribute cache misses to source lines.
 set(CMAKE_CXX_FLAGS_RELEASE "-O2 -g")

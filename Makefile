@@ -135,7 +135,6 @@ sweep: all deps-plots
 	$(STUDY).limit $(LIMIT_OUT).json --probe $(LIMIT_OUT)_probe.json --cores $(LIMIT_OUT)_cores.json \
 	  --csv $(LIMIT_OUT).csv --readme $(PAGES)
 	$(PYTHON) plots/limit.py $(LIMIT_OUT).csv --registry $(OUT)/registry.tsv -o $(FIG)/limit.png
-	$(if $(strip $(CURATE)),$(MAKE) --no-print-directory headline)
 	@echo "$@: the limit table in $(PAGES), figure $(FIG)/limit.png, data in $(LIMIT_OUT).* and $(LIMIT_OUT)_*.json"
 else
 sweep: all deps-plots view
@@ -154,13 +153,14 @@ sweep: all deps-plots view
 	@echo "$@: $(tables), figures in $(FIG)/, data in $(SWEEP_OUT).{json,csv} and $(OUT)/registry.tsv"
 endif
 
-## make headline [CHECK=1]: the front page's ladder table (README.md) from the curated results, one figure per
-##               rung from the first of HEADLINE_RUNS that has it (make sweep CURATE=1 runs it; CHECK=1 only
-##               checks that README.md agrees, as the test suite does)
-HEADLINE_RUNS ?= results/sweep.csv results/sweep_0578e61.csv results/limit.csv results/sweep_657c0e6.csv results/sweep_80ae805.csv results/sweep_e8fdada.csv
+## make headline [CHECK=1]: the front page's ladder table and findings (README.md) from the one curated run,
+##               results/sweep.csv (make sweep CURATE=1 runs it; CHECK=1 only checks that README.md's table agrees,
+##               as the test suite does), and the models' accuracy from make validation-wcsph's CSVs
+HEADLINE_RUN ?= results/sweep.csv
 headline:
-	$(STUDY).headline --registry results/registry.tsv --runs $(HEADLINE_RUNS) --readme README.md \
+	$(STUDY).headline --registry results/registry.tsv --run $(HEADLINE_RUN) --readme README.md \
 	  $(if $(strip $(CHECK)),--check)
+	$(if $(strip $(CHECK)),,$(STUDY).findings --registry results/registry.tsv --run $(HEADLINE_RUN) --models results --readme README.md)
 
 ## make bench: the same Google Benchmark harness at BENCH_SIZES, JSON and CSV only (OUT/bench_ladder.*)
 BENCH_SIZES ?= 0.05,0.02,0.01,0.005

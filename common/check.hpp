@@ -1,4 +1,4 @@
-// The state check run after every step (SPEC sections 5 and 8).
+// The state check run after every step (docs/physics.md, the run and the file; the walls' defect: the model).
 //
 // The starter asserted `x >= 0 || x <= 1`, which is always true. Ours fires on:
 //  - NaN or Inf in any field of any particle (position, velocities, acceleration, density);
@@ -10,7 +10,7 @@
 //    c0 dt / h < 1): the blow-up of a too large time step, caught at the step it starts rather than
 //    when a particle finally leaves the box.
 // Why that tolerance: the starter's walls leave a particle that hits an x wall and the floor in the
-// same step up to about 1e-6 outside (SPEC section 5). Measured by tests/test_check.cpp: the default run
+// same step up to about 1e-6 outside (docs/physics.md, the model). Measured by tests/test_check.cpp: the default run
 // goes outside in 1229 of its 39,901 steps, by at most 8.3e-7. A particle that truly escapes has blown through the wall
 // by a distance of order |v| dt per step, or is NaN. 1e-4 is two orders above the defect and still small against any
 // step of a fast particle at dt = 1e-4 (|v| ~ 3 gives 3e-4).

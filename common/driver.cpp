@@ -20,7 +20,8 @@ namespace sph {
 namespace {
 
 // Above this c0*dt/h a failed check is most likely the time step: the README's stability table has the
-// largest stable value measured per scene and rung (0.3 to 0.5 at h = 0.05; SPEC gives ~0.25-0.3).
+// largest stable value measured per scene and rung (0.3 to 0.5 at h = 0.05; docs/physics.md's facts used for validation
+// give ~0.25-0.3).
 constexpr double kAcousticLimit = 0.3;
 
 std::string program_name(const char* argv0) {
@@ -151,7 +152,7 @@ RunSummary run_simulation(const Params& params, const RungInfo& info, RungFactor
   std::vector<float> frame;
   PhaseTimes& times = summary.phases;
 
-  const auto start = WallClock::now();  // mass normalisation excluded, output included (SPEC section 6)
+  const auto start = WallClock::now();  // mass normalisation excluded, output included (docs/physics.md, the run)
   ParticleState<Real> observed;         // only with --observables / --final-state: a copy, with its own densities
   auto observe_frame = [&](bool last) {
     if (params.observables.empty() && !(last && !params.final_state.empty())) return;

@@ -1,5 +1,5 @@
-// The main loop every rung's executable runs (SPEC section 6), with validation up front, the state check
-// after every step, wall-clock and per-phase timing, progress and the --json summary.
+// The main loop every rung's executable runs (docs/physics.md, the run and the file), with validation up front, the
+// state check after every step, wall-clock and per-phase timing, progress and the --json summary.
 #pragma once
 
 #include <cstdio>

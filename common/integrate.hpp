@@ -1,4 +1,4 @@
-// Leapfrog time integration and the damped reflecting walls of the unit square (SPEC section 5).
+// Leapfrog time integration and the damped reflecting walls of the unit square (docs/physics.md, the model).
 //
 // Per-component and per-particle functions, so that rungs with the starter's arrays and rungs with a
 // particle struct share the arithmetic. dt is a double holding the float time step, as in the starter:
@@ -57,7 +57,7 @@ inline constexpr float kWallDamping = 0.75f;
 /// Reflection at wall coordinate `barrier` along `axis` (0 = x, 1 = y), as the starter's damp_reflect:
 /// scale back the distance travelled since the collision, reflect, damp both components.
 /// The scale-back moves both coordinates along the full-step velocity; after an x reflection in the same
-/// step that velocity is already reversed, which can leave a particle ~1e-6 outside (SPEC section 5).
+/// step that velocity is already reversed, which can leave a particle ~1e-6 outside (docs/physics.md, the model).
 template <class Real>
 inline void damp_reflect(int axis, Real barrier, const Kinematics<Real>& p) {
   Real& xw = *p.pos[axis];

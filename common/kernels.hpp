@@ -1,10 +1,11 @@
-// The SPH pair formulas every rung calls (SPEC sections 3-4), so the physics cannot drift between rungs.
+// The SPH pair formulas every rung calls (docs/physics.md: the model and the arithmetic a bit-exact port keeps), so the
+// physics cannot drift between rungs.
 //
 // The expressions are written exactly as the starter evaluates them: with Real = float, the groupings,
 // the double-precision constants and the double sqrt below reproduce the starter bit for bit (provided
 // no FMA contraction: the build passes -ffp-contract=off). With Real = double the same code is the
 // accuracy reference. Do not "simplify" an expression here: a regrouping changes the last bit, and the
-// dynamics are chaotic (SPEC section 9).
+// dynamics are chaotic (docs/physics.md: facts used for validation).
 #pragma once
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// Memory budget for refusing runs that would not fit, before any work (SPEC section 8).
+// Memory budget for refusing runs that would not fit, before any work (docs/physics.md, the command line).
 #pragma once
 
 #include <cstddef>

@@ -1,5 +1,5 @@
-// Observables that survive chaos (SPEC section 9: single trajectories diverge, aggregates do not):
-// energies, centre of mass, the front, density statistics. The driver writes one CSV row per frame with
+// Observables that survive chaos (docs/physics.md, facts used for validation: single trajectories diverge, aggregates
+// do not): energies, centre of mass, the front, density statistics. The driver writes one CSV row per frame with
 // --observables FILE, and the final particle state with --final-state FILE; sph-compare and the accuracy
 // and validation scripts read them.
 #pragma once

@@ -200,9 +200,9 @@ void validate(const Params& p) {
     refuse("-F x -f (total steps)", format_value(static_cast<double>(p.frames) * p.steps_per_frame),
            "at most 1e12 steps");
 
-  // The lattice of SPEC section 2 accumulates x += h/1.3 in float: below a spacing of a few float ulps
-  // of 1.0 the loop would never reach 1. The memory check below refuses such sizes long before that,
-  // but keep the arithmetic limit explicit.
+  // The initial lattice (docs/physics.md, the model) accumulates x += h/1.3 in float: below a spacing of a few float
+  // ulps of 1.0 the loop would never reach 1. The memory check below refuses such sizes long before that, but keep the
+  // arithmetic limit explicit.
   const float spacing = lattice_spacing(p.h, p.spacing_ratio);
   if (!(spacing > 1e-6f))
     refuse("-s (particle size h)", format_value(p.h), "h > 1e-6 x the spacing ratio (lattice spacing in float)");

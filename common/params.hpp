@@ -1,6 +1,6 @@
 // Run parameters and the command line shared by every rung.
 //
-// The starter's short flags and defaults (SPEC section 1) are kept exactly, since `make sweep`, the
+// The starter's short flags and defaults (docs/physics.md, the command line) are kept exactly, since `make sweep`, the
 // tests and anyone reproducing the report type them; the long options are ours. Every physical
 // parameter is stored as float, as in the starter: the arithmetic of a bit-exact port depends on it.
 #pragma once
@@ -115,7 +115,7 @@ struct Params {
   }
 
   /// The acoustic (Courant) number c0 dt / h with c0 = sqrt(k) (wcsph: its own c0): the step limit that binds
-  /// (SPEC section 9).
+  /// (docs/physics.md: facts used for validation).
   [[nodiscard]] double acoustic_number() const;
 
   /// Switches to the wcsph model with its defaults (R = 1.5, dt at Courant number 0.2), as `--physics wcsph` with
@@ -147,7 +147,7 @@ struct CommandLine {
 /// model of the rung that parses (the default of --physics).
 CommandLine parse_command_line(int argc, const char* const* argv, Model rung_model = Model::starter);
 
-/// Range checks of SPEC section 8 on an already parsed Params (also used by code that builds Params
+/// Range checks (docs/physics.md, the command line) on an already parsed Params (also used by code that builds Params
 /// directly, such as the tests and the benchmark harness).
 void validate(const Params& params);
 

@@ -25,8 +25,8 @@ bool circle_indicator(float x, float y, double cx, double cy) {
 
 bool drop_indicator(float x, float y) { return circle_indicator(x, y, 0.5, 0.3); }
 
-// The Martin & Moyce / Koshizuka & Oka geometry (SPEC section 9): a column of width a = 0.25 and height
-// 2a against the left wall, so the front position x_max / a is the tables' Z.
+// The Martin & Moyce / Koshizuka & Oka geometry (docs/physics.md, facts used for validation): a column of width
+// a = 0.25 and height 2a against the left wall, so the front position x_max / a is the tables' Z.
 bool dam_mm_indicator(float x, float y) { return x < 0.25 && y < 0.5; }
 
 // A tank filled to kStillDepth across its whole width: at rest, p = rho0 g (H - y).

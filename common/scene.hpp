@@ -1,4 +1,4 @@
-// Initial conditions (SPEC section 2): the starter's lattice, its two indicators, mass normalisation.
+// Initial conditions (docs/physics.md, the model): the starter's lattice, its two indicators, mass normalisation.
 #pragma once
 
 #include <optional>

@@ -1,4 +1,4 @@
-// SPHView01, the starter's binary frame format (SPEC section 7), big-endian:
+// SPHView01, the starter's binary frame format (docs/physics.md, the run and the file), big-endian:
 //   "SPHView01\n" | n (uint32) | scale = 1.0 (float32) | frames of n x (x float32, y float32, colour uint32 = 0)
 // There is no frame marker: a reader reads whole frames until the end of the file.
 #pragma once

@@ -1,4 +1,4 @@
-"""Read SPHView01 files (SPEC section 7) without ever crashing on a bad one.
+"""Read SPHView01 files (docs/physics.md, the run and the file) without ever crashing on a bad one.
 
 Format, big-endian: "SPHView01\\n" (10 bytes) | n (uint32) | scale (float32) | frames of n x (x float32,
 y float32, colour uint32). The frames are memory-mapped, not read into memory, so a large file is held

@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Draw frames of an SPHView01 file as a strip of snapshots, particles coloured by speed.
 
-The file holds positions only (SPEC section 7), so speed is estimated from the frames on either side:
+The file holds positions only (docs/physics.md, the run and the file), so speed is estimated from the frames
+on either side:
 |x(f+1) - x(f-1)| / (2 * frame_time), frame_time = dt * steps per frame (pass the run's -t and -f).
 
     plots/view.py run.out -o dam.png                  # six frames spread over the run

@@ -75,8 +75,7 @@ study limit "$work/limit.json" --probe "$work/probe.json" --cores "$work/cores.j
 grep -q "^simdpar,[0-9]*,2,.*" "$work/limit.csv" || { echo "no 2-thread simdpar row"; cat "$work/limit.csv"; exit 1; }
 awk -F, 'NR > 1 && $1 == "simdpar" && $3 == 2 && $7 == "" { exit 1 }' "$work/limit.csv" || { echo "no % of capacity"; exit 1; }
 grep -q "Against the targets, in this run" "$work/README.md" || { echo "no findings"; exit 1; }
-grep -q "^At the machine's limit" "$work/README.md" || { echo "no targets summary"; exit 1; }
-[ "$(grep -c '^- One thread, >= 50 M' "$work/README.md")" -ge 2 ] || { echo "the targets summary lacks the one-thread line"; exit 1; }
+grep -q '^- One thread, >= 50 M' "$work/README.md" || { echo "the findings lack the one-thread target"; exit 1; }
 grep -q '| `nostate` |' "$work/README.md" || { echo "the limit table replaced the ladder table"; exit 1; }
 [ -s "$work/plots/limit.png" ] || { echo "missing limit.png"; exit 1; }
 # bad options are refused before any work
@@ -97,7 +96,7 @@ SPH_CALIBRATION_OUT="$work/wcores.json" "$build/bin/sph_bench" --physics=wcsph -
 grep -q '"physics": "wcsph"' "$work/wlimit.json" || { echo "no physics in the context"; exit 1; }
 grep -q '"wall_particles"' "$work/wlimit.json" || { echo "no wall particles counted"; exit 1; }
 grep -q '"name": "nostate' "$work/wlimit.json" && { echo "a starter rung timed under --physics=wcsph"; exit 1; }
-printf '<!-- wcsph-limit-table:begin -->\n<!-- wcsph-limit-table:end -->\n<!-- wcsph-limit-targets-table:begin -->\n<!-- wcsph-limit-targets-table:end -->\n<!-- models-cost-table:begin -->\n<!-- models-cost-table:end -->\n<!-- models-cost-finding-table:begin -->\n<!-- models-cost-finding-table:end -->\n' > "$work/wcsph.md"
+printf '<!-- wcsph-limit-table:begin -->\n<!-- wcsph-limit-table:end -->\n<!-- models-cost-table:begin -->\n<!-- models-cost-table:end -->\n<!-- models-cost-finding-table:begin -->\n<!-- models-cost-finding-table:end -->\n' > "$work/wcsph.md"
 study wcsph_limit "$work/wlimit.json" --probe "$work/wprobe.json" --cores "$work/wcores.json" \
   --csv "$work/wcsph_limit.csv" --readme "$work/wcsph.md" > /dev/null
 awk -F, 'NR == 1 { for (i = 1; i <= NF; ++i) col[$i] = i }
@@ -105,7 +104,6 @@ awk -F, 'NR == 1 { for (i = 1; i <= NF; ++i) col[$i] = i }
          NR > 1 && $col["rung"] == "wcsphsimd" && ($col["walls_ms_per_step"] == "" || $col["wall_particles"] == "") { exit 1 }' \
   "$work/wcsph_limit.csv" || { echo "wcsph_limit.csv lacks % of capacity, the wall phase or the wall count"; exit 1; }
 grep -q "^- One thread, >= 20 M particle-steps/s" "$work/wcsph.md" || { echo "no wcsph targets line"; exit 1; }
-grep -q "^The wcsph model at the machine's limit" "$work/wcsph.md" || { echo "no wcsph targets summary"; exit 1; }
 /usr/bin/python3 "$src/plots/limit.py" "$work/limit.csv" --wcsph "$work/wcsph_limit.csv" --registry "$work/registry.tsv" \
   -o "$work/plots/limit_both.png" > /dev/null || { echo "plots/limit.py --wcsph failed"; exit 1; }
 [ -s "$work/plots/limit_both.png" ] || { echo "missing limit.png with both models"; exit 1; }

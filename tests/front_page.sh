@@ -9,10 +9,10 @@ src=$1
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 cd "$src"
-# the runs the front page reads are the Makefile's (HEADLINE_RUNS), so the test checks what make writes
-runs=$(sed -n 's/^HEADLINE_RUNS *?= *//p' Makefile)
-[ -n "$runs" ] || { echo "no HEADLINE_RUNS in the Makefile"; exit 1; }
-headline=(env PYTHONPATH="$PWD/bench" /usr/bin/python3 -m study.headline --registry results/registry.tsv --runs $runs)
+# the run the front page reads is the Makefile's (HEADLINE_RUN), so the test checks what make writes
+run=$(sed -n 's/^HEADLINE_RUN *?= *//p' Makefile)
+[ -n "$run" ] || { echo "no HEADLINE_RUN in the Makefile"; exit 1; }
+headline=(env PYTHONPATH="$PWD/bench" /usr/bin/python3 -m study.headline --registry results/registry.tsv --run "$run")
 
 "${headline[@]}" --readme README.md --check
 # the check must fail on a page whose table is not the results': change one figure
@@ -22,6 +22,19 @@ sed 's/| `simd` | \([^|]*\)|\([^|]*\)|\([^|]*\)|\([^|]*\)| [0-9.]* |/| `simd` |\
 if "${headline[@]}" --readme "$work/README.md" --check 2> /dev/null; then
   echo "headline --check accepted a page with a wrong figure"; exit 1
 fi
+
+# the headline reads one run: a CSV mixing two commits, or lacking a rung, must be refused
+awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "git_commit") c = i } NR > 1 && NR % 2 == 0 { $c = "0000000" } 1' \
+  OFS=, "$run" > "$work/two_runs.csv"
+if "${headline[@]/$run/$work/two_runs.csv}" --readme README.md --check 2> "$work/err"; then
+  echo "headline accepted a CSV of two runs"; exit 1
+fi
+grep -q "holds 2 runs" "$work/err" || { echo "headline's refusal of two runs does not say why:"; cat "$work/err"; exit 1; }
+grep -v '^simd,' "$run" > "$work/no_simd.csv"
+if "${headline[@]/$run/$work/no_simd.csv}" --readme README.md --check 2> "$work/err"; then
+  echo "headline accepted a run without simd"; exit 1
+fi
+grep -q "simd at n = 16,900" "$work/err" || { echo "headline's refusal of a missing rung does not name it:"; cat "$work/err"; exit 1; }
 
 lines=$(wc -l < README.md)
 [ "$lines" -le 250 ] || { echo "README.md has $lines lines; the front page is kept to 250"; exit 1; }

@@ -3,8 +3,7 @@
 # each study's table-only mode rewrites its blocks, from results/ alone (nothing runs), into a copy of the pages,
 # and the copy must equal the committed pages byte for byte. The negative control: a page with one figure changed
 # by hand must be caught.
-# Blocks no results file can give again (their studies have no table-only mode: their tables carry numbers the
-# CSVs do not keep) are named in NOT_FROM_RESULTS and left as they are. Blocks in OLDER_TEXT were written by an
+# Every study has a table-only mode, so every block is regenerated. Blocks in OLDER_TEXT were written by an
 # earlier version of their study (the committed run predates a change to the table's wording or columns): they are
 # regenerated like the rest, then put back as committed before the comparison, so that they are named, not hidden;
 # a rerun of their study takes them off the list.
@@ -14,11 +13,9 @@ src=$(cd "$1" && pwd)
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 export PYTHONDONTWRITEBYTECODE=1
-NOT_FROM_RESULTS="balance stability validation spacing"
-# ladder, parallel: the gate's wording changed after the d88409e sweep; narrow-ab: the % of capacity column came
-# after the table was written; evict: the curated table's date is its first run's, the table-only mode's the first
-# file's by name
-OLDER_TEXT="ladder parallel narrow-ab evict"
+# narrow-ab: the % of capacity column came after the table was written; evict: the curated table's date is its
+# first run's, the table-only mode's the first file's by name
+OLDER_TEXT="narrow-ab evict"
 study() { PYTHONPATH="$src/bench" /usr/bin/python3 -m "study.$1" "${@:2}"; }
 
 # regenerate PAGES_DIR: every block that results/ gives, written into the pages under PAGES_DIR
@@ -26,10 +23,10 @@ regenerate() {
   local dir=$1 r="$src/results" tmp="$work/csv"
   local pages=("$dir/README.md" "$dir"/docs/*.md)
   mkdir -p "$tmp"
-  local runs
-  runs=$(sed -n 's/^HEADLINE_RUNS *?= *//p' "$src/Makefile")
-  # shellcheck disable=SC2086
-  (cd "$src" && study headline --registry results/registry.tsv --runs $runs --readme "$dir/README.md")
+  local run
+  run=$(sed -n 's/^HEADLINE_RUN *?= *//p' "$src/Makefile")
+  (cd "$src" && study headline --registry results/registry.tsv --run "$run" --readme "$dir/README.md")
+  (cd "$src" && study findings --registry results/registry.tsv --run "$run" --models results --readme "${pages[@]}")
   study summarise "$r/sweep.json" --registry "$r/registry.tsv" --csv "$tmp/sweep.csv" --readme "${pages[@]}"
   study limit "$r/limit.json" --probe "$r/limit_probe.json" --cores "$r/limit_cores.json" --csv "$tmp/limit.csv" \
     --readme "${pages[@]}"
@@ -47,6 +44,10 @@ regenerate() {
   study ab_tables physics "$r/physics_cost.json" --csv "$tmp/physics_cost.csv" --readme "${pages[@]}"
   study skin "$r"/skin_{0.1,0.2,0.3,0.5,0.8}.json --csv "$tmp/skin.csv" --readme "${pages[@]}"
   study mpi - --from-csv "$r/mpi.csv" --readme "${pages[@]}"
+  study balance - --from-csv "$r/balance.csv" --readme "${pages[@]}"
+  study stability - --from-csv "$r/stability.csv" --readme "${pages[@]}"
+  study validation - --from-csv "$r/validation_dam_mm.csv" --readme "${pages[@]}"
+  study spacing - --from-csv "$r/spacing.csv" --readme "${pages[@]}"
   study wcsph --tables "$r" --readme "${pages[@]}"
   study wcsph_limit "$r/wcsph_limit.json" --probe "$r/wcsph_limit_probe.json" --cores "$r/wcsph_limit_cores.json" \
     --csv "$tmp/wcsph_limit.csv" --readme "${pages[@]}"
@@ -100,11 +101,14 @@ check() {
 
 check "$src" || { echo "the pages are not what the committed results give (above: committed -> regenerated)"; exit 1; }
 
-# the negative control: one figure of the skin table changed by hand
-mkdir -p "$work/edited/docs"
-cp "$src/README.md" "$work/edited/" && cp "$src"/docs/*.md "$work/edited/docs/"
-sed -i '/<!-- skin-table:begin/,/<!-- skin-table:end/ s/^| `simd` | 0.3 | [0-9.]* |/| `simd` | 0.3 | 99.9 |/' \
-  "$work/edited/docs/limit.md"
-! cmp -s "$src/docs/limit.md" "$work/edited/docs/limit.md" || { echo "could not alter the skin table"; exit 1; }
-if check "$work/edited" > /dev/null 2>&1; then echo "a hand-edited figure was not caught"; exit 1; fi
-echo "pages from results ok (not from results: $NOT_FROM_RESULTS; older text put back: $OLDER_TEXT)"
+# the negative controls: one figure changed by hand in a docs table, and one in the front page's findings
+edited() {  # edited NAME PAGE SED: a copy of the pages with SED applied to PAGE, which must change it
+  rm -rf "$work/edited" && mkdir -p "$work/edited/docs"
+  cp "$src/README.md" "$work/edited/" && cp "$src"/docs/*.md "$work/edited/docs/"
+  sed -i "$3" "$work/edited/$2"
+  ! cmp -s "$src/$2" "$work/edited/$2" || { echo "could not alter the $1"; exit 1; }
+  if check "$work/edited" > /dev/null 2>&1; then echo "a hand-edited figure in the $1 was not caught"; exit 1; fi
+}
+edited "skin table" docs/limit.md '/<!-- skin-table:begin/,/<!-- skin-table:end/ s/^| `simd` | 0.3 | [0-9.]* |/| `simd` | 0.3 | 99.9 |/'
+edited "findings" README.md '/<!-- findings-table:begin/,/<!-- findings-table:end/ s/is [0-9.]*x faster than the starter/is 99.9x faster than the starter/'
+echo "pages from results ok (older text put back: ${OLDER_TEXT:-none})"

@@ -105,7 +105,8 @@ TEST(StateCheck, TheDefaultRunPassesAndItsExcursionsAreWellInsideTheTolerance) {
   RecordProperty("largest_excursion", std::to_string(worst));
   std::printf("default run: largest excursion outside the unit square %.3g, in %lld of %lld steps\n", worst,
               steps_outside, p.total_steps());
-  EXPECT_GT(worst, 0.0) << "SPEC section 5 says the default run has the corner defect; did the walls change?";
+  EXPECT_GT(worst, 0.0)
+      << "the starter's default run has the corner defect (docs/physics.md, the model: walls); did the walls change?";
   EXPECT_LT(worst, kEscapeTolerance / 10);
 }
 

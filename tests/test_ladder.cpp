@@ -208,7 +208,7 @@ TEST_P(Ladder, DefaultSceneTrajectoryFollowsNaive) {
   EXPECT_LE(frame1, 1e-5) << "frame 1, max position difference";
   EXPECT_EQ(got.frames[0], want.frames[0]) << "frame 0 is the initial lattice";
 
-  // SPEC section 9: aggregates survive chaos.
+  // Aggregates survive chaos (docs/physics.md: facts used for validation).
   EXPECT_NEAR(mean_coordinate(got.frames[399], 1), mean_coordinate(want.frames[399], 1), 0.002) << "frame 399 mean y";
   EXPECT_NEAR(mean_coordinate(got.frames[399], 0), mean_coordinate(want.frames[399], 0), 0.02) << "frame 399 mean x";
 }

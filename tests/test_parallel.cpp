@@ -44,9 +44,9 @@ TEST_P(Parallel, SameStateMatchesNaiveAtOneToFourThreads) {
 }
 
 TEST_P(Parallel, OutputIsReproducibleAndIndependentOfTheThreadCount) {
-  // 20 frames (1901 steps): a reordered sum shows as ~1e-3 position differences by frame 10 (SPEC
-  // section 9), so any dependence on the thread count would change the bits long before frame 20.
-  // 3 and 4 threads oversubscribe this 2-core machine; they must still give the same bits.
+  // 20 frames (1901 steps): a reordered sum shows as ~1e-3 position differences by frame 10
+  // (docs/physics.md: facts used for validation), so any dependence on the thread count would change the bits long
+  // before frame 20. 3 and 4 threads oversubscribe this 2-core machine; they must still give the same bits.
   TempDir dir;
   std::string first_sha;
   for (int t : {2, 2, 1, 3, 4}) {

@@ -1,4 +1,4 @@
-// Physics sanity of the shared core: the scene's particle counts and normalised masses (SPEC section 2),
+// Physics sanity of the shared core: the scene's particle counts and normalised masses (docs/physics.md, the model),
 // the poly6 kernel's normalisation, momentum conservation of the pair forces, and invariants of a run.
 #include <gtest/gtest.h>
 
@@ -38,7 +38,8 @@ TEST(Scene, CountEstimateIsAnUpperBound) {
 }
 
 TEST(Scene, NormalisedMassesMatchTheStartersCheckValues) {
-  // Exact float equality: the grouping m * ((rho0 * S1) / S2) matters at h = 2e-2 (SPEC section 2).
+  // Exact float equality: the grouping m * ((rho0 * S1) / S2) matters at h = 2e-2 (docs/physics.md, the arithmetic a
+  // bit-exact port keeps).
   EXPECT_EQ(initial_state<float>(with_h(5e-2f)).mass, 1.56796372f);
   EXPECT_EQ(initial_state<float>(with_h(2e-2f)).mass, 0.248467907f);
   EXPECT_EQ(initial_state<float>(with_h(1e-2f)).mass, 0.0619275086f);
@@ -141,7 +142,8 @@ TEST(Run, DoublePrecisionNaiveStaysCloseToFloatOverAShortHorizon) {
   for (std::size_t i = 0; i < f.frames[1].size(); ++i)
     worst = std::max(worst, double(std::abs(f.frames[1][i] - d.frames[1][i])));
   EXPECT_GT(worst, 0.0) << "the double build produced float's bits: is it really double?";
-  EXPECT_LT(worst, 1e-5);  // SPEC section 9: ~1e-7 at frame 1 between rounding-level variants
+  // ~1e-7 at frame 1 between rounding-level variants (docs/physics.md: facts used for validation).
+  EXPECT_LT(worst, 1e-5);
 }
 
 }  // namespace

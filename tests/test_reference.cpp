@@ -13,7 +13,8 @@
 namespace sph::test {
 namespace {
 
-// From ../shared/reference/README.md: the starter's default run (h = 5e-2, 400 frames of 100 steps).
+// The sha256 of the starter's own output for its default run (h = 5e-2, 400 frames of 100 steps; docs/physics.md,
+// the run and the file), also pinned for sph-naive in tests/rung_bytes/<SIMD target>.sha256.
 constexpr const char* kReferenceSha256 = "ee9dfe70950a323e1a0a1a68608acfb0c7eade1c1af02cae8c9185f932327cda";
 
 void expect_matches_reference(const std::string& produced) {

@@ -1,5 +1,6 @@
 // Scenes and the physics they declare: each scene's terms, the compiled-apart inviscid kernel, the
-// weightless and wall-less cases, and validation against experiment and hydrostatics (SPEC section 9).
+// weightless and wall-less cases, and validation against experiment and hydrostatics (docs/physics.md, facts used for
+// validation).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -202,7 +203,8 @@ TEST(ScenePhysics, WallsAreAppliedOnlyWhereTheSceneDeclaresThem) {
 struct FrontSample {
   double T, Z;
 };
-// SPEC section 9. Martin & Moyce: Z = z/a against T = t sqrt(2g/a); Koshizuka & Oka: the same with L = a.
+// From bench/study/experiments.py (docs/physics.md, facts used for validation). Martin & Moyce: Z = z/a against
+// T = t sqrt(2g/a); Koshizuka & Oka: the same with L = a.
 const std::vector<FrontSample> kMartinMoyce = {{0.832, 1.217}, {1.219, 1.474}, {1.997, 2.292}, {2.547, 2.995},
                                                {3.345, 4.134}, {4.034, 4.944}, {4.418, 5.881}};
 const std::vector<FrontSample> kKoshizukaOka = {{0, 1.000},     {0.381, 1.111}, {0.769, 1.252},

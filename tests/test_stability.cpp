@@ -3,7 +3,7 @@
 //  - particles exactly on box boundaries and on the walls (x = 1.0, y = 0);
 //  - all particles in one box; one particle; h >= 0.5 (a grid of one or two boxes);
 //  - very small h (n >= 1e5, dt scaled);
-//  - the corner-reflection escape of SPEC section 5 (allowed by the check, identical in every rung);
+//  - the walls' corner-reflection escape (docs/physics.md, the model; allowed by the check, identical in every rung);
 //  - a time step beyond the stability limit: reported by the check at the step it happens.
 // The largest stable c0*dt/h per scene and rung is measured by study.stability (bench/study/stability.py) (README
 // "Stability").
@@ -201,8 +201,8 @@ TEST_P(Stability, VerySmallHWithOverAHundredThousandParticles) {
 
 // ---- the corner escape -------------------------------------------------------------------------------
 
-// SPEC section 5: a particle that hits the left wall late in a step and the floor early in it ends
-// outside: the floor's scale-back moves x along the already reversed vx, by about 0.19 |vx_before| dt
+// The starter's walls (docs/physics.md, the model): a particle that hits the left wall late in a step and the floor
+// early in it ends outside: the floor's scale-back moves x along the already reversed vx, by about 0.19 |vx_before| dt
 // (2.4e-5 with vx = -1, 1.2e-4 with vx = -5 at dt = 1e-4). Every rung must produce Naive's bits, keep
 // binning the particle (the grid clamps) and pass the check, whose allowance grows with |v| dt for
 // exactly this defect. A particle put 1e-3 outside, moving slowly, is an escape and is reported.
@@ -242,7 +242,7 @@ TEST_P(Stability, CornerReflectionEscapeIsTheStartersAndIsAllowed) {
 
 // ---- beyond the stability limit ---------------------------------------------------------------------------
 
-// dt = 2e-3 at h = 0.05: c0 dt / h = 1.26, four times SPEC's acoustic limit and above the largest stable
+// dt = 2e-3 at h = 0.05: c0 dt / h = 1.26, four times docs/physics.md's acoustic limit and above the largest stable
 // value measured for every scene and rung (docs/stability.md). The run must end with a failed check (exit
 // 3) whose message names the step, the particle, the field and its value, the acoustic diagnosis on stderr,
 // exactly the whole frames written before that step, all finite, and a --final-state file that holds the

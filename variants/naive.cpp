@@ -3,7 +3,8 @@
 // Delta: none; this is the starter. Density and acceleration are O(n^2) upper-triangle loops over all
 // pairs (j > i), each pair evaluated once and applied to both particles with opposite signs; leapfrog and
 // walls run over the starter's structure-of-arrays state (common/state_rung.hpp). Arithmetic order and precision are
-// the starter's (SPEC sections 3-5): the default run reproduces ../shared/reference/run.out byte for byte. Instantiated
+// the starter's (docs/physics.md: the model and the arithmetic a bit-exact port keeps): the default run reproduces
+// the starter's own output for the default run byte for byte (its sha256 is in tests/test_reference.cpp). Instantiated
 // in float (sph-naive, the study) and double (sph-naive-f64, the accuracy reference).
 //
 // Report: the reference point of Figs. 2-3; its time per step grows as n^2.

@@ -38,7 +38,7 @@ from study import cli, csvfiles, registry, runner
 from study.pages import add_pages_argument, splice
 from study.provenance import machine as provenance
 
-C0_OF_K = math.sqrt  # c0 = sqrt(k) (SPEC section 9)
+C0_OF_K = math.sqrt  # c0 = sqrt(k) (docs/physics.md: the model)
 K_DEFAULT = 1e3
 # Per model: the reference executable, c0 (the dam scene's), the spacing ratio h / dp, the table's marker.
 MODELS = {"starter": {"reference": "sph-reference-f64", "c0": C0_OF_K(K_DEFAULT), "ratio": 1.3, "marker": "accuracy",

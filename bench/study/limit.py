@@ -186,16 +186,6 @@ def rate_table(points, rungs, sizes, one_thread, capacity, tail, extra):
     return lines
 
 
-def target_lines(lines, points, sizes, ctx):
-    """The front page's short form: the one-thread target and the 2-thread target of the rung fastest on one
-    thread at the largest n, as the findings state them, with the run's provenance."""
-    ranked = [(points[(r, 1, n)]["particle_steps_per_s"], r) for r, t, n in points if t == 1 and n == sizes[-1]]
-    fastest = max(ranked)[1] if ranked else None
-    picked = [l for l in lines if l.startswith("- One thread") or l.startswith(f"- `{fastest}` on ")]
-    return ([f"At the machine's limit (`make sweep SWEEP=large`, commit `{ctx.get('git_commit', '?')}`, "
-             f"{ctx.get('date', '')[:10]}, this VM; [docs/limit.md](docs/limit.md) has the table):"] + picked)
-
-
 def read_run(doc):
     """A limit study's command line (JSON --probe --cores --csv --readme) and what it names: (args, context,
     points, skipped, probes, cores)."""
@@ -301,8 +291,6 @@ def main():
         lines.append("Skipped: " + "; ".join(f"{k}: {v}" for k, v in skipped.items()))
     if args.readme:
         splice(args.readme, "limit", "\n".join(lines), "The limit study (make sweep SWEEP=large)", "study.limit")
-        splice(args.readme, "limit-targets", "\n".join(target_lines(lines, points, sizes, ctx)),
-               "The limit study against its targets", "study.limit")
 
 
 if __name__ == "__main__":

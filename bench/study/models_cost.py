@@ -1,6 +1,6 @@
 """Speed against error across the two physics models: `make work-precision-models` (runs nothing).
 
-    python3 -m study.models_cost results --csv results/work_precision_models.csv --readme README.md docs/wcsph_limit.md
+    python3 -m study.models_cost results --csv results/work_precision_models.csv --readme docs/wcsph_limit.md
 
 Joins what two studies measured: the error of each model at each resolution (study.wcsph, `make validation-wcsph`:
 still water against the exact hydrostatic profile, the dam-mm front against Martin & Moyce's experiment) and the
@@ -145,8 +145,7 @@ def sentence(rows):
                          f"starter's cheapest run ({sc['seconds_one_core']} s at N = {sc['N']}) is within "
                          f"{100 * float(sc['error']):.1f}%, wcsph's best ({ws['seconds_one_core']} s at N = "
                          f"{ws['N']}) within {100 * float(ws['error']):.1f}%")
-    return ("Speed against error across the models (one core, each model's fastest rung; "
-            "[docs/wcsph_limit.md](docs/wcsph_limit.md#speed-against-error-across-the-models)): "
+    return ("Speed against error across the models (one core, each model's fastest rung; the table above): "
             + "; ".join(parts) + ".")
 
 

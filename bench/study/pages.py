@@ -92,7 +92,7 @@ def splice(pages, name, body, heading, by):
 TABLES = {"ladder": "study.summarise", "parallel": "study.summarise", "limit": "study.limit",
           "skin": "study.skin", "accuracy": "study.accuracy", "validation": "study.validation",
           "stability": "study.stability", "physics": "study.ab_tables", "bbox": "study.ab_tables",
-          "cachegrind": "study.cachegrind", "headline": "study.headline", "curves": "study.curves",
+          "cachegrind": "study.cachegrind", "headline": "study.headline", "findings": "study.findings", "curves": "study.curves",
           "boxsize": "study.boxsize", "evict": "study.evict", "kdtree": "study.ab_tables",
           "mpi": "study.mpi", "mpi-model": "study.mpi", "balance": "study.balance", "spacing": "study.spacing",
           "convergence": "study.convergence", "convergence-errors": "study.convergence",

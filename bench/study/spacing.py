@@ -3,6 +3,7 @@
     python3 -m study.spacing BUILD [--ratios 1.3,2,3] [--rung simdpar] [--mm-sizes 0.02,0.01]
                              [--still-sizes 0.02,0.01] [--members 4] [--still-seconds 2] [--bench-h 0.01]
                              [--bench-rungs nostate,simdpar] [--csv build/results/spacing.csv] [--readme PAGE ...]
+    python3 -m study.spacing BUILD --from-csv results/spacing.csv --readme PAGE ...   # the table again, no runs
 
 The starter places its particles h / 1.3 apart: about four neighbours within h, few for SPH, whose
 discrete operators converge only as the neighbour count grows. For each ratio R (--spacing-ratio R on
@@ -76,8 +77,11 @@ def main():
     ap.add_argument("--bench-h", type=float, default=0.01)
     ap.add_argument("--bench-rungs", default="nostate,simdpar")
     ap.add_argument("--csv", default="build/results/spacing.csv")
+    ap.add_argument("--from-csv", metavar="CSV", help="write the table again from an earlier --csv, running nothing")
     add_pages_argument(ap)
     args = ap.parse_args()
+    if args.from_csv:
+        return retable(args)
     ratios = floats(args.ratios, "--ratios")
     if not ratios or any(not 1 <= r <= 4 for r in ratios):
         sys.exit("spacing: error: --ratios must be in [1, 4] (the simulator's --spacing-ratio range)")
@@ -117,13 +121,54 @@ def main():
     fields = ["spacing_ratio", "h", "front_max_error", "front_failure", "still_n", "still_slope_over_rho0_g",
               "still_mean_abs_error", "still_ke_peak_J", "still_ke_end_J", "still_failure",
               "bench_rung", "bench_threads", "bench_n", "neighbours_per_particle", "ms_per_step",
-              "ns_per_particle_step", "rung", "provenance", "cpu", "cores"]
+              "ns_per_particle_step", "rung", "provenance", "cpu", "cores", "members", "still_seconds"]
     csvfiles.write(args.csv, [{**row, "rung": args.rung, "provenance": stamp, "cpu": context.get("cpu_model", ""),
-                               "cores": context.get("cores", "")} for row in rows], fields)
+                               "cores": context.get("cores", ""), "members": args.members,
+                               "still_seconds": args.still_seconds} for row in rows], fields)
     log(f"wrote {args.csv}")
     if args.readme:
-        splice(args.readme, "spacing", table(rows, ratios, mm_sizes, still_sizes, args, stamp, context),
-               "The kernel-to-spacing ratio (make spacing)", "study.spacing")
+        write_table(args.readme, rows, ratios, mm_sizes, still_sizes, args, stamp, context)
+
+
+NUMBERS = {"spacing_ratio": float, "h": float, "front_max_error": float, "still_n": int,
+           "still_slope_over_rho0_g": float, "still_mean_abs_error": float, "still_ke_peak_J": float,
+           "still_ke_end_J": float, "bench_threads": int, "bench_n": int, "neighbours_per_particle": float,
+           "ms_per_step": float, "ns_per_particle_step": float}  # the columns of a row as the run holds them
+TEXT = ("front_failure", "still_failure", "bench_rung")
+
+
+def retable(args):
+    """--from-csv: the table of a recorded run, running nothing. The rows as the run held them (a value it did not
+    measure is an empty cell of the CSV, a key the run's row did not have); the ratios and sizes in the order of its
+    rows (the sizes largest first, as the run does them); the physics rung, the ensemble size and the still water's
+    seconds from the CSV's columns (--members' and --still-seconds' where a CSV written before those columns lacks
+    them), the timed size from the bench rows."""
+    recorded = csvfiles.recorded("spacing", args.from_csv)
+    first = recorded[0]
+    for key, option in (("members", "--members"), ("still_seconds", "--still-seconds")):
+        if first.get(key, "") == "":
+            log(f"{args.from_csv} does not record {option}; the table says {getattr(args, key):g} ({option})")
+    args.rung = first["rung"]
+    args.members = int(first.get("members") or args.members)
+    args.still_seconds = float(first.get("still_seconds") or args.still_seconds)
+    rows = [{k: NUMBERS[k](v) if k in NUMBERS else v for k, v in r.items() if v != "" and (k in NUMBERS or k in TEXT)}
+            for r in recorded]
+    physics = [r for r in rows if "bench_rung" not in r]
+    bench_h = {r["h"] for r in rows if "bench_rung" in r}
+    if bench_h:
+        args.bench_h = bench_h.pop()
+    ratios = list(dict.fromkeys(r["spacing_ratio"] for r in rows))
+    mm_sizes = list(dict.fromkeys(r["h"] for r in physics if "front_max_error" in r or "front_failure" in r))
+    still_sizes = list(dict.fromkeys(r["h"] for r in physics if "still_n" in r or "still_failure" in r))
+    stamp, context = first["provenance"], {"cpu_model": first["cpu"], "cores": first["cores"]}
+    if args.readme:
+        write_table(args.readme, rows, ratios, mm_sizes, still_sizes, args, stamp, context)
+    else:
+        print(table(rows, ratios, mm_sizes, still_sizes, args, stamp, context))
+
+
+def write_table(pages, *table_args):
+    splice(pages, "spacing", table(*table_args), "The kernel-to-spacing ratio (make spacing)", "study.spacing")
 
 
 def table(rows, ratios, mm_sizes, still_sizes, args, stamp, context):

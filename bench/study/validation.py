@@ -3,9 +3,11 @@
     python3 -m study.validation BUILD [--rung parbin] [--mm-sizes 0.02,0.01,0.005] [--still-sizes 0.02,0.01]
                                       [--still-seconds 2] [--spacing-ratio 1.3] [--results build/results]
                                       [--readme PAGE ...]
+    python3 -m study.validation BUILD --from-csv results/validation_dam_mm.csv --readme PAGE ...   # no runs
 
 dam-mm (a 0.25 x 0.5 column): the front x_max / a against T = t sqrt(2 g / a), with the Martin & Moyce
-(1952) and Koshizuka & Oka (1996) tables of SPEC section 9; error at each tabulated T from 0.8 to 2.6.
+(1952) and Koshizuka & Oka (1996) tables (bench/study/experiments.py; docs/physics.md, facts used for
+validation); error at each tabulated T from 0.8 to 2.6.
 still (water 0.4 deep at rest): kinetic energy against time, and the pressure k (rho - rho0) of every
 particle at the end against rho0 g (H - y), H = n hh^2 (the depth the particles fill at their initial
 spacing). This scheme's summation density without wall particles is noisy at rest: the script reports
@@ -14,9 +16,10 @@ does not tune anything.
 
 Writes into --results: validation_dam_mm.csv (the error at each tabulated T), validation_still.csv (the
 pressure profile by layer), and what the figures need: validation_dam_mm_front.csv (the ensemble's front
-against T), validation_still_series.csv (kinetic energy against t) and validation_still_particles.csv
-(every particle's y and p at the end); and the validation table (marker validation-table) into the
---readme pages. plots/validation.py draws the figures from these files.
+against T), validation_still_series.csv (kinetic energy and the density's relative RMS against t) and
+validation_still_particles.csv (every particle's y and p at the end); and the validation table (marker
+validation-table) into the --readme pages. plots/validation.py draws the figures from these files.
+--from-csv reads validation_dam_mm.csv and the still water's series and particles beside it back.
 """
 import math
 import os
@@ -132,9 +135,10 @@ def still_profile(h, series, particles, spacing_ratio=1.3):
                             "error_over_rho0_g_H": round((mean - RHO0 * G * (depth - mid)) / scale, 3)})
     ke = [(float(r["t"]), float(r["kinetic_energy"])) for r in series]
     peak = max(ke, key=lambda p: p[1])
+    rho_rel_rms = [float(r["rho_rel_rms"]) for r in series]
     return {"n": len(particles), "depth": depth, "ys": ys, "ps": ps, "slope_ratio": -slope / (RHO0 * G),
             "offset": offset, "mean_abs_error": mean_abs, "profile": profile, "ke": ke, "peak": peak,
-            "ke_end": ke[-1][1], "rho_rel_rms_end": float(series[-1]["rho_rel_rms"])}
+            "ke_end": ke[-1][1], "rho_rel_rms": rho_rel_rms, "rho_rel_rms_end": rho_rel_rms[-1]}
 
 
 def still(build, rung, sizes, seconds, tmp, spacing_ratio=1.3):
@@ -169,10 +173,11 @@ def write_series(results, mm_runs, still_runs, rung, stamp):
               [{"h": h, "T": round(t, 5), "Z_mean": round(z, 5), "Z_min": round(lo_, 5), "Z_max": round(hi_, 5)}
                for h, (T, Z, lo, hi) in mm_runs.items() for t, z, lo_, hi_ in zip(T, Z, lo, hi)], extra)
     write_csv(os.path.join(results, "validation_still_series.csv"),
-              [{"h": h, "n": r["n"], "depth": round(r["depth"], 6), "t": t, "kinetic_energy": e}
-               for h, r in still_runs.items() for t, e in r["ke"]], extra)
+              [{"h": h, "n": r["n"], "depth": round(r["depth"], 6), "t": t, "kinetic_energy": e, "rho_rel_rms": rms}
+               for h, r in still_runs.items() for (t, e), rms in zip(r["ke"], r["rho_rel_rms"])], extra)
+    # every particle as the simulator wrote it: --from-csv fits them again (still_profile) to the same figures
     write_csv(os.path.join(results, "validation_still_particles.csv"),
-              [{"h": h, "y": round(y, 5), "p": round(p, 1)} for h, r in still_runs.items() for y, p in zip(r["ys"], r["ps"])], extra)
+              [{"h": h, "y": y, "p": p} for h, r in still_runs.items() for y, p in zip(r["ys"], r["ps"])], extra)
 
 
 def readme_table(mm_rows, still_runs, rung, stamp):
@@ -194,6 +199,49 @@ def readme_table(mm_rows, still_runs, rung, stamp):
     return "\n".join(lines)
 
 
+def write_table(pages, mm_rows, still_runs, rung, stamp):
+    splice(pages, "validation", readme_table(mm_rows, still_runs, rung, stamp),
+           "Validation against experiment and hydrostatics (make validation)", "study.validation")
+
+
+def retable(args):
+    """--from-csv: the table of a recorded run, running nothing: the dam-mm rows as the run wrote them, and each still
+    run's end state again by still_profile from its recorded series and particles (a CSV written before they were
+    kept whole has y to 1e-5 m and p to 0.1 Pa: a fitted figure can move in its last printed digit). The spacing
+    ratio is --spacing-ratio's, checked against the depth the series records. A series written before its
+    rho_rel_rms column gives the end's from the particles' pressure: p = K (rho - rho0), so rho / rho0 - 1 =
+    p / (K rho0)."""
+    folder = os.path.dirname(args.from_csv)
+    mm_rows, series, particles = csvfiles.recorded("validation", args.from_csv,
+                                                   os.path.join(folder, "validation_still_series.csv"),
+                                                   os.path.join(folder, "validation_still_particles.csv"))
+    for r in mm_rows:
+        for key in ("h", "relative_error", "worst_member_abs_error"):
+            r[key] = float(r[key])
+    recorded_rms = "rho_rel_rms" in series[0]
+    if not recorded_rms:
+        log(f"{os.path.join(folder, 'validation_still_series.csv')} has no rho_rel_rms column; the density's relative "
+            "RMS at the end is the particles' pressure over K rho0")
+    still_runs = {}
+    for h in dict.fromkeys(r["h"] for r in series):
+        run_series = [r for r in series if r["h"] == h]
+        run_particles = [r for r in particles if r["h"] == h]
+        if not recorded_rms:
+            rms = math.sqrt(sum((float(p["p"]) / (K * RHO0)) ** 2 for p in run_particles) / len(run_particles))
+            run_series = [{**r, "rho_rel_rms": rms} for r in run_series]
+        run = still_profile(float(h), run_series, run_particles, args.spacing_ratio)
+        if round(run["depth"], 6) != float(run_series[0]["depth"]):
+            sys.exit(f"validation: error: at --spacing-ratio {args.spacing_ratio:g} the still water at h = {h} is "
+                     f"{run['depth']:.6f} deep, the series says {run_series[0]['depth']}: give the run's "
+                     "--spacing-ratio")
+        still_runs[float(h)] = run
+    rung, stamp = mm_rows[0]["rung"], mm_rows[0]["provenance"]
+    if args.readme:
+        write_table(args.readme, mm_rows, still_runs, rung, stamp)
+    else:
+        print(readme_table(mm_rows, still_runs, rung, stamp))
+
+
 def main():
     ap = cli.parser(__doc__)
     ap.add_argument("build")
@@ -204,8 +252,13 @@ def main():
     ap.add_argument("--members", type=int, default=4, help="dam-mm ensemble size (1 = the unperturbed run only)")
     ap.add_argument("--spacing-ratio", type=float, default=1.3, help="h over the initial lattice spacing")
     ap.add_argument("--results", default="build/results")
+    ap.add_argument("--from-csv", metavar="CSV", help="write the table again from an earlier run's "
+                                                      "validation_dam_mm.csv (and the still CSVs beside it), running "
+                                                      "nothing")
     add_pages_argument(ap)
     args = ap.parse_args()
+    if args.from_csv:
+        return retable(args)
     try:
         mm_sizes = [float(s) for s in args.mm_sizes.split(",")]
         still_sizes = [float(s) for s in args.still_sizes.split(",")]
@@ -229,8 +282,7 @@ def main():
     write_series(args.results, mm_runs, still_runs, args.rung, stamp)
     log(f"wrote the validation CSVs in {args.results}")
     if args.readme:
-        splice(args.readme, "validation", readme_table(mm_rows, still_runs, args.rung, stamp),
-               "Validation against experiment and hydrostatics (make validation)", "study.validation")
+        write_table(args.readme, mm_rows, still_runs, args.rung, stamp)
 
 
 if __name__ == "__main__":

@@ -7,8 +7,7 @@ Reads sph_bench --physics=wcsph's JSON (medians) and its core calibration (as st
 (build/bin/sph_probe: the triad bandwidth and the core's measured FMA peak). Writes one CSV row per
 rung x n x threads (rate, ns per particle-step and per neighbour, phases timed apart: the equation of state, the
 walls, the fluid pass; neighbours within 2h, list slots, wall particles, rebuilds and bytes per particle, the gate's
-errors, % of capacity, provenance) and the table wcsph-limit with its findings, each stated against this run's numbers,
-and the targets' short form (wcsph-limit-targets) for the front page.
+errors, % of capacity, provenance) and the table wcsph-limit with its findings, each stated against this run's numbers.
 """
 import sys
 
@@ -119,8 +118,6 @@ def main():
     if args.readme:
         splice(args.readme, "wcsph-limit", "\n".join(lines), "The wcsph model at the machine's limit",
                "study.wcsph_limit")
-        splice(args.readme, "wcsph-limit-targets", "\n".join(target_lines(lines, ctx)),
-               "The wcsph model's targets", "study.wcsph_limit")
 
 
 def findings(points, rungs, sizes, one_thread, capacity, bandwidth, peak, ns_per_neighbour, streamed_bytes):
@@ -181,13 +178,6 @@ def findings(points, rungs, sizes, one_thread, capacity, bandwidth, peak, ns_per
                       f"{max(points[('wcsph', 1, n)]['acceleration_error'] for n in sizes if ('wcsph', 1, n) in points):.2g}"
                       if any(("wcsph", 1, n) in points for n in sizes) else "") + ".")
     return out
-
-
-def target_lines(lines, ctx):
-    picked = [l for l in lines if l.startswith("- One thread") or " threads, % of the capacity" in l]
-    return ([f"The wcsph model at the machine's limit (`make sweep-wcsph`, commit `{ctx.get('git_commit', '?')}`, "
-             f"{ctx.get('date', '')[:10]}, this VM; [docs/wcsph_limit.md](docs/wcsph_limit.md) has the table):"]
-            + picked)
 
 
 if __name__ == "__main__":

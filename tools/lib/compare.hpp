@@ -3,8 +3,8 @@
 // The metrics live here, as a library, so that the tests can check them on hand-built frames without
 // going through files; tools/compare.cpp (sph-compare) is the command line around them.
 //
-// Every position difference is reported in units of the lattice spacing hh = (float)(h / 1.3) (SPEC
-// section 2): "0.5" means half the initial distance between neighbours, whatever h the runs used.
+// Every position difference is reported in units of the lattice spacing hh = (float)(h / 1.3)
+// (docs/physics.md, the model): "0.5" means half the initial distance between neighbours, whatever h the runs used.
 #pragma once
 
 #include <cstddef>
