@@ -237,6 +237,9 @@ int run_driver(int argc, const char* const* argv, const RungInfo& info, RungFact
   } catch (const BadInput& e) {
     err << program << ": error: " << e.what() << "\n";
     return kExitBadInput;
+  } catch (const SphViewWriteError& e) {
+    err << program << ": error: " << e.what() << "; exit " << kExitOutputFailed << "\n";
+    return kExitOutputFailed;
   } catch (const std::runtime_error& e) {
     err << program << ": error: " << e.what() << "\n";
     return kExitBadInput;

@@ -13,6 +13,7 @@ namespace sph {
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitBadInput = 2;
 inline constexpr int kExitCheckFailed = 3;
+inline constexpr int kExitOutputFailed = 4;  // a frame could not be written (a full disk): the frames before it kept
 
 /// How a run is shared between processes. One process (every rung but MPI) does everything; under mpirun
 /// (variants/mpi_main.cpp) every rank takes part in every step, and rank 0 alone writes the files and prints.

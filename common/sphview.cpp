@@ -1,6 +1,7 @@
 #include "sphview.hpp"
 
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <bit>
@@ -51,7 +52,7 @@ void SphViewWriter::write_header(std::uint32_t n) {
   put_u32(header + 10, n);
   put_u32(header + 14, std::bit_cast<std::uint32_t>(1.0f));
   if (std::fwrite(header, 1, sizeof header, file_) != sizeof header)
-    throw std::runtime_error("cannot write '" + path_ + "': " + std::strerror(errno));
+    throw SphViewWriteError("cannot write the header to '" + path_ + "': " + std::strerror(errno));
   buffer_.resize(kSphViewParticleBytes * n);
 }
 
@@ -67,8 +68,24 @@ void SphViewWriter::write_frame(const std::vector<float>& xy) {
     put_u32(out + 4, std::bit_cast<std::uint32_t>(xy[2 * i + 1]));
     put_u32(out + 8, 0);
   }
-  if (std::fwrite(buffer_.data(), 1, buffer_.size(), file_) != buffer_.size() || std::fflush(file_) != 0)
-    throw std::runtime_error("cannot write '" + path_ + "': " + std::strerror(errno));
+  if (std::fwrite(buffer_.data(), 1, buffer_.size(), file_) == buffer_.size() && std::fflush(file_) == 0) {
+    ++frames_;
+    return;
+  }
+  const int error = errno;
+  // Part of the frame (or, for frame 0, of the header) may have reached the file: close it, ignoring the
+  // error its flush gives again, then cut a regular file back to what was whole before this frame.
+  std::fclose(file_);
+  file_ = nullptr;
+  const auto whole = static_cast<off_t>(kSphViewHeaderBytes + frames_ * buffer_.size());
+  struct stat info {};
+  bool cut = true;
+  if (::stat(path_.c_str(), &info) == 0 && S_ISREG(info.st_mode) && info.st_size > whole)
+    cut = ::truncate(path_.c_str(), whole) == 0;
+  throw SphViewWriteError(
+      "cannot write frame " + std::to_string(frames_) + " to '" + path_ + "': " + std::strerror(error) + "; " +
+      (cut ? "the " + std::to_string(frames_) + " frames before it are whole"
+           : "the file could not be cut back to its whole frames (" + std::string(std::strerror(errno)) + ")"));
 }
 
 void SphViewWriter::close() {
@@ -110,7 +127,7 @@ std::string quoted_prefix(const unsigned char* bytes, std::size_t count) {
 
 }  // namespace
 
-SphViewReader::SphViewReader(const std::string& path) : path_(path) {
+SphViewReader::SphViewReader(const std::string& path, PartialFrame partial) : path_(path) {
   // stat before open: opening a FIFO would block until a writer came, and a directory opens fine on Linux
   // and only fails at the first read.
   struct stat info {};
@@ -157,13 +174,20 @@ SphViewReader::SphViewReader(const std::string& path) : path_(path) {
     if (body > 0 && body < frame_bytes)
       throw SphViewError(path + ": " + count + frame_size + " but the file has " + holds +
                          ": not even one whole frame");
-    if (body % frame_bytes != 0) {
-      std::ostringstream msg;
-      msg << path << ": truncated: " << body / frame_bytes << " whole frames then " << body % frame_bytes << " of "
-          << frame_bytes << " bytes of a partial frame (n = " << n_ << ")";
-      throw SphViewError(msg.str());
-    }
     frames_ = static_cast<std::size_t>(body / frame_bytes);
+    ignored_bytes_ = body % frame_bytes;
+    if (ignored_bytes_ != 0) {
+      std::ostringstream msg;
+      if (partial == PartialFrame::refuse) {
+        msg << path << ": truncated: " << frames_ << " whole frames then " << ignored_bytes_ << " of " << frame_bytes
+            << " bytes of a partial frame (n = " << n_ << ")";
+        throw SphViewError(msg.str());
+      }
+      msg << path << ": ends in a partial frame (a run stopped while writing it?): read its " << frames_
+          << " whole frames and ignored the " << ignored_bytes_ << " of " << frame_bytes << " bytes of frame "
+          << frames_ << " after them; --strict refuses such a file";
+      partial_note_ = msg.str();
+    }
   } catch (...) {
     std::fclose(file_);
     file_ = nullptr;
@@ -198,8 +222,8 @@ bool SphViewReader::next_frame(std::vector<float>& xy) {
   return true;
 }
 
-SphViewFile read_sphview(const std::string& path) {
-  SphViewReader reader(path);
+SphViewFile read_sphview(const std::string& path, PartialFrame partial) {
+  SphViewReader reader(path, partial);
   SphViewFile file;
   file.n = reader.n();
   file.scale = reader.scale();

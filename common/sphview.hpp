@@ -15,8 +15,16 @@ inline constexpr char kSphViewMagic[] = "SPHView01\n";  // 10 bytes without the 
 inline constexpr std::size_t kSphViewHeaderBytes = 18;
 inline constexpr std::size_t kSphViewParticleBytes = 12;
 
+/// A frame that could not be written (a full disk, a quota, an I/O error): one line naming the file, the
+/// frame and the system's reason. The writer has cut the file back to the frames before it, so what is
+/// left on disk is whole; the driver exits kExitOutputFailed (4) on it.
+class SphViewWriteError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 /// Writes frames as they come; every frame is one fwrite and is flushed, so a run that stops early
-/// leaves only whole frames behind.
+/// leaves only whole frames behind, and one whose frame cannot be written (SphViewWriteError) too.
 class SphViewWriter {
  public:
   /// Opens (truncates) the file; throws std::runtime_error with the OS reason when it cannot.
@@ -27,7 +35,8 @@ class SphViewWriter {
 
   /// The 18-byte header, once, before the first frame.
   void write_header(std::uint32_t n);
-  /// xy: 2n positions in original particle order.
+  /// xy: 2n positions in original particle order. Throws SphViewWriteError when the frame cannot be
+  /// written, after cutting the file back to the header and the frames before it.
   void write_frame(const std::vector<float>& xy);
   void close();
 
@@ -35,6 +44,7 @@ class SphViewWriter {
   std::FILE* file_ = nullptr;
   std::string path_;
   std::uint32_t n_ = 0;
+  std::size_t frames_ = 0;  // whole frames written (flushed) so far
   std::vector<unsigned char> buffer_;
 };
 
@@ -45,6 +55,13 @@ class SphViewError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// What a reader does with a file that ends in a partial frame: what a run leaves when it is killed while
+/// writing one (kill -9, a lost session, a time limit). Every other damaged file is refused either way.
+enum class PartialFrame {
+  refuse,  ///< one line naming the file, as for any other damaged file (the tools' --strict)
+  drop,    ///< read the whole frames before it; partial_frame_note() says what was left out
+};
+
 /// Reads an SPHView01 file frame by frame, holding one frame at a time (the caller's vector), so that
 /// runs of any length can be compared or converted in bounded memory.
 ///
@@ -53,11 +70,12 @@ class SphViewError : public std::runtime_error {
 /// neither 0 nor negative as the starter's signed int and that fits the file (a frame of 12 n bytes), and
 /// that the frames are whole. No allocation depends on the header's n until n has been checked against
 /// the file's size, so a hostile header costs no memory. A header with no frame after it is valid: it is
-/// what a run leaves that stopped before its first frame.
+/// what a run leaves that stopped before its first frame. A partial last frame is refused, or with
+/// PartialFrame::drop left out, provided at least one whole frame comes before it.
 class SphViewReader {
  public:
   /// Throws SphViewError (one line, naming the file) on every bad input.
-  explicit SphViewReader(const std::string& path);
+  explicit SphViewReader(const std::string& path, PartialFrame partial = PartialFrame::refuse);
   ~SphViewReader();
   SphViewReader(const SphViewReader&) = delete;
   SphViewReader& operator=(const SphViewReader&) = delete;
@@ -69,6 +87,11 @@ class SphViewReader {
   [[nodiscard]] std::size_t frames() const { return frames_; }
   /// The frames next_frame has returned so far (the index of the next one).
   [[nodiscard]] std::size_t frames_read() const { return frames_read_; }
+  /// The bytes of a partial last frame left out under PartialFrame::drop (0 when the file ends on a frame).
+  [[nodiscard]] std::uint64_t ignored_bytes() const { return ignored_bytes_; }
+  /// One line for a tool's warning when a partial last frame was left out, naming the file, the frames kept
+  /// and the bytes ignored; "" when the file ends on a frame.
+  [[nodiscard]] const std::string& partial_frame_note() const { return partial_note_; }
 
   /// Reads the next frame into xy (resized to 2n: x0, y0, x1, y1, ...); false after the last frame.
   /// Throws SphViewError when the file cannot deliver a frame its size promised (it shrank, a read error).
@@ -81,6 +104,8 @@ class SphViewReader {
   float scale_ = 1;
   std::size_t frames_ = 0;
   std::size_t frames_read_ = 0;
+  std::uint64_t ignored_bytes_ = 0;
+  std::string partial_note_;
   std::vector<unsigned char> chunk_;  // a bounded read buffer: frames are decoded a chunk of particles at a time
 };
 
@@ -93,7 +118,7 @@ struct SphViewFile {
 
 /// Reads a whole file through SphViewReader (for the tests and small files; tools stream instead).
 /// Throws SphViewError as the reader does.
-SphViewFile read_sphview(const std::string& path);
+SphViewFile read_sphview(const std::string& path, PartialFrame partial = PartialFrame::refuse);
 
 /// Where two files first differ, for explaining a mismatch against the reference.
 struct FirstDifference {

@@ -39,7 +39,7 @@ def main():
         sys.exit(2)
     if args.every < 1 or args.fps <= 0:
         sys.exit("movie: --every must be >= 1 and --fps > 0")
-    run = sphview.open_or_exit(args.file)
+    run = sphview.open_or_exit(args.file, args.strict)
     import style  # noqa: F401  (after the file is known to be good, so that a bad one is refused at once: Agg)
     import matplotlib.pyplot as plt
     from matplotlib import animation

@@ -4,7 +4,8 @@ Format, big-endian: "SPHView01\\n" (10 bytes) | n (uint32) | scale (float32) | f
 y float32, colour uint32). The frames are memory-mapped, not read into memory, so a large file is held
 once at most, frame by frame as the figures ask for them.
 
-    run = sphview.open_or_exit("run.out")   # one line on stderr and exit 2 if it is not a whole file
+    run = sphview.open_or_exit("run.out")   # one line on stderr and exit 2 if it is not a run file
+                                            # (a partial last frame: a warning, its whole frames read)
     run.count, run.n; run.positions(f)       # (n, 2) float32 positions of frame f
     run.speeds(f, frame_time)                # speed estimated from the frames on either side
 """
@@ -23,8 +24,13 @@ class SPHViewError(Exception):
 
 
 class Run:
-    def __init__(self, path):
+    """An SPHView01 file's header and whole frames. A file that ends in a partial frame (what a run killed while
+    writing one leaves) keeps the whole frames before it and says so in self.warning, unless strict=True, which
+    refuses it as every other damaged file is refused."""
+
+    def __init__(self, path, strict=False):
         self.path = path
+        self.warning = ""
         if os.path.isdir(path):
             raise SPHViewError(f"{path}: is a directory, not an SPHView01 file")
         if os.path.exists(path) and not os.path.isfile(path):
@@ -53,10 +59,14 @@ class Run:
         if body < frame_bytes:
             raise SPHViewError(f"{path}: the header says {self.n} particles ({frame_bytes} bytes a frame) but only "
                                f"{body} bytes follow it: not one whole frame")
-        if body % frame_bytes:
-            raise SPHViewError(f"{path}: partial last frame: {body // frame_bytes} whole frames of {self.n} particles, "
-                               f"then {body % frame_bytes} bytes of a frame that was cut off")
-        self.count = body // frame_bytes
+        self.count, self.ignored = divmod(body, frame_bytes)
+        if self.ignored and strict:
+            raise SPHViewError(f"{path}: partial last frame: {self.count} whole frames of {self.n} particles, "
+                               f"then {self.ignored} bytes of a frame that was cut off")
+        if self.ignored:
+            self.warning = (f"{path}: ends in a partial frame (a run stopped while writing it?): read its {self.count} "
+                            f"whole frames and ignored the {self.ignored} of {frame_bytes} bytes of frame {self.count} "
+                            "after them; --strict refuses such a file")
         self.frames = np.memmap(path, dtype=PARTICLE, mode="r", offset=HEADER, shape=(self.count, self.n))
 
     def positions(self, f):
@@ -72,10 +82,16 @@ class Run:
         return np.linalg.norm(self.positions(hi) - self.positions(lo), axis=1) / ((hi - lo) * frame_time)
 
 
-def open_or_exit(path):
-    """Run(path), or one line on stderr naming the file and what it holds, and exit 2."""
+def open_or_exit(path, strict=False, prog=None):
+    """Run(path, strict), or one line on stderr naming the file and what it holds, and exit 2; a partial last frame
+    left out is one warning line on stderr."""
+    prog = prog or os.path.basename(sys.argv[0])
     try:
-        return Run(path)
+        run = Run(path, strict)
     except SPHViewError as e:
         print(e, file=sys.stderr)
         sys.exit(2)
+    if run.warning:
+        print(f"{prog}: warning: {run.warning}", file=sys.stderr)
+    return run
+

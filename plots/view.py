@@ -21,11 +21,15 @@ import sphview  # noqa: E402
 
 
 def add_run_arguments(ap):
-    """The options view.py and movie.py share: the file, the run's time step and steps per frame, a title."""
+    """The options view.py and movie.py share: the file, the run's time step and steps per frame, a title, and
+    whether a file that ends in a partial frame is refused."""
     ap.add_argument("file", help="SPHView01 file written by any sph-<rung>")
     ap.add_argument("--dt", type=float, default=1e-4, help="the run's time step, -t (default 1e-4)")
     ap.add_argument("--steps-per-frame", type=int, default=100, help="the run's -f (default 100)")
     ap.add_argument("--title", default=None, help="figure title (default: the file name)")
+    ap.add_argument("--strict", action="store_true",
+                    help="refuse a file that ends in a partial frame (by default its whole frames are drawn, with a "
+                         "one-line warning: what a run killed while writing leaves)")
 
 
 def scatter(ax, run, f, speed, vmax):
@@ -47,7 +51,7 @@ def main():
     ap.add_argument("-o", "--output", default="view.png", help="PNG to write (default view.png)")
     ap.add_argument("--frames", type=int, nargs="+", help="frame numbers to draw (default: six, front-loaded)")
     args = ap.parse_args()
-    run = sphview.open_or_exit(args.file)
+    run = sphview.open_or_exit(args.file, args.strict)
     import style  # after the file is known to be good, so that a bad one is refused at once; style picks Agg
     import matplotlib.pyplot as plt
     # Default: front-loaded, since the column collapses in the first tenth of the default run.

@@ -91,6 +91,20 @@ for bad in truncated header huge short zero magic empty dir; do
     grep -q "$work/$bad.out: " "$work/err.txt" || { cat "$work/err.txt"; fail "$tool.py's line does not name $bad.out"; }
   done
 done
+# a run killed while writing a frame: its whole frames are drawn with one warning line; --strict refuses it
+head -c $((18 + 3 * 49 * 12 + 7)) "$work/tiny.out" > "$work/killed.out"                # 3 frames of 49 particles
+for tool in view:png movie:gif; do
+  ext=${tool#*:} tool=${tool%:*}
+  $py "$src/plots/$tool.py" "$work/killed.out" -o "$work/killed.$ext" > /dev/null 2> "$work/err.txt" \
+    || { cat "$work/err.txt"; fail "$tool.py refused a file with a partial last frame"; }
+  [ "$(wc -l < "$work/err.txt")" = 1 ] && grep -q "warning: $work/killed.out: ends in a partial frame .*read its 3 whole frames" \
+    "$work/err.txt" || { cat "$work/err.txt"; fail "$tool.py's warning on killed.out"; }
+  set +e
+  $py "$src/plots/$tool.py" "$work/killed.out" -o "$work/killed.$ext" --strict > /dev/null 2> "$work/err.txt"; rc=$?
+  set -e
+  [ "$rc" = 2 ] && grep -q "partial last frame: 3 whole frames" "$work/err.txt" \
+    || { cat "$work/err.txt"; fail "$tool.py --strict: rc $rc on killed.out"; }
+done
 # without numpy (python -S: no site packages) a plots script says so in one line, or reruns itself with /usr/bin/python3
 set +e
 $py -S "$src/plots/view.py" "$work/tiny.out" -o "$work/s.png" > /dev/null 2> "$work/err.txt"; rc=$?

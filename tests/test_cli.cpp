@@ -2,7 +2,9 @@
 // by the executable itself (exit 2, a message naming the flag, the value and the accepted range, and no
 // work done: not even the output file is created).
 #include <gtest/gtest.h>
+#include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
@@ -176,6 +178,42 @@ TEST(CommandLine, UnopenableOutputFileIsRefusedWithExitTwo) {
   EXPECT_EQ(r.exit_status, 2) << r.output;
   EXPECT_NE(r.output.find("-o (output file) '/nonexistent-dir/sub/run.out' cannot be written"), std::string::npos)
       << r.output;
+}
+
+// A device that is full (/dev/full fails every write with ENOSPC): one line naming the file, the frame and the
+// reason, exit 4 (not 2: the input was good, the output could not be written).
+TEST(CommandLine, AFullDiskIsOneLineNamingTheFrameAndExitFour) {
+  const CommandResult r = run_command(bin("sph-naive") + " -s 0.1 -F 4 -o /dev/full");
+  EXPECT_EQ(r.exit_status, 4) << r.output;
+  EXPECT_NE(r.output.find("sph-naive: error: cannot write frame 0 to '/dev/full': No space left on device"),
+            std::string::npos)
+      << r.output;
+  EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+}
+
+// A file system that fills up part-way: the run stops at the frame that does not fit, the file is cut back to
+// the frames before it, which are the uncut run's bytes. Needs root to mount a small tmpfs; skips without it.
+TEST(CommandLine, AFileSystemThatFillsUpKeepsTheWholeFramesBeforeIt) {
+  if (geteuid() != 0) GTEST_SKIP() << "mounting a small tmpfs needs root";
+  TempDir dir;
+  const std::string mount_point = dir.file("small");
+  std::filesystem::create_directory(mount_point);
+  const CommandResult mounted = run_command("mount -t tmpfs -o size=8k tmpfs " + mount_point);
+  if (mounted.exit_status != 0) GTEST_SKIP() << "cannot mount a tmpfs here: " << mounted.output;
+  const std::string full_run = dir.file("full.out"), cut_run = mount_point + "/run.out";
+  ASSERT_EQ(run_command(bin("sph-naive") + " -s 0.1 -F 40 -f 10 -o " + full_run).exit_status, 0);
+  const CommandResult r = run_command(bin("sph-naive") + " -s 0.1 -F 40 -f 10 -o " + cut_run);
+  const std::size_t frame_bytes = 49 * 12, whole = (8192 - 18) / frame_bytes;  // 13 frames of 49 particles fit
+  EXPECT_EQ(r.exit_status, 4) << r.output;
+  EXPECT_NE(r.output.find("cannot write frame " + std::to_string(whole) + " to '" + cut_run +
+                          "': No space left on device; the " + std::to_string(whole) + " frames before it are whole"),
+            std::string::npos)
+      << r.output;
+  const SphViewFile kept = read_sphview(cut_run);  // strict: no partial frame left behind
+  const SphViewFile all = read_sphview(full_run);
+  EXPECT_EQ(kept.frames.size(), whole);
+  EXPECT_EQ(kept.frames, std::vector<std::vector<float>>(all.frames.begin(), all.frames.begin() + whole));
+  run_command("umount " + mount_point);
 }
 
 // Every output path is checked before any is created: whichever of the three is bad, none of the other two

@@ -228,8 +228,10 @@ TEST(Compare, RefusesTruncatedForeignAndMissingFiles) {
       {garbage, "not an SPHView01 file"},
       {missing, "cannot open"},
   };
+  // --strict: by default the truncated file's whole frames are compared (ReadersCompare.APartialLastFrame...)
   for (const auto& [bad, reason] : cases) {
-    for (const std::string& args : {quoted(good) + " " + quoted(bad), quoted(bad) + " " + quoted(good)}) {
+    for (const std::string& args :
+         {"--strict " + quoted(good) + " " + quoted(bad), "--strict " + quoted(bad) + " " + quoted(good)}) {
       const CommandResult r = compare(args);
       EXPECT_EQ(r.exit_status, 2) << args << "\n" << r.output;
       EXPECT_NE(r.output.find(reason), std::string::npos) << args << "\n" << r.output;

@@ -260,6 +260,50 @@ TEST(Readers, EveryCutOfAFileIsRefusedUnlessItEndsOnAFrame) {
   EXPECT_EQ(accepted, 4u) << "the header alone and 1, 2, 3 frames";
 }
 
+// What a run killed while writing a frame leaves: under PartialFrame::drop every cut that holds a whole frame
+// reads its whole frames, bit for bit the uncut file's, and says what it left out; a cut before the first
+// whole frame, and every other bad file, is refused as under PartialFrame::refuse.
+TEST(Readers, APartialLastFrameIsLeftOutOnlyWhenAsked) {
+  TempDir dir;
+  const std::string whole_path = write_run(dir.file("whole.out"), 3, small_frames(3, 3));
+  const SphViewFile whole = read_sphview(whole_path);
+  const Bytes bytes = read_file(whole_path);
+  const std::string cut = dir.file("cut.out");
+  for (std::size_t length = 0; length <= bytes.size(); ++length) {
+    write_file(cut, bytes.substr(0, length));
+    const std::size_t body = length < 18 ? 0 : length - 18;
+    const bool readable = length >= 18 && (body % 36 == 0 || body > 36);
+    try {
+      SphViewReader reader(cut, PartialFrame::drop);
+      EXPECT_TRUE(readable) << "length " << length << " was read";
+      EXPECT_EQ(reader.frames(), body / 36) << length;
+      EXPECT_EQ(reader.ignored_bytes(), body % 36) << length;
+      EXPECT_EQ(reader.partial_frame_note().empty(), body % 36 == 0) << length;
+      if (body % 36 != 0) {
+        EXPECT_NE(reader.partial_frame_note().find(cut + ": ends in a partial frame"), std::string::npos);
+        EXPECT_NE(reader.partial_frame_note().find("read its " + std::to_string(body / 36) +
+                                                   " whole frames and "
+                                                   "ignored the " +
+                                                   std::to_string(body % 36) + " of 36 bytes"),
+                  std::string::npos)
+            << reader.partial_frame_note();
+        EXPECT_FALSE(refusal(cut).empty()) << "refused by default: " << length;
+      }
+      const SphViewFile kept = read_sphview(cut, PartialFrame::drop);
+      EXPECT_EQ(kept.frames, std::vector<std::vector<float>>(whole.frames.begin(),
+                                                             whole.frames.begin() + static_cast<long>(body / 36)));
+    } catch (const SphViewError& e) {
+      EXPECT_FALSE(readable) << "length " << length << ": " << e.what();
+    }
+  }
+  for (const BadFile& bad : bad_files()) {
+    if (std::string(bad.name) == "partial last frame") continue;
+    TempDir each;
+    const std::string path = bad.make(each);
+    EXPECT_THROW(SphViewReader(path, PartialFrame::drop), SphViewError) << bad.name;
+  }
+}
+
 TEST(Readers, AFileThatShrinksWhileOpenIsRefusedAtTheFrame) {
   TempDir dir;
   // Frames larger than stdio's buffer, so that frame 1 comes from the file, not from what the buffer holds.
@@ -320,13 +364,29 @@ TEST(ReadersCompare, EveryBadFileOnEitherSideExitsTwoWithOneLine) {
     TempDir dir;
     const std::string good = write_run(dir.file("a.out"), 5, small_frames(5, 2));
     const std::string path = bad.make(dir);
-    for (const std::string& args :
-         {shell_quoted(good) + " " + shell_quoted(path), shell_quoted(path) + " " + shell_quoted(good)}) {
+    // --strict: by default a partial last frame is read up to it (ReadersCompare.APartialLastFrame...)
+    for (const std::string& args : {"--strict " + shell_quoted(good) + " " + shell_quoted(path),
+                                    "--strict " + shell_quoted(path) + " " + shell_quoted(good)}) {
       const SplitResult r = compare(args, dir);
       EXPECT_TRUE(refused_in_one_line(r, bad.says.front())) << bad.name << ": " << args;
       EXPECT_NE(r.err.find(path), std::string::npos) << bad.name << ": the message names the file: " << r.err;
     }
   }
+}
+
+TEST(ReadersCompare, APartialLastFrameIsComparedUpToItWithAWarningAndRefusedUnderStrict) {
+  TempDir dir;
+  const std::string whole = write_run(dir.file("whole.out"), 5, small_frames(5, 3));
+  const std::string cut = write_file(dir.file("cut.out"), read_file(whole).substr(0, 18 + 2 * 60 + 25));
+  const SplitResult r = compare(shell_quoted(whole) + " " + shell_quoted(cut), dir);
+  EXPECT_EQ(r.exit_status, 0) << r.err;
+  EXPECT_NE(r.err.find("sph-compare: warning: " + cut + ": ends in a partial frame"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("read its 2 whole frames and ignored the 25 of 60 bytes of frame 2"), std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("comparing the first 2"), std::string::npos) << r.err;
+  EXPECT_FALSE(r.out.empty());
+  EXPECT_TRUE(refused_in_one_line(compare("--strict " + shell_quoted(whole) + " " + shell_quoted(cut), dir),
+                                  "truncated: 2 whole frames then 25 of 60 bytes"));
 }
 
 TEST(ReadersCompare, BadObservablesAndMismatchedCountsExitTwoWithOneLine) {
@@ -544,6 +604,23 @@ TEST(Convert, WritesFramesThatParseBackToTheRunAndItsVelocityEstimate) {
   EXPECT_EQ(elements(read_file(out + "/all/dam.pvd"), "DataSet").size(), 8u);
 }
 
+TEST(Convert, APartialLastFrameConvertsTheWholeFramesWithAWarning) {
+  TempDir dir;
+  const VtkRun run = simulator_run(dir);
+  const std::string cut = write_file(dir.file("cut.out"), read_file(run.path).substr(0, 18 + 3 * 49 * 12 + 100));
+  const std::string out = dir.file("vtk");
+  const SplitResult r = run_split(bin("sph-convert") + " " + shell_quoted(cut) + " --vtk " + shell_quoted(out), dir);
+  EXPECT_EQ(r.exit_status, 0) << r.err;
+  EXPECT_TRUE(is_one_line(r.err)) << r.err;
+  EXPECT_NE(r.err.find("sph-convert: warning: " + cut +
+                       ": ends in a partial frame (a run stopped while writing "
+                       "it?): read its 3 whole frames"),
+            std::string::npos)
+      << r.err;
+  EXPECT_TRUE(std::filesystem::exists(out + "/frame_00002.vtp"));
+  EXPECT_FALSE(std::filesystem::exists(out + "/frame_00003.vtp"));
+}
+
 TEST(Convert, HelpSaysTheVelocityIsAnEstimateFromFrames) {
   TempDir dir;
   const SplitResult r = run_split(bin("sph-convert") + " --help", dir);
@@ -581,7 +658,8 @@ TEST(Convert, BadInputExitsTwoWithOneLineAndWritesNothing) {
       {good + " " + good + vtk, "expected one run file, RUN.out; got 2"},
       {shell_quoted(dir.file("missing.out")) + vtk, "cannot open: No such file or directory"},
       {shell_quoted(dir.file("")) + vtk, "is a directory, not an SPHView01 file"},
-      {shell_quoted(truncated) + vtk, "truncated: 1 whole frames then 7 of 588 bytes"},
+      {shell_quoted(truncated) + vtk + " --strict", "truncated: 1 whole frames then 7 of 588 bytes"},
+      {shell_quoted(truncated) + vtk + " --final-state " + shell_quoted(run.final_state), "drop --final-state"},
       {shell_quoted(header_only) + vtk, "has no frame to convert"},
       {good + " --vtk " + shell_quoted(file_as_dir), "exists and is not a directory"},
       {good + vtk + " --final-state " + shell_quoted(short_state), "has 10 particle rows but the run has n = 49"},

@@ -42,6 +42,8 @@ Options:
   --frames                 also print one table line per frame
   --json                   print one JSON object instead of the text (non-finite numbers are null)
   --csv FILE               write the per-frame table as CSV to FILE (empty cells: no observables row)
+  --strict                 refuse a file that ends in a partial frame (by default its whole frames are
+                           compared, with a one-line warning: what a run killed while writing leaves)
   -h, --help               print this text and exit
 
 Metrics, per frame:
@@ -64,7 +66,8 @@ The files are read frame by frame, one frame of each in memory at a time, so run
 in the memory of two frames and the per-frame metrics.
 
 Exit status: 0 when compared; 2 for bad input, said in one line on stderr (a missing, unreadable or
-non-SPHView01 file, a directory, a truncated file or frame, a header whose particle count is 0, negative
+non-SPHView01 file, a directory, a truncated header, a partial frame with no whole frame before it (or
+any partial frame under --strict), a header whose particle count is 0, negative
 as a signed int or too large for the file, different particle counts, no common frame, a missing or
 malformed observables file, a bad option value); 1 when the output cannot be written.
 )";
@@ -77,6 +80,7 @@ struct Options {
   std::optional<std::string> csv;
   bool frames = false;
   bool json = false;
+  bool strict = false;
   bool help = false;
 };
 
@@ -153,6 +157,9 @@ Options parse_options(int argc, char** argv) {
     } else if (flag == "--json") {
       no_value();
       options.json = true;
+    } else if (flag == "--strict") {
+      no_value();
+      options.strict = true;
     } else {
       throw sph::BadInput("unknown option '" + arg + "'");
     }
@@ -196,8 +203,11 @@ int run(int argc, char** argv) {
     // Both files stream, one frame of each in memory at a time: the memory is the per-frame metrics,
     // however long the runs are (read whole, two runs of 1e5 particles x 400 frames are 640 MB of coordinates). The
     // readers check both headers and sizes before the observables are read and any frame is compared.
-    sph::SphViewReader a(options.path_a);
-    sph::SphViewReader b(options.path_b);
+    const auto partial = options.strict ? sph::PartialFrame::refuse : sph::PartialFrame::drop;
+    sph::SphViewReader a(options.path_a, partial);
+    sph::SphViewReader b(options.path_b, partial);
+    for (const sph::SphViewReader* reader : {&a, &b})
+      if (!reader->partial_frame_note().empty()) warn(reader->partial_frame_note());
     const std::optional<sph::ObservablesTable> obs_a = load_observables(options.observables_a, options.path_a);
     const std::optional<sph::ObservablesTable> obs_b = load_observables(options.observables_b, options.path_b);
     comparison = sph::compare_runs(a, b, options.settings, obs_a ? &*obs_a : nullptr, obs_b ? &*obs_b : nullptr);

@@ -53,10 +53,13 @@ Options:
   --final-state FILE        the CSV the simulator wrote with --final-state FILE (id,x,y,vx,vy,rho,p, one
                             row per particle): its exact velocity and density are added to the last
                             frame as "velocity_exact" and "density" (its row count must be the run's n)
+  --strict                  refuse a run that ends in a partial frame (by default its whole frames are
+                            converted, with a one-line warning: what a run killed while writing leaves)
   -h, --help                print this text and exit
 
 Exit status: 0 when converted; 2 for bad input (a missing option or value, an unknown option, a bad
-number, a missing, unreadable or damaged SPHView01 file, a DIR that is not a directory, a final-state
+number, a missing, unreadable or damaged SPHView01 file (a partial last frame only under --strict, or with
+--final-state, whose state is the run's end and not its last whole frame), a DIR that is not a directory, a final-state
 file that is malformed or has another particle count), before anything is written; 1 when writing fails.
 )";
 }
@@ -68,6 +71,7 @@ struct Options {
   long long steps_per_frame = 100;
   long long every = 1;
   std::optional<std::string> final_state;
+  bool strict = false;
   bool help = false;
 };
 
@@ -119,6 +123,9 @@ Options parse_options(int argc, char** argv) {
       options.every = parse_count(flag, value(), "a frame stride");
     } else if (flag == "--final-state") {
       options.final_state = path();
+    } else if (flag == "--strict") {
+      if (attached) throw sph::BadInput(flag + " takes no value, got '" + *attached + "'");
+      options.strict = true;
     } else {
       throw sph::BadInput("unknown option '" + arg + "'");
     }
@@ -382,7 +389,13 @@ int run(int argc, char** argv) {
   }
 
   try {
-    sph::SphViewReader reader(options.run);
+    sph::SphViewReader reader(options.run, options.strict ? sph::PartialFrame::refuse : sph::PartialFrame::drop);
+    if (!reader.partial_frame_note().empty()) {
+      if (options.final_state)
+        throw sph::BadInput(reader.partial_frame_note() + ", and --final-state " + *options.final_state +
+                            " is the state at the run's end, not at its last whole frame: drop --final-state");
+      std::cerr << kProgram << ": warning: " << reader.partial_frame_note() << "\n";
+    }
     if (reader.frames() == 0)
       throw sph::BadInput(options.run + " has no frame to convert (n = " + std::to_string(reader.n()) +
                           ", the header and nothing after it)");
