@@ -136,8 +136,8 @@ RunSummary run_simulation(const Params& params, const RungInfo& info, RungFactor
       open_error = e.what();
     }
   if (role.all_ok && !role.all_ok(open_error.empty()) && open_error.empty())
-    throw std::runtime_error("rank 0 could not open the output files");
-  if (!open_error.empty()) throw std::runtime_error(open_error);
+    throw BadInput("rank 0 could not open the output files");  // agreed by every rank: each exits 2
+  if (!open_error.empty()) throw BadInput(open_error);
   if (!wcsph) {  // the wcsph state is whole as placed (mass, hydrostatic density, perturbation)
     normalise_mass(state, params);
     perturb_positions(state, params.h, params.perturb, params.seed, params.spacing_ratio);
@@ -231,6 +231,12 @@ int run_driver(int argc, const char* const* argv, const RungInfo& info, RungFact
     return kExitBadInput;
   }
 
+  // A failure that may be this process's alone: under MPI every rank is ended (role.abort_all), else said here.
+  auto local_failure = [&](const std::string& cause, int status) {
+    if (role.abort_all) role.abort_all(status, cause);
+    err << program << ": error: " << cause << "\n";
+    return status;
+  };
   RunSummary summary;
   try {
     summary = run_simulation<Real>(params, info, make, role);
@@ -238,15 +244,12 @@ int run_driver(int argc, const char* const* argv, const RungInfo& info, RungFact
     err << program << ": error: " << e.what() << "\n";
     return kExitBadInput;
   } catch (const SphViewWriteError& e) {
-    err << program << ": error: " << e.what() << "; exit " << kExitOutputFailed << "\n";
-    return kExitOutputFailed;
+    return local_failure(e.what() + std::string("; exit ") + std::to_string(kExitOutputFailed), kExitOutputFailed);
   } catch (const std::runtime_error& e) {
-    err << program << ": error: " << e.what() << "\n";
-    return kExitBadInput;
+    return local_failure(e.what(), kExitBadInput);
   } catch (const std::bad_alloc&) {
-    err << program << ": error: out of memory for " << params.scene_description()
-        << "; use a larger -s (fewer particles)\n";
-    return kExitBadInput;
+    return local_failure("out of memory for " + params.scene_description() + "; use a larger -s (fewer particles)",
+                         kExitBadInput);
   }
 
   if (summary.failure) {

@@ -22,6 +22,10 @@ struct RunRole {
   int ranks = 1;
   /// True when every process could open what it had to (collective under MPI); null with one process.
   bool (*all_ok)(bool ok_here) = nullptr;
+  /// Ends every process at once on a failure that may be this process's alone (an exception, out of memory, a
+  /// frame that cannot be written), which would leave the others waiting in a collective: says the rank and
+  /// the cause in one line and does not return (MPI_Abort). Null with one process: the driver reports and exits.
+  void (*abort_all)(int rank_status, const std::string& cause) = nullptr;
 };
 
 /// Result of one run, also what --json prints.

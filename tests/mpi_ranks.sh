@@ -2,7 +2,7 @@
 # The MPI rung under mpirun (issue 12): the same bytes as its single-process twin, IdOrder, at 1-4 ranks and
 # several thread counts; particles crossing slab edges, a rank with no particles, a particle carried past an
 # empty slab; a state check failing on one rank stops every rank with exit 3 and whole frames; bad input exits 2
-# on every rank before any work. Every mpirun is under a timeout, so a hung rank fails the test instead of CI.
+# on every rank before any work; a failure on one rank alone (an exception, out of memory, SIGTERM) ends every rank. Every mpirun is under a timeout, so a hung rank fails the test instead of CI.
 # Usage: tests/mpi_ranks.sh BUILD_DIR
 set -uo pipefail
 bin="$1/bin"
@@ -107,6 +107,45 @@ for bad in "-s -1" "--slabs 0.5,0.4,0.9" "--slabs 0.5" "--slabs 0.2,x,0.9" "--sc
   [ ! -e "$work/bad.out" ] || fail "'$bad' created the output file"
   [ "$(grep -c 'error:' "$work/bad.txt")" -eq 1 ] || fail "'$bad': expected one error line (from rank 0)"
 done
+
+# --- a failure on one rank alone ends every rank within seconds, in one line naming the rank and the cause ------
+# (SPH_MPI_FAULT, read by variants/mpi_main.cpp: rank 2 of 4 fails in its 5th max(), about its 5th step; before
+# RunRole::abort_all such a rank returned alone and the other three waited in a collective until the timeout)
+for kind in throw oom; do
+  start=$(date +%s)
+  "${mpi[@]}" -np 4 -x OMP_NUM_THREADS=1 -x SPH_MPI_FAULT="2:5:$kind" "$bin/sph-mpi" -s 0.02 -F 400 --no-output \
+    >"$work/fault.txt" 2>&1
+  code=$? took=$(($(date +%s) - start))
+  [ "$code" -eq 2 ] || fail "a '$kind' fault on rank 2 of 4: exit $code, expected 2 (124: the ranks hung)"
+  [ "$took" -le 30 ] || fail "a '$kind' fault on rank 2 of 4 took $took s to end every rank"
+  [ "$(grep -c '^sph-mpi: rank ' "$work/fault.txt")" -eq 1 ] || fail "'$kind': expected one line naming the rank"
+  case $kind in
+    throw) grep -q "^sph-mpi: rank 2: injected fault" "$work/fault.txt" || fail "'throw': the line lacks the cause" ;;
+    oom) grep -q "^sph-mpi: rank 2: out of memory for" "$work/fault.txt" || fail "'oom': the line lacks the cause" ;;
+  esac
+done
+# SIGTERM to one rank: mpirun ends the others and names the rank and the signal
+"${mpi[@]}" -np 4 -x OMP_NUM_THREADS=1 "$bin/sph-mpi" -s 0.01 -F 100000 --no-output >"$work/term.txt" 2>&1 &
+launcher=$!
+victim=""
+for _ in $(seq 100); do  # up to 10 s for the four ranks to start
+  pids=$(pgrep -P "$(pgrep -P "$launcher" -x mpirun || echo 0)" -x sph-mpi | sort -n)
+  [ "$(echo "$pids" | grep -c .)" -eq 4 ] && victim=$(echo "$pids" | sed -n 3p) && break
+  sleep 0.1
+done
+if [ -z "$victim" ]; then
+  fail "SIGTERM: the four ranks did not start"
+  kill "$launcher" 2>/dev/null
+else
+  sleep 1
+  start=$(date +%s)
+  kill -TERM "$victim"
+  wait "$launcher"
+  code=$? took=$(($(date +%s) - start))
+  [ "$code" -ne 0 ] && [ "$code" -ne 124 ] || fail "SIGTERM to one rank: exit $code"
+  [ "$took" -le 30 ] || fail "SIGTERM to one rank took $took s to end every rank"
+  grep -q "exited on signal 15" "$work/term.txt" || fail "SIGTERM to one rank: mpirun did not name it"
+fi
 
 if [ "$failures" -gt 0 ]; then
   echo "$failures failure(s)"

@@ -5,8 +5,11 @@
 #include <mpi.h>
 
 #include <climits>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <iostream>
+#include <new>
 #include <stdexcept>
 #include <string>
 
@@ -38,6 +41,7 @@ class MpiRanks final : public Ranks {
   MpiRanks() {
     MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
     MPI_Comm_size(MPI_COMM_WORLD, &size_);
+    read_fault();
   }
   [[nodiscard]] int rank() const override { return rank_; }
   [[nodiscard]] int size() const override { return size_; }
@@ -64,6 +68,7 @@ class MpiRanks final : public Ranks {
       recv[q].assign(unpacked_.begin() + recv_at[q], unpacked_.begin() + recv_at[q] + recv_counts[q]);
   }
   void max(std::vector<double>& values) override {
+    inject_fault();
     check(MPI_Allreduce(MPI_IN_PLACE, values.data(), as_count(values.size()), MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD),
           "MPI_Allreduce");
   }
@@ -87,7 +92,37 @@ class MpiRanks final : public Ranks {
   }
 
  private:
+  // Fault injection for tests/mpi_ranks.sh: SPH_MPI_FAULT=RANK:CALL:KIND makes rank RANK fail in its CALL-th
+  // max() (one per step at least: the skin rule's displacement), as a failure of that rank alone would:
+  // KIND `throw` (an exception) or `oom` (std::bad_alloc). Read once; unset, it costs one branch per call.
+  void inject_fault() {
+    if (fault_call_ < 0) return;
+    if (++calls_ == fault_call_ && fault_rank_ == rank_) {
+      if (fault_kind_ == "oom") throw std::bad_alloc();
+      throw std::runtime_error("injected fault (SPH_MPI_FAULT) in call " + std::to_string(calls_) + " of max()");
+    }
+  }
+  void read_fault() {
+    const char* spec = std::getenv("SPH_MPI_FAULT");
+    if (!spec || !*spec) return;
+    const std::string text = spec;
+    const auto a = text.find(':'), b = a == std::string::npos ? a : text.find(':', a + 1);
+    try {
+      if (b == std::string::npos) throw std::invalid_argument("two colons");
+      fault_rank_ = std::stoi(text.substr(0, a));
+      fault_call_ = std::stoll(text.substr(a + 1, b - a - 1));
+      fault_kind_ = text.substr(b + 1);
+    } catch (const std::logic_error&) {
+      fault_call_ = -1;
+      std::fprintf(stderr, "sph-mpi: warning: SPH_MPI_FAULT='%s' is not RANK:CALL:KIND (KIND throw or oom); ignored\n",
+                   spec);
+    }
+  }
+
   int rank_ = 0, size_ = 1;
+  int fault_rank_ = -1;
+  long long fault_call_ = -1, calls_ = 0;
+  std::string fault_kind_;
   std::vector<std::byte> packed_, unpacked_;
 };
 
@@ -96,6 +131,15 @@ std::vector<double> fixed_edges;  // --slabs
 
 std::unique_ptr<Simulation<float>> make_on_world(const RungConfig& config) {
   return make_slab_rung(config, *world, fixed_edges);
+}
+
+// A failure on some ranks only (RunRole::abort_all): one line naming the rank and the cause, then every rank ends.
+void abort_all(int rank_status, const std::string& cause) {
+  std::fprintf(stderr, "sph-mpi: rank %d: %s; ending every rank (MPI_Abort, exit %d)\n", world->rank(), cause.c_str(),
+               rank_status);
+  std::fflush(stderr);
+  MPI_Abort(MPI_COMM_WORLD, rank_status);
+  std::_Exit(rank_status);  // MPI_Abort does not return; if it did, this process still must not go on
 }
 
 bool all_ok(bool ok_here) {
@@ -115,7 +159,7 @@ int main(int argc, char** argv) {
   {
     sph::MpiRanks ranks;
     sph::world = &ranks;
-    const sph::RunRole role{ranks.rank() == 0, ranks.size(), &sph::all_ok};
+    const sph::RunRole role{ranks.rank() == 0, ranks.size(), &sph::all_ok, &sph::abort_all};
     // sph-mpi's own option, taken out before the shared parser sees the rest.
     std::vector<const char*> rest{argv[0]};
     std::string slabs;
