@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <csignal>
 #include <iostream>
 #include <memory>
 #include <new>
@@ -18,6 +19,40 @@
 namespace sph {
 
 namespace {
+
+// SIGINT and SIGTERM stop a one-process run at the next step boundary (StopSignals): the handler only records
+// which arrived; the step loop reads it between steps, so the frames written stay whole and the run ends as a
+// run that reached its last frame does.
+volatile std::sig_atomic_t stop_signal = 0;
+extern "C" void record_stop_signal(int signal) { stop_signal = signal; }
+
+/// Installs the handlers for a run's lifetime and puts the previous ones back. Not under MPI (role.ranks > 1):
+/// mpirun forwards a signal to every rank and ends them itself, and ranks would have to agree on the step.
+class StopSignals {
+ public:
+  explicit StopSignals(bool install) : installed_(install) {
+    stop_signal = 0;
+    if (!installed_) return;
+    struct sigaction action {};
+    action.sa_handler = record_stop_signal;
+    sigemptyset(&action.sa_mask);
+    sigaction(SIGINT, &action, &previous_int_);
+    sigaction(SIGTERM, &action, &previous_term_);
+  }
+  ~StopSignals() {
+    if (!installed_) return;
+    sigaction(SIGINT, &previous_int_, nullptr);
+    sigaction(SIGTERM, &previous_term_, nullptr);
+  }
+  StopSignals(const StopSignals&) = delete;
+  StopSignals& operator=(const StopSignals&) = delete;
+  [[nodiscard]] static int received() { return stop_signal; }
+
+ private:
+  bool installed_;
+  struct sigaction previous_int_ {
+  }, previous_term_{};
+};
 
 // Above this c0*dt/h a failed check is most likely the time step: the README's stability table has the
 // largest stable value measured per scene and rung (0.3 to 0.5 at h = 0.05; docs/physics.md's facts used for validation
@@ -174,6 +209,7 @@ RunSummary run_simulation(const Params& params, const RungInfo& info, RungFactor
     ++summary.frames_written;
     times[Phase::output] += seconds_since(t0);
   };
+  StopSignals signals(role.ranks == 1);
   auto one_step = [&](bool first) {
     auto failure = timed_step(*sim, first, dt, times);
     ++summary.steps;
@@ -182,7 +218,8 @@ RunSummary run_simulation(const Params& params, const RungInfo& info, RungFactor
       failure->time = static_cast<double>(summary.steps) * dt;
       summary.failure = std::move(failure);
     }
-    return !summary.failure;
+    summary.stop_signal = StopSignals::received();
+    return !summary.failure && summary.stop_signal == 0;
   };
 
   if (writer) writer->write_header(static_cast<std::uint32_t>(state.n));
@@ -194,6 +231,7 @@ RunSummary run_simulation(const Params& params, const RungInfo& info, RungFactor
     progress.frame(f + 1, params.frames);
   }
   summary.wall_s = seconds_since(start);
+  if (summary.failure && summary.stop_signal != 0) summary.stop_signal = 0;  // the failure is what to report
   if (summary.failure && !params.final_state.empty()) {  // the state the check refused, to see what went wrong
     sim->store(observed);
     if (role.writes) {
@@ -252,6 +290,14 @@ int run_driver(int argc, const char* const* argv, const RungInfo& info, RungFact
                          kExitBadInput);
   }
 
+  if (summary.stop_signal != 0) {
+    const long long total = 1 + static_cast<long long>(params.frames - 1) * params.steps_per_frame;
+    err << program << ": stopped by " << (summary.stop_signal == SIGINT ? "SIGINT" : "SIGTERM") << " at step "
+        << summary.steps << " of " << total << " (t = " << static_cast<double>(summary.steps) * params.dt << " s); "
+        << summary.frames_written << " whole frames" << (params.write_output ? " in " + params.output : std::string())
+        << "; exit " << 128 + summary.stop_signal << "\n";
+    return 128 + summary.stop_signal;
+  }
   if (summary.failure) {
     err << program << ": " << summary.failure->describe() << "\n";
     if (params.model == Model::starter && params.acoustic_number() > kAcousticLimit)

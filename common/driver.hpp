@@ -39,6 +39,7 @@ struct RunSummary {
   double wall_s = 0;
   PhaseTimes phases;
   std::optional<CheckFailure> failure;
+  int stop_signal = 0;  // SIGINT or SIGTERM when the run was stopped by one at a step boundary, else 0
   double mass = 0;
   Counters counters;  // the rung's own, at the end of the run (Simulation::counters), for --json
 };

@@ -2,11 +2,15 @@
 // by the executable itself (exit 2, a message naming the flag, the value and the accepted range, and no
 // work done: not even the output file is created).
 #include <gtest/gtest.h>
+#include <spawn.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <csignal>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -214,6 +218,47 @@ TEST(CommandLine, AFileSystemThatFillsUpKeepsTheWholeFramesBeforeIt) {
   EXPECT_EQ(kept.frames.size(), whole);
   EXPECT_EQ(kept.frames, std::vector<std::vector<float>>(all.frames.begin(), all.frames.begin() + whole));
   run_command("umount " + mount_point);
+}
+
+// SIGTERM and SIGINT stop a run at the next step boundary: one line with the step reached and the frames kept,
+// exit 128 + the signal, and a file of whole frames only, the first frames of the same run left to finish.
+TEST(CommandLine, SigtermAndSigintStopAtAStepBoundaryWithWholeFrames) {
+  for (const int signal : {SIGTERM, SIGINT}) {
+    TempDir dir;
+    const std::string out = dir.file("stopped.out"), err = dir.file("err.txt");
+    const std::string command = "exec " + bin("sph-naive") + " -s 0.05 -F 1000000 -f 10 -o " + out + " 2> " + err;
+    const char* argv[] = {"sh", "-c", command.c_str(), nullptr};
+    pid_t pid = 0;
+    ASSERT_EQ(posix_spawnp(&pid, "sh", nullptr, nullptr, const_cast<char* const*>(argv), environ), 0);
+    // Wait until a few frames are out (the run would take hours), then signal it.
+    for (int i = 0; i < 200 && (!std::filesystem::exists(out) || std::filesystem::file_size(out) < 18 + 5 * 169 * 12);
+         ++i)
+      usleep(20000);
+    ASSERT_EQ(kill(pid, signal), 0);
+    int status = 0;
+    ASSERT_EQ(waitpid(pid, &status, 0), pid);
+    ASSERT_TRUE(WIFEXITED(status)) << "killed by the signal, not stopped by it";
+    EXPECT_EQ(WEXITSTATUS(status), 128 + signal);
+    std::ifstream in(err);
+    const std::string said((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    EXPECT_EQ(std::count(said.begin(), said.end(), '\n'), 1) << said;
+    EXPECT_NE(
+        said.find(std::string("sph-naive: stopped by ") + (signal == SIGTERM ? "SIGTERM" : "SIGINT") + " at step "),
+        std::string::npos)
+        << said;
+    const SphViewFile stopped = read_sphview(out);  // strict: whole frames only
+    ASSERT_GE(stopped.frames.size(), 5u);
+    EXPECT_NE(said.find(std::to_string(stopped.frames.size()) + " whole frames in " + out + "; exit " +
+                        std::to_string(128 + signal)),
+              std::string::npos)
+        << said;
+    const std::string finished = dir.file("finished.out");
+    ASSERT_EQ(
+        run_command(bin("sph-naive") + " -s 0.05 -F " + std::to_string(stopped.frames.size()) + " -f 10 -o " + finished)
+            .exit_status,
+        0);
+    EXPECT_EQ(stopped.frames, read_sphview(finished).frames);
+  }
 }
 
 // Every output path is checked before any is created: whichever of the three is bad, none of the other two
