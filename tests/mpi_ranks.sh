@@ -108,6 +108,28 @@ for bad in "-s -1" "--slabs 0.5,0.4,0.9" "--slabs 0.5" "--slabs 0.2,x,0.9" "--sc
   [ "$(grep -c 'error:' "$work/bad.txt")" -eq 1 ] || fail "'$bad': expected one error line (from rank 0)"
 done
 
+# --- the defaults fit the node: a plain mpirun of 4 ranks on this machine, no OpenMP or binding settings, finishes
+# in seconds with IdOrder's bytes (each rank takes the node's cores over its ranks: before, 8 threads on 2 cores
+# did not finish in 300 s); 1 rank unbound takes every core; OMP_NUM_THREADS that oversubscribes is one warning
+root=()
+[ "$(id -u)" -eq 0 ] && root=(--allow-run-as-root)
+plain=(timeout 60 env -u OMP_NUM_THREADS -u OMP_WAIT_POLICY mpirun --oversubscribe "${root[@]}")
+OMP_NUM_THREADS=1 "$bin/sph-idorder" -o "$work/plain_twin.out" >/dev/null || fail "sph-idorder failed"
+start=$(date +%s)
+"${plain[@]}" -np 4 "$bin/sph-mpi" -o "$work/plain4.out" --json >"$work/plain4.json" 2>"$work/plain4.err"
+code=$? took=$(($(date +%s) - start))
+[ "$code" -eq 0 ] || fail "plain mpirun -np 4: exit $code (124: over 60 s)"
+[ "$took" -le 30 ] || fail "plain mpirun -np 4 took $took s"
+cmp -s "$work/plain4.out" "$work/plain_twin.out" || fail "plain mpirun -np 4: not IdOrder's bytes"
+cores=$(nproc)
+[ "$(json_field "$work/plain4.json" 'd["threads"]')" -eq $((cores >= 4 ? cores / 4 : 1)) ] \
+  || fail "plain mpirun -np 4: $(json_field "$work/plain4.json" 'd["threads"]') threads per rank on $cores cores"
+"${plain[@]}" --bind-to none -np 1 "$bin/sph-mpi" --no-output -F 2 --json >"$work/plain1.json" 2>/dev/null
+[ "$(json_field "$work/plain1.json" 'd["threads"]')" -eq "$cores" ] || fail "one unbound rank does not take all $cores cores"
+timeout 60 mpirun --oversubscribe "${root[@]}" -x OMP_NUM_THREADS="$cores" -np 4 "$bin/sph-mpi" --no-output -F 2 \
+  >/dev/null 2>"$work/over.err"
+[ "$(grep -c 'sph-mpi: warning: 4 ranks x' "$work/over.err")" -eq 1 ] || fail "no single oversubscription warning"
+
 # --- a failure on one rank alone ends every rank within seconds, in one line naming the rank and the cause ------
 # (SPH_MPI_FAULT, read by variants/mpi_main.cpp: rank 2 of 4 fails in its 5th max(), about its 5th step; before
 # RunRole::abort_all such a rank returned alone and the other three waited in a collective until the timeout)

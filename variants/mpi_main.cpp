@@ -3,7 +3,11 @@
 // exits 2 and a failed state check 3 on every rank, after MPI_Finalize, so that mpirun returns that status.
 // The only file that includes <mpi.h> (built when CMake finds MPI; otherwise sph-mpi is the one-rank rung).
 #include <mpi.h>
+#include <omp.h>
+#include <sched.h>
+#include <unistd.h>
 
+#include <algorithm>
 #include <climits>
 #include <cstdio>
 #include <cstdlib>
@@ -142,6 +146,35 @@ void abort_all(int rank_status, const std::string& cause) {
   std::_Exit(rank_status);  // MPI_Abort does not return; if it did, this process still must not go on
 }
 
+// Threads per rank that fit the node (issue 29): unless OMP_NUM_THREADS says otherwise, each rank takes the cores
+// of its node over the ranks on it (at least 1), and no more than its affinity mask allows. OpenMP's own default
+// is every core for every rank: 4 ranks on 2 cores then run 8 threads that spin against each other, and the
+// default dam took over 300 s instead of 4. One warning line from rank 0 when OMP_NUM_THREADS oversubscribes.
+void fit_threads_to_node(int rank) {
+  MPI_Comm node = MPI_COMM_NULL;
+  int on_node = 1;
+  if (MPI_Comm_split_type(MPI_COMM_WORLD, MPI_COMM_TYPE_SHARED, 0, MPI_INFO_NULL, &node) == MPI_SUCCESS) {
+    MPI_Comm_size(node, &on_node);
+    MPI_Comm_free(&node);
+  }
+  const long online = sysconf(_SC_NPROCESSORS_ONLN);
+  const int cores = online > 0 ? static_cast<int>(online) : 1;
+  cpu_set_t mask;
+  CPU_ZERO(&mask);
+  const int allowed = sched_getaffinity(0, sizeof mask, &mask) == 0 ? CPU_COUNT(&mask) : cores;
+  const char* given = std::getenv("OMP_NUM_THREADS");
+  if (given && *given) {
+    const int threads = omp_get_max_threads();
+    if (rank == 0 && static_cast<long long>(threads) * on_node > cores)
+      std::fprintf(stderr,
+                   "sph-mpi: warning: %d ranks x %d threads (OMP_NUM_THREADS) on a node of %d cores: oversubscribed, "
+                   "threads will wait for each other; unset OMP_NUM_THREADS to fit them\n",
+                   on_node, threads, cores);
+    return;
+  }
+  omp_set_num_threads(std::max(1, std::min(allowed, cores / on_node)));
+}
+
 bool all_ok(bool ok_here) {
   int ok = ok_here ? 1 : 0;
   MPI_Allreduce(MPI_IN_PLACE, &ok, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
@@ -159,6 +192,7 @@ int main(int argc, char** argv) {
   {
     sph::MpiRanks ranks;
     sph::world = &ranks;
+    sph::fit_threads_to_node(ranks.rank());
     const sph::RunRole role{ranks.rank() == 0, ranks.size(), &sph::all_ok, &sph::abort_all};
     // sph-mpi's own option, taken out before the shared parser sees the rest.
     std::vector<const char*> rest{argv[0]};
