@@ -431,7 +431,10 @@ std::string usage(const std::string& program, Model rung_model) {
       << "      --progress             show frame progress on stderr (on by default when it is a tty)\n"
       << "      --list                 print the registry of rungs and exit\n\n"
       << "Stability: the acoustic limit c0*dt/h <= ~0.25 with c0 = sqrt(k); at dt = 1e-4 keep h >= ~0.013.\n"
-      << "Exit status: 0 ok, 2 bad input (nothing run), 3 the state check failed (frames so far kept).\n";
+      << "Exit status: 0 ok, 2 bad input (nothing run), 3 the state check failed (frames so far kept), 4 a frame\n"
+      << "could not be written (a full disk: the frames before it kept), 130 / 143 stopped by SIGINT / SIGTERM at a\n"
+      << "step boundary (whole frames kept). A file that ends in a partial frame (a run killed while writing one)\n"
+      << "is read up to it by sph-compare, sph-convert, plots/view.py and plots/movie.py (--strict refuses it).\n";
   return out.str();
 }
 
