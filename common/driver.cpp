@@ -167,6 +167,8 @@ RunSummary run_simulation(const Params& params, const RungInfo& info, RungFactor
   if (role.writes) try {
       if (!params.observables.empty()) observables = std::make_unique<ObservablesWriter>(params.observables);
       if (params.write_output) writer = std::make_unique<SphViewWriter>(params.output);
+    } catch (const OutputWriteError&) {
+      throw;  // opened, but the disk is full: exit 4 (under MPI, rank 0's alone: every rank is ended)
     } catch (const std::runtime_error& e) {
       open_error = e.what();
     }
@@ -281,7 +283,7 @@ int run_driver(int argc, const char* const* argv, const RungInfo& info, RungFact
   } catch (const BadInput& e) {
     err << program << ": error: " << e.what() << "\n";
     return kExitBadInput;
-  } catch (const SphViewWriteError& e) {
+  } catch (const OutputWriteError& e) {
     return local_failure(e.what() + std::string("; exit ") + std::to_string(kExitOutputFailed), kExitOutputFailed);
   } catch (const std::runtime_error& e) {
     return local_failure(e.what(), kExitBadInput);

@@ -11,6 +11,7 @@
 
 #include "reference.hpp"
 #include "scene.hpp"
+#include "sphview.hpp"
 #include "wcsph.hpp"
 
 namespace sph {
@@ -145,9 +146,24 @@ void check_creatable(const std::string& path, const std::string& what) {
   if (::access(dir.c_str(), W_OK | X_OK) != 0) refuse("its directory '" + dir + "': " + std::strerror(errno));
 }
 
-ObservablesWriter::ObservablesWriter(const std::string& path) : file_(open_for_writing(path)) {
-  std::fprintf(file_, "%s\n", kObservablesHeader);
-  std::fflush(file_);
+ObservablesWriter::ObservablesWriter(const std::string& path) : file_(open_for_writing(path)), path_(path) {
+  flushed_or_throw(std::fprintf(file_, "%s\n", kObservablesHeader) > 0, "the header");
+}
+
+// After each row: on success remember the length, else close, cut the file back to its whole rows and throw.
+void ObservablesWriter::flushed_or_throw(bool printed, const std::string& what) {
+  if (printed && std::fflush(file_) == 0 && !std::ferror(file_)) {
+    whole_bytes_ = std::ftell(file_);
+    return;
+  }
+  const int error = errno;
+  std::fclose(file_);
+  file_ = nullptr;
+  struct stat info {};
+  if (::stat(path_.c_str(), &info) == 0 && S_ISREG(info.st_mode) && info.st_size > whole_bytes_)
+    (void)::truncate(path_.c_str(), whole_bytes_);
+  throw OutputWriteError("cannot write " + what + " to '" + path_ + "' (--observables): " + std::strerror(error) +
+                         "; the rows before it are whole");
 }
 
 ObservablesWriter::~ObservablesWriter() {
@@ -155,12 +171,12 @@ ObservablesWriter::~ObservablesWriter() {
 }
 
 void ObservablesWriter::write(int frame, double t, std::size_t n, const Observables& o) {
-  std::fprintf(file_,
-               "%d,%.9g,%zu,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n",
-               frame, t, n, o.com_x, o.com_y, o.kinetic_energy, o.potential_energy, o.x_max, o.rho_mean, o.rho_min,
-               o.rho_max, o.rho_rel_rms, o.volume, o.y_mean, o.elastic_energy, o.sensor_p1, o.sensor_p2, o.x_gauge,
-               o.pressure_slope, o.hydrostatic_error);
-  std::fflush(file_);
+  const int printed = std::fprintf(
+      file_, "%d,%.9g,%zu,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n",
+      frame, t, n, o.com_x, o.com_y, o.kinetic_energy, o.potential_energy, o.x_max, o.rho_mean, o.rho_min, o.rho_max,
+      o.rho_rel_rms, o.volume, o.y_mean, o.elastic_energy, o.sensor_p1, o.sensor_p2, o.x_gauge, o.pressure_slope,
+      o.hydrostatic_error);
+  flushed_or_throw(printed > 0, "frame " + std::to_string(frame) + "'s row");
 }
 
 template <class Real>
@@ -173,7 +189,11 @@ void write_state_csv(const std::string& path, const ParticleState<Real>& s, cons
     std::fprintf(file, "%zu,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", i, double(s.x[2 * i]), double(s.x[2 * i + 1]),
                  double(s.v[2 * i]), double(s.v[2 * i + 1]), rho, pressure_of(rho, params, c));
   }
-  if (std::fclose(file) != 0) throw std::runtime_error("cannot write '" + path + "'");
+  const bool failed = std::ferror(file) != 0 || std::fflush(file) != 0;
+  const int error = errno;
+  if (std::fclose(file) != 0 || failed)
+    throw OutputWriteError("cannot write the final state to '" + path +
+                           "' (--final-state): " + std::strerror(failed ? error : errno));
 }
 
 template Observables observe<float>(const ParticleState<float>&, const Params&);

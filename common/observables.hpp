@@ -74,10 +74,14 @@ class ObservablesWriter {
   ObservablesWriter(const ObservablesWriter&) = delete;
   ObservablesWriter& operator=(const ObservablesWriter&) = delete;
 
+  /// One row; throws OutputWriteError when it cannot be written, after cutting the file back to its whole rows.
   void write(int frame, double t, std::size_t n, const Observables& o);
 
  private:
+  void flushed_or_throw(bool printed, const std::string& what);
   std::FILE* file_ = nullptr;
+  std::string path_;
+  long whole_bytes_ = 0;  // the header and the rows written whole so far
 };
 
 /// Refuses, before any file is created, an output path that could not be written: a directory, an existing

@@ -52,7 +52,7 @@ void SphViewWriter::write_header(std::uint32_t n) {
   put_u32(header + 10, n);
   put_u32(header + 14, std::bit_cast<std::uint32_t>(1.0f));
   if (std::fwrite(header, 1, sizeof header, file_) != sizeof header)
-    throw SphViewWriteError("cannot write the header to '" + path_ + "': " + std::strerror(errno));
+    throw OutputWriteError("cannot write the header to '" + path_ + "': " + std::strerror(errno));
   buffer_.resize(kSphViewParticleBytes * n);
 }
 
@@ -82,7 +82,7 @@ void SphViewWriter::write_frame(const std::vector<float>& xy) {
   bool cut = true;
   if (::stat(path_.c_str(), &info) == 0 && S_ISREG(info.st_mode) && info.st_size > whole)
     cut = ::truncate(path_.c_str(), whole) == 0;
-  throw SphViewWriteError(
+  throw OutputWriteError(
       "cannot write frame " + std::to_string(frames_) + " to '" + path_ + "': " + std::strerror(error) + "; " +
       (cut ? "the " + std::to_string(frames_) + " frames before it are whole"
            : "the file could not be cut back to its whole frames (" + std::string(std::strerror(errno)) + ")"));

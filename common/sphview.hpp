@@ -15,16 +15,17 @@ inline constexpr char kSphViewMagic[] = "SPHView01\n";  // 10 bytes without the 
 inline constexpr std::size_t kSphViewHeaderBytes = 18;
 inline constexpr std::size_t kSphViewParticleBytes = 12;
 
-/// A frame that could not be written (a full disk, a quota, an I/O error): one line naming the file, the
-/// frame and the system's reason. The writer has cut the file back to the frames before it, so what is
-/// left on disk is whole; the driver exits kExitOutputFailed (4) on it.
-class SphViewWriteError : public std::runtime_error {
+/// An output that could not be written (a full disk, a quota, an I/O error): a frame of the SPHView01 file, a
+/// row of --observables or the --final-state CSV. One line naming the file, what could not be written and the
+/// system's reason; the writer has cut the file back to what was whole before it. The driver exits
+/// kExitOutputFailed (4) on it.
+class OutputWriteError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
 
 /// Writes frames as they come; every frame is one fwrite and is flushed, so a run that stops early
-/// leaves only whole frames behind, and one whose frame cannot be written (SphViewWriteError) too.
+/// leaves only whole frames behind, and one whose frame cannot be written (OutputWriteError) too.
 class SphViewWriter {
  public:
   /// Opens (truncates) the file; throws std::runtime_error with the OS reason when it cannot.
@@ -35,7 +36,7 @@ class SphViewWriter {
 
   /// The 18-byte header, once, before the first frame.
   void write_header(std::uint32_t n);
-  /// xy: 2n positions in original particle order. Throws SphViewWriteError when the frame cannot be
+  /// xy: 2n positions in original particle order. Throws OutputWriteError when the frame cannot be
   /// written, after cutting the file back to the header and the frames before it.
   void write_frame(const std::vector<float>& xy);
   void close();

@@ -193,6 +193,16 @@ TEST(CommandLine, AFullDiskIsOneLineNamingTheFrameAndExitFour) {
             std::string::npos)
       << r.output;
   EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+  // the CSV outputs too: each a line naming its flag, exit 4 (--observables was written without a word before)
+  const std::pair<const char*, const char*> csv_outputs[] = {
+      {"--observables", "cannot write the header to '/dev/full' (--observables): No space left on device"},
+      {"--final-state", "cannot write the final state to '/dev/full' (--final-state): No space left on device"}};
+  for (const auto& [flag, says] : csv_outputs) {
+    const CommandResult csv = run_command(bin("sph-naive") + " -s 0.1 -F 4 --no-output " + flag + " /dev/full");
+    EXPECT_EQ(csv.exit_status, 4) << flag << ": " << csv.output;
+    EXPECT_NE(csv.output.find(says), std::string::npos) << csv.output;
+    EXPECT_EQ(std::count(csv.output.begin(), csv.output.end(), '\n'), 1) << csv.output;
+  }
 }
 
 // A file system that fills up part-way: the run stops at the frame that does not fit, the file is cut back to
