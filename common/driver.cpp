@@ -50,8 +50,8 @@ class StopSignals {
 
  private:
   bool installed_;
-  struct sigaction previous_int_ {
-  }, previous_term_{};
+  struct sigaction previous_int_ {};
+  struct sigaction previous_term_ {};
 };
 
 // Above this c0*dt/h a failed check is most likely the time step: the README's stability table has the
@@ -220,7 +220,7 @@ RunSummary run_simulation(const Params& params, const RungInfo& info, RungFactor
       failure->time = static_cast<double>(summary.steps) * dt;
       summary.failure = std::move(failure);
     }
-    summary.stop_signal = StopSignals::received();
+    if (!summary.failure) summary.stop_signal = StopSignals::received();  // a failure is what to report
     return !summary.failure && summary.stop_signal == 0;
   };
 
@@ -233,7 +233,6 @@ RunSummary run_simulation(const Params& params, const RungInfo& info, RungFactor
     progress.frame(f + 1, params.frames);
   }
   summary.wall_s = seconds_since(start);
-  if (summary.failure && summary.stop_signal != 0) summary.stop_signal = 0;  // the failure is what to report
   if (summary.failure && !params.final_state.empty()) {  // the state the check refused, to see what went wrong
     sim->store(observed);
     if (role.writes) {

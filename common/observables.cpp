@@ -157,13 +157,11 @@ void ObservablesWriter::flushed_or_throw(bool printed, const std::string& what) 
     return;
   }
   const int error = errno;
-  std::fclose(file_);
-  file_ = nullptr;
-  struct stat info {};
-  if (::stat(path_.c_str(), &info) == 0 && S_ISREG(info.st_mode) && info.st_size > whole_bytes_)
-    (void)::truncate(path_.c_str(), whole_bytes_);
+  const std::string not_cut = close_and_cut_back(file_, path_, static_cast<std::uint64_t>(whole_bytes_));
   throw OutputWriteError("cannot write " + what + " to '" + path_ + "' (--observables): " + std::strerror(error) +
-                         "; the rows before it are whole");
+                         "; " +
+                         (not_cut.empty() ? std::string("the rows before it are whole")
+                                          : "the file could not be cut back to its whole rows (" + not_cut + ")"));
 }
 
 ObservablesWriter::~ObservablesWriter() {

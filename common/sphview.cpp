@@ -73,19 +73,23 @@ void SphViewWriter::write_frame(const std::vector<float>& xy) {
     return;
   }
   const int error = errno;
-  // Part of the frame (or, for frame 0, of the header) may have reached the file: close it, ignoring the
-  // error its flush gives again, then cut a regular file back to what was whole before this frame.
-  std::fclose(file_);
-  file_ = nullptr;
-  const auto whole = static_cast<off_t>(kSphViewHeaderBytes + frames_ * buffer_.size());
+  // Part of the frame (or, for frame 0, of the header) may have reached the file.
+  const std::string not_cut = close_and_cut_back(file_, path_, kSphViewHeaderBytes + frames_ * buffer_.size());
+  throw OutputWriteError("cannot write frame " + std::to_string(frames_) + " to '" + path_ +
+                         "': " + std::strerror(error) + "; " +
+                         (not_cut.empty() ? "the " + std::to_string(frames_) + " frames before it are whole"
+                                          : "the file could not be cut back to its whole frames (" + not_cut + ")"));
+}
+
+std::string close_and_cut_back(std::FILE*& file, const std::string& path, std::uint64_t whole_bytes) {
+  std::fclose(file);
+  file = nullptr;
   struct stat info {};
-  bool cut = true;
-  if (::stat(path_.c_str(), &info) == 0 && S_ISREG(info.st_mode) && info.st_size > whole)
-    cut = ::truncate(path_.c_str(), whole) == 0;
-  throw OutputWriteError(
-      "cannot write frame " + std::to_string(frames_) + " to '" + path_ + "': " + std::strerror(error) + "; " +
-      (cut ? "the " + std::to_string(frames_) + " frames before it are whole"
-           : "the file could not be cut back to its whole frames (" + std::string(std::strerror(errno)) + ")"));
+  const auto whole = static_cast<off_t>(whole_bytes);
+  if (::stat(path.c_str(), &info) == 0 && S_ISREG(info.st_mode) && info.st_size > whole &&
+      ::truncate(path.c_str(), whole) != 0)
+    return std::strerror(errno);
+  return "";
 }
 
 void SphViewWriter::close() {

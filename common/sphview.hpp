@@ -24,6 +24,11 @@ class OutputWriteError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// After a failed write to `file` (it is closed, ignoring the error its flush gives again), cuts `path`, when it
+/// is a regular file longer than `whole_bytes`, back to that length: the part of the failed write that reached it
+/// goes, what was whole before stays. Returns "" or why the cut failed. For every writer of an output file.
+std::string close_and_cut_back(std::FILE*& file, const std::string& path, std::uint64_t whole_bytes);
+
 /// Writes frames as they come; every frame is one fwrite and is flushed, so a run that stops early
 /// leaves only whole frames behind, and one whose frame cannot be written (OutputWriteError) too.
 class SphViewWriter {

@@ -159,9 +159,6 @@ void fit_threads_to_node(int rank) {
   }
   const long online = sysconf(_SC_NPROCESSORS_ONLN);
   const int cores = online > 0 ? static_cast<int>(online) : 1;
-  cpu_set_t mask;
-  CPU_ZERO(&mask);
-  const int allowed = sched_getaffinity(0, sizeof mask, &mask) == 0 ? CPU_COUNT(&mask) : cores;
   const char* given = std::getenv("OMP_NUM_THREADS");
   if (given && *given) {
     const int threads = omp_get_max_threads();
@@ -172,6 +169,9 @@ void fit_threads_to_node(int rank) {
                    on_node, threads, cores);
     return;
   }
+  cpu_set_t mask;
+  CPU_ZERO(&mask);
+  const int allowed = sched_getaffinity(0, sizeof mask, &mask) == 0 ? CPU_COUNT(&mask) : cores;
   omp_set_num_threads(std::max(1, std::min(allowed, cores / on_node)));
 }
 

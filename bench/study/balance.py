@@ -20,7 +20,7 @@ import sys
 import tempfile
 
 from study import cli, csvfiles, gbench, provenance, runner
-from study.pages import add_pages_argument, splice
+from study.pages import add_pages_argument, splice_or_print
 
 
 def timed(build, sizes, tmp):
@@ -66,8 +66,8 @@ def table(rows, ms, repeats, stamp):
 
 
 def write_table(pages, rows, ms, repeats, stamp):
-    splice(pages, "balance", table(rows, ms, repeats, stamp), "Load balancing by work (make bench-balance)",
-           "study.balance")
+    splice_or_print(pages, "balance", table(rows, ms, repeats, stamp), "Load balancing by work (make bench-balance)",
+                    "study.balance")
 
 
 def retable(args):
@@ -80,10 +80,7 @@ def retable(args):
         repeats = args.repeats
         print(f"balance: {args.from_csv} does not record sph_balance's --repeats; the table says {repeats} "
               "(--repeats)", file=sys.stderr)
-    if args.readme:
-        write_table(args.readme, rows, ms, repeats, rows[0]["provenance"])
-    else:
-        print(table(rows, ms, repeats, rows[0]["provenance"]))
+    write_table(args.readme, rows, ms, repeats, rows[0]["provenance"])
 
 
 def main():

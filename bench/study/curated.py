@@ -16,10 +16,7 @@ class Run:
 
     def __init__(self, path, by):
         self.path, self.by = path, by
-        try:
-            rows = csvfiles.read(path)
-        except OSError as e:
-            sys.exit(f"{by}: cannot read {path}: {e.strerror}")
+        rows = csvfiles.recorded(by, path)
         commits = sorted({r.get("git_commit", "?") for r in rows})
         if len(commits) != 1:
             sys.exit(f"{by}: {path} holds {len(commits)} runs (commits {', '.join(commits) or 'none'}); {FIX}")
@@ -44,8 +41,10 @@ class Run:
             sys.exit(f"{self.by}: {self.path} {why}: {rung} at n = {n:,}, {threads} thread(s); {FIX}")
         return self.rate[key]
 
-    def has(self, rung, n, threads=1):
-        return (rung, n, threads) in self.rate or (rung, n, threads) in self.skipped
+    def skip_reason(self, rung, n, threads=1):
+        """Why the run recorded RUNG at N as skipped or refused, "" when it has a median for it (or no row)."""
+        key = (rung, n, threads)
+        return self.skipped[key] if key in self.skipped and key not in self.rate else ""
 
     def sizes(self, rung, threads=1):
         return sorted(n for (r, n, t) in self.ms if r == rung and t == threads)

@@ -67,9 +67,9 @@ def ladder(run, n, names):
     ]
     together = ("NoState, after pointer arithmetic (PtrMath), the leapfrog on the binned copy (BinnedLF) and no state "
                 "vector,")
-    single = ("" if (("singlealloc", n, 1) in run.rate) else
+    single = ("" if ("singlealloc", n, 1) in run.rate else
               f" SingleAlloc (a grid with room for n particles in every box) is not run at this n "
-              f"({run.skipped.get(('singlealloc', n, 1), 'skipped')}).")
+              f"({run.skip_reason('singlealloc', n) or 'skipped'}).")
     out.append(
         f"**The report's serial ladder** ([ladder](docs/ladder.md)). "
         f"{compare('Its first grid, Binned,', r('binned', 'naive'), 'Naive')}: the grid is rebuilt every step and "
@@ -117,8 +117,7 @@ def ladder(run, n, names):
 
 def models(results):
     """The accuracy bullet: still water and the dam-mm front for both models (study.wcsph's CSVs), with the run."""
-    still = csvfiles.read(f"{results}/wcsph_still.csv")
-    front = csvfiles.read(f"{results}/wcsph_front_summary.csv")
+    still, front = csvfiles.recorded(BY, f"{results}/wcsph_still.csv", f"{results}/wcsph_front_summary.csv")
     stamps = sorted({row["provenance"] for row in still + front})
 
     def span(rows, model, field, scale=1.0, digits=2):

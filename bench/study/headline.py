@@ -32,10 +32,8 @@ def table(rungs, run, n):
              "|---|---|---|---|---|---|"]
     for rung in rungs:
         ident = rung["ident"]
-        if (ident, n, 1) in run.skipped and (ident, n, 1) not in run.rate:
-            first = f"skipped ({run.skipped[(ident, n, 1)]})"
-        else:
-            first = cell(run.at(ident, n))
+        skipped = run.skip_reason(ident, n)
+        first = f"skipped ({skipped})" if skipped else cell(run.at(ident, n))
         two = cell(run.at(ident, n, 2)) if rung["kind"] == "parallel" else ""
         lines.append(f"| `{ident}` | {rung['section']} | {rung['kind']} | {rung['summary']} | {first} | {two} |")
     return "\n".join(lines)

@@ -89,6 +89,15 @@ def splice(pages, name, body, heading, by):
     return written
 
 
+
+def splice_or_print(pages, name, body, heading, by):
+    """splice() into `pages` when there are any, else print the body: a table-only mode run without --readme shows
+    the table it would write."""
+    if pages:
+        return splice(pages, name, body, heading, by)
+    print(body)
+    return []
+
 TABLES = {"ladder": "study.summarise", "parallel": "study.summarise", "limit": "study.limit",
           "skin": "study.skin", "accuracy": "study.accuracy", "validation": "study.validation",
           "stability": "study.stability", "physics": "study.ab_tables", "bbox": "study.ab_tables",

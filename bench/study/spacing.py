@@ -26,7 +26,7 @@ import sys
 import tempfile
 
 from study import cli, csvfiles, gbench, provenance, runner, validation
-from study.pages import add_pages_argument, splice
+from study.pages import add_pages_argument, splice_or_print
 
 log = cli.logger("spacing")
 
@@ -161,14 +161,12 @@ def retable(args):
     mm_sizes = list(dict.fromkeys(r["h"] for r in physics if "front_max_error" in r or "front_failure" in r))
     still_sizes = list(dict.fromkeys(r["h"] for r in physics if "still_n" in r or "still_failure" in r))
     stamp, context = first["provenance"], {"cpu_model": first["cpu"], "cores": first["cores"]}
-    if args.readme:
-        write_table(args.readme, rows, ratios, mm_sizes, still_sizes, args, stamp, context)
-    else:
-        print(table(rows, ratios, mm_sizes, still_sizes, args, stamp, context))
+    write_table(args.readme, rows, ratios, mm_sizes, still_sizes, args, stamp, context)
 
 
 def write_table(pages, *table_args):
-    splice(pages, "spacing", table(*table_args), "The kernel-to-spacing ratio (make spacing)", "study.spacing")
+    splice_or_print(pages, "spacing", table(*table_args), "The kernel-to-spacing ratio (make spacing)",
+                    "study.spacing")
 
 
 def table(rows, ratios, mm_sizes, still_sizes, args, stamp, context):

@@ -22,7 +22,7 @@ import sys
 from concurrent.futures import ThreadPoolExecutor
 
 from study import cli, csvfiles, registry, runner
-from study.pages import add_pages_argument, splice
+from study.pages import add_pages_argument, splice_or_print
 from study.provenance import commit_and_date
 
 SCENE_SECONDS = {"blob": 0.2}
@@ -91,8 +91,8 @@ def table(sizes, scenes, rungs, fine, largest, step, seconds, commit, stamp, csv
 
 
 def write_table(pages, *table_args):
-    splice(pages, "stability", table(*table_args), "Stability: the largest stable c0 dt/h (make stability)",
-           "study.stability")
+    splice_or_print(pages, "stability", table(*table_args), "Stability: the largest stable c0 dt/h (make stability)",
+                    "study.stability")
 
 
 def retable(args, grid_step):
@@ -114,10 +114,7 @@ def retable(args, grid_step):
     table_args = (sizes, scenes, rungs, fine, largest, min(steps) if steps else grid_step,
                   max(seconds) if seconds else args.seconds, rows[0]["commit"], rows[0]["date"],
                   args.from_csv if shown.startswith("..") else shown)
-    if args.readme:
-        write_table(args.readme, *table_args)
-    else:
-        print(table(*table_args))
+    write_table(args.readme, *table_args)
 
 
 def main():

@@ -29,7 +29,7 @@ import tempfile
 
 from study import cli, csvfiles, provenance, runner
 from study.experiments import KOSHIZUKA_OKA, MARTIN_MOYCE
-from study.pages import add_pages_argument, splice
+from study.pages import add_pages_argument, splice_or_print
 
 A = 0.25  # column width
 G = 9.8
@@ -200,8 +200,8 @@ def readme_table(mm_rows, still_runs, rung, stamp):
 
 
 def write_table(pages, mm_rows, still_runs, rung, stamp):
-    splice(pages, "validation", readme_table(mm_rows, still_runs, rung, stamp),
-           "Validation against experiment and hydrostatics (make validation)", "study.validation")
+    splice_or_print(pages, "validation", readme_table(mm_rows, still_runs, rung, stamp),
+                    "Validation against experiment and hydrostatics (make validation)", "study.validation")
 
 
 def retable(args):
@@ -236,10 +236,7 @@ def retable(args):
                      "--spacing-ratio")
         still_runs[float(h)] = run
     rung, stamp = mm_rows[0]["rung"], mm_rows[0]["provenance"]
-    if args.readme:
-        write_table(args.readme, mm_rows, still_runs, rung, stamp)
-    else:
-        print(readme_table(mm_rows, still_runs, rung, stamp))
+    write_table(args.readme, mm_rows, still_runs, rung, stamp)
 
 
 def main():
