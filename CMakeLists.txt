@@ -45,6 +45,7 @@ endif()
 
 # ---- the shared core (docs/architecture.md: common/ is the core every rung and tool stands on) ------------
 add_library(sph_core STATIC
+  common/checkpoint.cpp
   common/driver.cpp
   common/memory.cpp
   common/observables.cpp
@@ -209,6 +210,7 @@ file(CONFIGURE OUTPUT ${SPH_GENERATED}/build_info.hpp CONTENT [=[
 #pragma once
 #define SPH_BUILD_FLAGS "@SPH_BUILD_FLAGS_TEXT@"
 ]=] @ONLY)
+target_include_directories(sph_core PRIVATE ${SPH_GENERATED})  # build_info.hpp: a checkpoint names its build
 target_include_directories(sph_bench PRIVATE ${SPH_GENERATED})
 target_include_directories(sph_bench_physics PRIVATE ${SPH_GENERATED})
 

@@ -5,11 +5,13 @@
 
 #include <cmath>
 #include <csignal>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <new>
 #include <sstream>
 
+#include "checkpoint.hpp"
 #include "json.hpp"
 #include "observables.hpp"
 #include "scene.hpp"
@@ -82,6 +84,48 @@ class Progress {
   WallClock::time_point last_;
 };
 
+/// The command line that continues a stopped run: this one with --restart CHECKPOINT (in place of any --restart).
+std::string resume_command(int argc, const char* const* argv, const std::string& checkpoint) {
+  auto quoted = [](const std::string& arg) {
+    if (!arg.empty() &&
+        arg.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-+=.,/:@") ==
+            std::string::npos)
+      return arg;
+    std::string out = "'";
+    for (char c : arg) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return out + "'";
+  };
+  std::string command;
+  for (int i = 0; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--restart" && i + 1 < argc) {
+      ++i;
+      continue;
+    }
+    if (arg.rfind("--restart=", 0) == 0) continue;
+    command += (i ? " " : "") + quoted(arg);
+  }
+  return command + " --restart " + quoted(checkpoint);
+}
+
+/// A restart goes on writing the outputs the checkpointed run wrote: refuses (std::runtime_error, one line) an output
+/// that run did not write or a file that is not the one it wrote, changing neither.
+void check_restart_outputs(const CheckpointInfo& saved, const Params& params, std::uint32_t n) {
+  const std::string where = "--restart " + params.restart + ": ";
+  if (params.write_output) {
+    if (saved.output_bytes == 0)
+      throw std::runtime_error(where +
+                               "the checkpointed run wrote no frames (--no-output): restart it with --no-output");
+    check_continuable(params.output, saved.output_bytes, sphview_header(n), "-o (output file)");
+  }
+  if (!params.observables.empty()) {
+    if (saved.observables_bytes == 0)
+      throw std::runtime_error(where + "the checkpointed run wrote no --observables: leave it out");
+    check_continuable(params.observables, saved.observables_bytes, std::string(kObservablesHeader) + "\n",
+                      "--observables");
+  }
+}
+
 /// Where the ranks other than 0 send their messages.
 std::ostream& null_stream() {
   static std::ostream discard(nullptr);
@@ -107,7 +151,7 @@ int threads_for(RungKind kind) { return kind == RungKind::serial ? 1 : omp_get_m
 
 std::string to_json(const RunSummary& s, const Params& p) {
   std::ostringstream out;
-  const double particle_steps = static_cast<double>(s.n) * static_cast<double>(s.steps);
+  const double particle_steps = static_cast<double>(s.n) * static_cast<double>(s.steps - s.first_step);
   out << "{\"variant\":" << json_string(s.variant) << ",\"precision\":" << json_string(s.precision)
       << ",\"scene\":" << json_string(scene_name(p.scene)) << ",\"physics\":" << json_string(model_name(p.model))
       << ",\"n\":" << s.n << ",\"h\":" << json_number(p.h) << ",\"dt\":" << json_number(p.dt)
@@ -122,6 +166,11 @@ std::string to_json(const RunSummary& s, const Params& p) {
     out << (i ? "," : "") << json_string(kPhaseNames[i]) << ":" << json_number(s.phases.seconds[i]);
   }
   out << "},\"check\":" << json_string(s.failure ? "failed" : "ok");
+  if (!p.restart.empty())
+    out << ",\"restarted_at_step\":" << s.first_step << ",\"restart_s\":" << json_number(s.restart_s);
+  if (!p.checkpoint.empty())
+    out << ",\"checkpoints\":" << s.checkpoints_written << ",\"checkpoint_s\":" << json_number(s.checkpoint_s)
+        << ",\"checkpoint_bytes\":" << s.checkpoint_bytes;
   if (!s.counters.empty()) {
     out << ",\"counters\":{";
     bool first = true;
@@ -154,19 +203,33 @@ RunSummary run_simulation(const Params& params, const RungInfo& info, RungFactor
                    (model == Model::starter ? "; the wcsph model runs in sph-wcsph and sph-wcsph-f64"
                                             : "; the starter's runs in every other rung (sph-naive, ...)"));
   const bool wcsph = model == Model::wcsph;
+  // A restart reads and verifies its checkpoint first: a bad one refuses the run before anything is placed or opened.
+  std::optional<Checkpoint> restart;
+  const auto read_start = WallClock::now();
+  if (!params.restart.empty()) restart = read_checkpoint(params.restart);
+  summary.restart_s = seconds_since(read_start);
   ParticleState<Real> state =
       wcsph ? wcsph_initial_state<Real>(params) : place_particles<Real>(params.scene, params.h, params.spacing_ratio);
   std::unique_ptr<Simulation<Real>> sim = make(RungConfig{params, state.n});
+  CheckpointInfo here{info.ident, summary.precision, build_identity(), checkpoint_parameters(params), state.n};
+  if (restart) check_continues(restart->info, here, params, params.restart);
   // Every output path is checked before any of them is created: a run refused for one leaves no other behind.
   if (!params.observables.empty()) check_creatable(params.observables, "--observables");
   if (!params.final_state.empty()) check_creatable(params.final_state, "--final-state");
   if (params.write_output) check_creatable(params.output, "-o (output file)");
+  if (!params.checkpoint.empty()) check_creatable(params.checkpoint, "--checkpoint");
   std::unique_ptr<ObservablesWriter> observables;
   std::unique_ptr<SphViewWriter> writer;
   std::string open_error;
+  const auto n32 = static_cast<std::uint32_t>(state.n);
   if (role.writes) try {
-      if (!params.observables.empty()) observables = std::make_unique<ObservablesWriter>(params.observables);
-      if (params.write_output) writer = std::make_unique<SphViewWriter>(params.output);
+      if (restart) check_restart_outputs(restart->info, params, n32);  // both, before either is cut back
+      if (!params.observables.empty())
+        observables = restart ? std::make_unique<ObservablesWriter>(params.observables, restart->info.observables_bytes)
+                              : std::make_unique<ObservablesWriter>(params.observables);
+      if (params.write_output)
+        writer = restart ? std::make_unique<SphViewWriter>(params.output, n32, restart->info.frames)
+                         : std::make_unique<SphViewWriter>(params.output);
     } catch (const OutputWriteError&) {
       throw;  // opened, but the disk is full: exit 4 (under MPI, rank 0's alone: every rank is ended)
     } catch (const std::runtime_error& e) {
@@ -181,7 +244,22 @@ RunSummary run_simulation(const Params& params, const RungInfo& info, RungFactor
   }
   summary.n = state.n;
   summary.mass = static_cast<double>(state.mass);
-  sim->load(state);
+  if (restart) {
+    const auto resume_start = WallClock::now();
+    SnapshotReader snapshot(restart->snapshot);
+    try {
+      sim->resume(snapshot);  // in place of load: the rung as it stood at the checkpoint
+      snapshot.finish();
+    } catch (const SnapshotError& e) {
+      throw BadInput("--restart " + params.restart + ": rung " + info.ident + " cannot read its snapshot (" + e.what() +
+                     ")");
+    }
+    summary.restart_s += seconds_since(resume_start);
+    summary.steps = summary.first_step = restart->info.steps;
+    summary.frames_written = restart->info.frames;
+  } else {
+    sim->load(state);
+  }
 
   const double dt = params.dt;  // the starter passes the float dt to the integrator as a double
   const bool tty = isatty(STDERR_FILENO) != 0;
@@ -211,26 +289,53 @@ RunSummary run_simulation(const Params& params, const RungInfo& info, RungFactor
     ++summary.frames_written;
     times[Phase::output] += seconds_since(t0);
   };
+  // Where the run stands after a step, for a restart; charged to the output phase.
+  auto write_checkpoint_now = [&] {
+    const auto t0 = WallClock::now();
+    SnapshotWriter snapshot;
+    sim->save(snapshot);  // every process (collective for the MPI rung); rank 0 writes it
+    if (role.writes) {
+      CheckpointInfo now = here;
+      now.steps = summary.steps;
+      now.frames = summary.frames_written;
+      now.output_bytes = writer ? writer->whole_bytes() : 0;
+      now.observables_bytes = observables ? observables->whole_bytes() : 0;
+      write_checkpoint(params.checkpoint, Checkpoint{now, snapshot.bytes()});
+      summary.checkpoint_bytes = std::filesystem::file_size(params.checkpoint);
+    }
+    ++summary.checkpoints_written;
+    const double seconds = seconds_since(t0);
+    summary.checkpoint_s += seconds;
+    times[Phase::output] += seconds;
+  };
   StopSignals signals(role.ranks == 1);
-  auto one_step = [&](bool first) {
-    auto failure = timed_step(*sim, first, dt, times);
+  auto one_step = [&] {
+    auto failure = timed_step(*sim, summary.steps == 0, dt, times);
     ++summary.steps;
     if (failure) {
       failure->step = summary.steps;
       failure->time = static_cast<double>(summary.steps) * dt;
       summary.failure = std::move(failure);
     }
-    if (!summary.failure) summary.stop_signal = StopSignals::received();  // a failure is what to report
-    return !summary.failure && summary.stop_signal == 0;
+    return !summary.failure;
   };
 
-  if (writer) writer->write_header(static_cast<std::uint32_t>(state.n));
-  write_frame(params.frames == 1);
-  bool ok = one_step(true);
-  for (int f = 1; ok && f < params.frames; ++f) {
-    for (int s = 0; ok && s < params.steps_per_frame; ++s) ok = one_step(false);
-    if (ok) write_frame(f + 1 == params.frames);
-    progress.frame(f + 1, params.frames);
+  // Frame 0 is the initial state; frame f follows step 1 + f x steps_per_frame (the starter's start step, then
+  // steps_per_frame steps a frame). A restart begins after the checkpoint's step, its frames already written.
+  const long long total = params.total_steps();
+  if (!restart) {
+    if (writer) writer->write_header(n32);
+    write_frame(params.frames == 1);
+  }
+  while (summary.steps < total && one_step()) {
+    if (summary.steps > 1 && (summary.steps - 1) % params.steps_per_frame == 0) {
+      write_frame(summary.frames_written + 1 == params.frames);
+      progress.frame(summary.frames_written, params.frames);
+    }
+    const bool due = params.checkpoint_every > 0 && summary.steps % params.checkpoint_every == 0;
+    summary.stop_signal = StopSignals::received();
+    if (!params.checkpoint.empty() && (due || summary.stop_signal != 0)) write_checkpoint_now();
+    if (summary.stop_signal != 0) break;
   }
   summary.wall_s = seconds_since(start);
   if (summary.failure && !params.final_state.empty()) {  // the state the check refused, to see what went wrong
@@ -292,10 +397,13 @@ int run_driver(int argc, const char* const* argv, const RungInfo& info, RungFact
   }
 
   if (summary.stop_signal != 0) {
-    const long long total = 1 + static_cast<long long>(params.frames - 1) * params.steps_per_frame;
     err << program << ": stopped by " << (summary.stop_signal == SIGINT ? "SIGINT" : "SIGTERM") << " at step "
-        << summary.steps << " of " << total << " (t = " << static_cast<double>(summary.steps) * params.dt << " s); "
-        << summary.frames_written << " whole frames" << (params.write_output ? " in " + params.output : std::string())
+        << summary.steps << " of " << params.total_steps() << " (t = " << static_cast<double>(summary.steps) * params.dt
+        << " s); " << summary.frames_written << " whole frames"
+        << (params.write_output ? " in " + params.output : std::string())
+        << (params.checkpoint.empty() ? std::string()
+                                      : "; checkpoint " + params.checkpoint +
+                                            "; resume with: " + resume_command(argc, argv, params.checkpoint))
         << "; exit " << 128 + summary.stop_signal << "\n";
     return 128 + summary.stop_signal;
   }
@@ -314,12 +422,16 @@ int run_driver(int argc, const char* const* argv, const RungInfo& info, RungFact
         << "\n";
   }
   if (!params.json) {
-    const double particle_steps = static_cast<double>(summary.n) * static_cast<double>(summary.steps);
-    char line[256];
+    const long long steps_run = summary.steps - summary.first_step;
+    const double particle_steps = static_cast<double>(summary.n) * static_cast<double>(steps_run);
+    const std::string from =
+        summary.first_step > 0 ? " (from step " + std::to_string(summary.first_step) + ")" : std::string();
+    char line[320];
     std::snprintf(line, sizeof line,
-                  "Ran in %g seconds\n%s (%s): n = %zu, %lld steps, %d thread(s)%s, %.3g ns per particle-step\n",
-                  summary.wall_s, info.report_name.c_str(), summary.precision.c_str(), summary.n, summary.steps,
-                  summary.threads, role.ranks > 1 ? (" x " + std::to_string(role.ranks) + " ranks").c_str() : "",
+                  "Ran in %g seconds\n%s (%s): n = %zu, %lld steps%s, %d thread(s)%s, %.3g ns per particle-step\n",
+                  summary.wall_s, info.report_name.c_str(), summary.precision.c_str(), summary.n, steps_run,
+                  from.c_str(), summary.threads,
+                  role.ranks > 1 ? (" x " + std::to_string(role.ranks) + " ranks").c_str() : "",
                   1e9 * summary.wall_s / particle_steps);
     out << line;
   } else {

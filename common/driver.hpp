@@ -33,7 +33,12 @@ struct RunSummary {
   std::string variant;
   std::string precision;
   std::size_t n = 0;
-  long long steps = 0;
+  long long steps = 0;       // the step the run reached (a restart counts from the start of the run it continues)
+  long long first_step = 0;  // where this process began: 0, or a restart's checkpoint step (rates count from it)
+  int checkpoints_written = 0;
+  double checkpoint_s = 0;             // writing them (inside the output phase)
+  std::uint64_t checkpoint_bytes = 0;  // the last checkpoint's size
+  double restart_s = 0;  // reading and verifying the checkpoint and resuming the rung from it (before wall_s)
   int frames_written = 0;
   int threads = 1;
   double wall_s = 0;

@@ -150,6 +150,11 @@ ObservablesWriter::ObservablesWriter(const std::string& path) : file_(open_for_w
   flushed_or_throw(std::fprintf(file_, "%s\n", kObservablesHeader) > 0, "the header");
 }
 
+ObservablesWriter::ObservablesWriter(const std::string& path, std::uint64_t whole_bytes)
+    : file_(reopen_cut_back(path, whole_bytes, std::string(kObservablesHeader) + "\n", "--observables")),
+      path_(path),
+      whole_bytes_(static_cast<long>(whole_bytes)) {}
+
 // After each row: on success remember the length, else close, cut the file back to its whole rows and throw.
 void ObservablesWriter::flushed_or_throw(bool printed, const std::string& what) {
   if (printed && std::fflush(file_) == 0 && !std::ferror(file_)) {

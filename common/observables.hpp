@@ -70,6 +70,11 @@ class ObservablesWriter {
  public:
   /// Opens (truncates) the file and writes the header; throws std::runtime_error when it cannot.
   explicit ObservablesWriter(const std::string& path);
+  /// Goes on with a file whose first `whole_bytes` are the header and whole rows (--restart): cuts it back to them
+  /// and appends. Throws std::runtime_error when it is not such a file, before changing it.
+  ObservablesWriter(const std::string& path, std::uint64_t whole_bytes);
+  /// The header and the rows written whole so far, in bytes.
+  [[nodiscard]] std::uint64_t whole_bytes() const { return static_cast<std::uint64_t>(whole_bytes_); }
   ~ObservablesWriter();
   ObservablesWriter(const ObservablesWriter&) = delete;
   ObservablesWriter& operator=(const ObservablesWriter&) = delete;

@@ -307,6 +307,21 @@ CommandLine parse_command_line(int argc, const char* const* argv, Model rung_mod
          if (seed < 0 || seed > 4294967295LL) refuse(flag, v, "an integer in [0, 2^32)");
          p.seed = static_cast<unsigned>(seed);
        }},
+      {nullptr, "--checkpoint", true,
+       [&](const std::string& flag, const std::string& v) {
+         if (v.empty()) refuse(flag, v, "a file path");
+         p.checkpoint = v;
+       }},
+      {nullptr, "--checkpoint-every", true,
+       [&](const std::string& flag, const std::string& v) {
+         p.checkpoint_every = parse_integer(flag, v);
+         if (p.checkpoint_every < 1) refuse(flag, v, "a whole number of steps >= 1");
+       }},
+      {nullptr, "--restart", true,
+       [&](const std::string& flag, const std::string& v) {
+         if (v.empty()) refuse(flag, v, "a checkpoint file (written by --checkpoint)");
+         p.restart = v;
+       }},
       {nullptr, "--json", false, set_flag(p.json, true)},
       {nullptr, "--no-output", false, set_flag(p.write_output, false)},
       {nullptr, "--progress", false, set_flag(p.progress, true)},
@@ -361,6 +376,8 @@ CommandLine parse_command_line(int argc, const char* const* argv, Model rung_mod
   if (was_given("-g") && !scene_physics(p.scene).gravity && p.g != 0)
     refuse("-g (gravity)", format_value(p.g),
            std::string("0 or no -g: scene ") + scene_name(p.scene) + " is weightless (it declares no gravity)");
+  if (was_given("--checkpoint-every") && p.checkpoint.empty())
+    throw BadInput("--checkpoint-every needs --checkpoint FILE: where to write the checkpoints");
   if (cl.request == Request::run) validate(p);
   return cl;
 }
@@ -426,6 +443,12 @@ std::string usage(const std::string& program, Model rung_model) {
       << "                             box goes on the eviction list until the next re-grid; 0 <= M <= 2 (default "
       << d.evict_margin << ")\n"
       << "      --threads N            OpenMP threads for parallel rungs (default: OMP_NUM_THREADS)\n"
+      << "      --checkpoint FILE      write a checkpoint to FILE (replaced atomically) every --checkpoint-every\n"
+      << "                             steps and when SIGINT or SIGTERM stops the run\n"
+      << "      --checkpoint-every N   steps between checkpoints (default: only at a stop)\n"
+      << "      --restart FILE         continue the run a checkpoint holds: the same rung, build and parameters\n"
+      << "                             (-F may be larger); -o and --observables are cut back to the checkpoint's\n"
+      << "                             whole frames and appended to, so they end as the uninterrupted run's\n"
       << "      --json                 print one JSON summary object as the last line of stdout\n"
       << "      --no-output            write no frames (for timing and Cachegrind)\n"
       << "      --progress             show frame progress on stderr (on by default when it is a tty)\n"

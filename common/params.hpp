@@ -88,6 +88,9 @@ struct Params {
   float evict_margin = kDefaultEvictMargin;     // --evict-margin: Evict's box margin as a fraction of h
   double spacing_ratio = kStarterSpacingRatio;  // --spacing-ratio: h over the initial lattice spacing
   int leaf_size = kDefaultLeafSize;             // --leaf-size: the most particles in a leaf of the KdTree rung
+  std::string checkpoint;                       // --checkpoint: where to write checkpoints ("" = none)
+  long long checkpoint_every = 0;               // --checkpoint-every: steps between them (0: only at a stop signal)
+  std::string restart;                          // --restart: the checkpoint this run continues ("" = a new run)
   bool json = false;                            // --json: one JSON object as the last line of stdout
   bool write_output = true;                     // --no-output turns frame writing off (timing, Cachegrind)
   bool progress = false;                        // --progress: frame counter on stderr (also on when stderr is a tty)

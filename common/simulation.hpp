@@ -15,6 +15,7 @@
 
 #include "check.hpp"
 #include "params.hpp"
+#include "snapshot.hpp"
 #include "state.hpp"
 #include "timer.hpp"
 
@@ -43,6 +44,24 @@ class Simulation {
 
   /// The whole current state in original particle order.
   virtual void store(ParticleState<Real>& out) const = 0;
+
+  /// Writes what the rung's next steps depend on, for a checkpoint (common/snapshot.hpp); called between steps.
+  /// The default, the whole state in original order, is enough for a rung whose next step depends on nothing else
+  /// (the state-vector rungs, which re-bin from that order every step). A rung that sums in a memory order the run's
+  /// history made writes that order, and a list rung the positions of its last build: resume() must put the rung
+  /// where the uninterrupted run is, bit for bit (the Checkpoint suite runs every rung both ways).
+  virtual void save(SnapshotWriter& out) const {
+    ParticleState<Real> state;
+    store(state);
+    put_state(out, state);
+  }
+
+  /// Puts back what save() wrote, in place of load(); the next step is not a start step.
+  virtual void resume(SnapshotReader& in) {
+    ParticleState<Real> state;
+    get_state(in, state);
+    load(state);
+  }
 
   /// Positions as float32 in original particle order (a frame of the output file).
   virtual void positions(std::vector<float>& xy) const = 0;

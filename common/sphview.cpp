@@ -45,13 +45,67 @@ SphViewWriter::SphViewWriter(const std::string& path) : path_(path) {
   if (!file_) throw std::runtime_error("cannot open output file '" + path + "': " + std::strerror(errno));
 }
 
-void SphViewWriter::write_header(std::uint32_t n) {
-  n_ = n;
+std::string sphview_header(std::uint32_t n) {
   unsigned char header[kSphViewHeaderBytes];
   std::memcpy(header, kSphViewMagic, 10);
   put_u32(header + 10, n);
   put_u32(header + 14, std::bit_cast<std::uint32_t>(1.0f));
-  if (std::fwrite(header, 1, sizeof header, file_) != sizeof header)
+  return {reinterpret_cast<const char*>(header), sizeof header};
+}
+
+SphViewWriter::SphViewWriter(const std::string& path, std::uint32_t n, std::size_t frames)
+    : path_(path), n_(n), frames_(frames), buffer_(kSphViewParticleBytes * n) {
+  file_ = reopen_cut_back(path, whole_bytes(), sphview_header(n), "-o (output file)");
+}
+
+namespace {
+
+// Why `file` (open for reading at its start) cannot be continued, or "".
+std::string continuation_refusal(std::FILE* file, std::uint64_t whole_bytes, const std::string& start) {
+  struct stat info {};
+  if (::fstat(fileno(file), &info) != 0 || !S_ISREG(info.st_mode)) return "not a regular file";
+  if (static_cast<std::uint64_t>(info.st_size) < whole_bytes)
+    return "holds " + std::to_string(info.st_size) + " bytes, fewer than the " + std::to_string(whole_bytes) +
+           " the checkpoint says were written";
+  std::string first(start.size(), '\0');
+  if (std::fread(first.data(), 1, first.size(), file) != first.size() || first != start)
+    return "does not start as the checkpointed run's did (another scene, size or file)";
+  return "";
+}
+
+std::FILE* open_continuable(const std::string& path, std::uint64_t whole_bytes, const std::string& start,
+                            const std::string& what, const char* mode) {
+  const std::string where = what + " '" + path + "'";
+  std::FILE* file = std::fopen(path.c_str(), mode);
+  if (!file) throw std::runtime_error(where + ": cannot open it to go on writing: " + std::strerror(errno));
+  const std::string refusal = continuation_refusal(file, whole_bytes, start);
+  if (refusal.empty()) return file;
+  std::fclose(file);
+  throw std::runtime_error(where + ": " + refusal + "; restart with the output the checkpointed run wrote");
+}
+
+}  // namespace
+
+void check_continuable(const std::string& path, std::uint64_t whole_bytes, const std::string& start,
+                       const std::string& what) {
+  std::fclose(open_continuable(path, whole_bytes, start, what, "rb"));
+}
+
+std::FILE* reopen_cut_back(const std::string& path, std::uint64_t whole_bytes, const std::string& start,
+                           const std::string& what) {
+  std::FILE* file = open_continuable(path, whole_bytes, start, what, "r+b");
+  if (::ftruncate(fileno(file), static_cast<off_t>(whole_bytes)) != 0 || std::fseek(file, 0, SEEK_END) != 0) {
+    const int error = errno;
+    std::fclose(file);
+    throw std::runtime_error(what + " '" + path + "': cannot cut it back to its whole part: " + std::strerror(error));
+  }
+  return file;
+}
+
+void SphViewWriter::write_header(std::uint32_t n) {
+  n_ = n;
+  const std::string header = sphview_header(n);
+  if (std::fwrite(header.data(), 1, header.size(), file_) != header.size())
     throw OutputWriteError("cannot write the header to '" + path_ + "': " + std::strerror(errno));
   buffer_.resize(kSphViewParticleBytes * n);
 }

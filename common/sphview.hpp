@@ -29,12 +29,30 @@ class OutputWriteError : public std::runtime_error {
 /// goes, what was whole before stays. Returns "" or why the cut failed. For every writer of an output file.
 std::string close_and_cut_back(std::FILE*& file, const std::string& path, std::uint64_t whole_bytes);
 
+/// Opens an output a checkpointed run wrote, to go on writing it (--restart): refuses (std::runtime_error naming
+/// `what` and the file) one that is missing or holds fewer than `whole_bytes` or whose first bytes are not `start`,
+/// then cuts it back to `whole_bytes` (what the run wrote after its checkpoint goes) and leaves it open at its end.
+std::FILE* reopen_cut_back(const std::string& path, std::uint64_t whole_bytes, const std::string& start,
+                           const std::string& what);
+/// reopen_cut_back's refusal without the reopening: throws as it does, changes nothing. A restart checks each of
+/// its outputs so before it cuts any of them.
+void check_continuable(const std::string& path, std::uint64_t whole_bytes, const std::string& start,
+                       const std::string& what);
+/// The first bytes of an SPHView01 file for n particles (for check_continuable).
+std::string sphview_header(std::uint32_t n);
+
 /// Writes frames as they come; every frame is one fwrite and is flushed, so a run that stops early
 /// leaves only whole frames behind, and one whose frame cannot be written (OutputWriteError) too.
 class SphViewWriter {
  public:
   /// Opens (truncates) the file; throws std::runtime_error with the OS reason when it cannot.
   explicit SphViewWriter(const std::string& path);
+  /// Goes on with a file that holds the header for n particles and at least `frames` whole frames (--restart): cuts
+  /// it back to them and appends after them; write_header is not called. Throws std::runtime_error when the file is
+  /// not such a file, before changing it.
+  SphViewWriter(const std::string& path, std::uint32_t n, std::size_t frames);
+  /// The file's length once every frame written so far is whole.
+  [[nodiscard]] std::uint64_t whole_bytes() const { return kSphViewHeaderBytes + frames_ * buffer_.size(); }
   ~SphViewWriter();
   SphViewWriter(const SphViewWriter&) = delete;
   SphViewWriter& operator=(const SphViewWriter&) = delete;

@@ -3,6 +3,7 @@ include(GoogleTest)
 
 add_executable(sph_tests
   test_check.cpp
+  test_checkpoint.cpp
   test_kdtree.cpp
   test_cli.cpp
   test_compare.cpp

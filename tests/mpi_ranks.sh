@@ -97,6 +97,26 @@ if [ -z "$twin_message" ] || [ "$twin_message" != "$mpi_message" ]; then
   fail "the failure message differs: twin '$twin_message', 2 ranks '$mpi_message'"
 fi
 
+# --- checkpoint and restart across rank counts: a checkpoint written by N ranks, the output cut after it (as a kill
+# --- leaves it), continued on M ranks, ends as the twin's file (IdOrder's bits do not depend on the rank count) -----
+OMP_NUM_THREADS=1 "$bin/sph-idorder" -F 12 -f 50 -o "$work/ck_twin.out" >/dev/null || fail "sph-idorder -F 12 failed"
+for spec in "4 1" "1 3" "2 4" "3 2"; do
+  set -- $spec
+  name="ck_$1_$2"
+  run "$name" "$1" 1 -F 12 -f 50 --checkpoint "$work/$name.ckpt" --checkpoint-every 235
+  [ "$rc" -eq 0 ] || fail "checkpointing at $1 ranks: exit $rc: $(tail -3 "$work/$name.err")"
+  grep -q "^steps 470$" "$work/$name.ckpt" || fail "the checkpoint at $1 ranks is not the one after step 470"
+  truncate -s $((18 + 10 * 169 * 12 + 100)) "$work/$name.out"
+  run "$name" "$2" 1 -F 12 -f 50 --restart "$work/$name.ckpt"
+  [ "$rc" -eq 0 ] || fail "restarting on $2 ranks: exit $rc: $(tail -3 "$work/$name.err")"
+  same_bytes ck_twin "$name" "a checkpoint from $1 ranks restarted on $2: the uninterrupted twin's bytes"
+done
+# The comparison can fail: a restart without its checkpoint's frames (the file cut before them) is refused, exit 2.
+truncate -s 1000 "$work/ck_4_1.out"
+run ck_4_1 2 1 -F 12 -f 50 --restart "$work/ck_4_1.ckpt"
+[ "$rc" -eq 2 ] || fail "a restart with an output cut before its checkpoint's frames: exit $rc, expected 2"
+[ "$(stat -c %s "$work/ck_4_1.out")" -eq 1000 ] || fail "the refused restart changed the output"
+
 # --- bad input: exit 2 on every rank, before any output is created ---------------------------------------------
 for bad in "-s -1" "--slabs 0.5,0.4,0.9" "--slabs 0.5" "--slabs 0.2,x,0.9" "--scene nowhere"; do
   rm -f "$work/bad.out"

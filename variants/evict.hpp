@@ -86,6 +86,20 @@ class EvictRung final : public NoStateStorage<Real, GridGeometry> {
     start_list();
   }
 
+  // Beside the grid: which slots are live, the eviction list, and where the run is in its K steps.
+  void save(SnapshotWriter& out) const override {
+    Base::save(out);
+    out.put(live_);
+    out.put(queue_);
+    out.put(steps_since_regrid_);
+  }
+  void resume(SnapshotReader& in) override {
+    Base::resume(in);
+    get_sized(in, live_, this->grid_.boxes(), "the live counts");
+    in.get(queue_);
+    in.get(steps_since_regrid_);
+  }
+
   void integrate(bool first, double dt, PhaseTimes& times) override {
     Base::integrate(first, dt, times);
     ++steps_since_regrid_;

@@ -68,6 +68,18 @@ class NoStateStorage : public Simulation<Real> {
     stale_ = false;
   }
 
+  // The particles in memory order, the order the next re-binning keeps within each box (a stable sort of it).
+  void save(SnapshotWriter& out) const override {
+    out.put(mass_);
+    save_grid(out, current_);
+    out.put(stale_);
+  }
+  void resume(SnapshotReader& in) override {
+    in.get(mass_);
+    resume_grid(in, current_);
+    in.get(stale_);
+  }
+
   void integrate(bool first, double dt, PhaseTimes& times) override {
     PhaseStopwatch watch(times);
     with_walls(params_.physics().walls, [&](auto walls) {

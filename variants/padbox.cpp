@@ -79,6 +79,17 @@ class PaddedBoxLayout {
     std::swap(current_, next_);
   }
 
+  /// Bins particles given in storage order as reshuffle() would have (a restart: ParallelNoState::resume).
+  void rebin_in_order(const GridGeometry& grid, const std::vector<P>& particles,
+                      const std::vector<std::uint32_t>& ids) {
+    fill_boxes(
+        grid, current_, particles.size(), [&](std::size_t i) { return grid.box_of(particles[i].x, particles[i].y); },
+        [&](P& p, std::uint32_t& id, std::size_t i) {
+          p = particles[i];
+          id = ids[i];
+        });
+  }
+
   [[nodiscard]] View view() const {
     return {current_.head.data(), current_.count.data(), current_.id_start.data(), current_.ids.data()};
   }

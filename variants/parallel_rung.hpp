@@ -50,6 +50,12 @@ class ContiguousLayout {
     sph::reshuffle(grid, current_, next_, box_end_);
     std::swap(current_, next_);
   }
+  /// Bins particles given in storage order as reshuffle() would have (a restart: ParallelNoState::resume).
+  void rebin_in_order(const GridGeometry& grid, std::vector<P>& particles, std::vector<std::uint32_t>& ids) {
+    next_.particles.swap(particles);
+    next_.ids.swap(ids);
+    sph::reshuffle(grid, next_, current_, box_end_);
+  }
   [[nodiscard]] ContiguousBoxes<P> view() { return ContiguousBoxes<P>(current_); }
   [[nodiscard]] std::size_t size() const { return current_.particles.size(); }
 
@@ -100,6 +106,31 @@ class ParallelNoState final : public Simulation<Real> {
   void load(const ParticleState<Real>& state) override {
     mass_ = state.mass;
     layout_.build(grid_, state);
+    stale_ = false;
+  }
+
+  // The particles in storage order: the order the next re-binning keeps within each box. Resuming bins them in that
+  // order, which is the re-binning the uninterrupted run does first in its next step.
+  void save(SnapshotWriter& out) const override {
+    std::vector<P> particles;
+    std::vector<std::uint32_t> ids;
+    particles.reserve(layout_.size());
+    ids.reserve(layout_.size());
+    layout_.for_each([&](std::uint32_t id, const P& p) { particles.push_back(p), ids.push_back(id); });
+    out.put(mass_);
+    out.put(particles);
+    out.put(ids);
+    out.put(stale_);
+  }
+  void resume(SnapshotReader& in) override {
+    std::vector<P> particles;
+    std::vector<std::uint32_t> ids;
+    in.get(mass_);
+    in.get(particles);
+    get_sized(in, ids, particles.size(), "the particles' ids");
+    in.get(stale_);
+    if (!stale_) throw SnapshotError("snapshot: saved before a step (its grid is not the one the next step re-bins)");
+    layout_.rebin_in_order(grid_, particles, ids);
     stale_ = false;
   }
 

@@ -44,6 +44,29 @@ class Verlet final : public Simulation<Real> {
     build_lists();
   }
 
+  // The grid in memory order, the positions at the last build and the displacement the skin rule has seen: resuming
+  // builds the lists from those positions, the lists the uninterrupted run has.
+  void save(SnapshotWriter& out) const override {
+    out.put(mass_);
+    save_grid(out, current_);
+    std::vector<Real> built_at;  // x0, y0, x1, ...
+    for (const auto& [x, y] : built_at_) built_at.push_back(x), built_at.push_back(y);
+    out.put(built_at);
+    out.put(largest_displacement2_);
+  }
+  void resume(SnapshotReader& in) override {
+    in.get(mass_);
+    resume_grid(in, current_);
+    std::vector<Real> built_at;
+    get_sized(in, built_at, 2 * current_.particles.size(), "the build positions");
+    std::vector<P>& p = current_.particles;
+    const std::vector<P> now = p;
+    for (std::size_t s = 0; s < p.size(); ++s) p[s].x = built_at[2 * s], p[s].y = built_at[2 * s + 1];
+    build_lists();
+    p = now;
+    in.get(largest_displacement2_);
+  }
+
   void compute_forces(PhaseTimes& times) override {
     PhaseStopwatch watch(times);
     ++stats_.force_passes;

@@ -39,6 +39,16 @@ class Wcsph : public StateVectorRung<Real> {
     rho_half_ = s_.rho;
   }
 
+  // The half-step densities are state of this model's integrator, beside the state vector.
+  void save(SnapshotWriter& out) const override {
+    put_state(out, s_);
+    out.put(rho_half_);
+  }
+  void resume(SnapshotReader& in) override {
+    get_state(in, s_);
+    get_sized(in, rho_half_, s_.n, "the half-step densities");
+  }
+
   void compute_forces(PhaseTimes& times) override {
     PhaseStopwatch watch(times);
     wcsph_forces(s_, walls_, c_, rates_, &watch);

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "common/grid.hpp"
+#include "common/snapshot.hpp"
 #include "common/timer.hpp"
 #include "variants/grids/box_pairs.hpp"
 #include "variants/grids/particle.hpp"
@@ -28,6 +29,20 @@ struct ParticleGrid {
     box_start.assign(boxes + 1, 0);
   }
 };
+
+/// A grid as it is, for a checkpoint (common/snapshot.hpp): its memory order is what the rung's next sums follow.
+template <class P>
+void save_grid(SnapshotWriter& out, const ParticleGrid<P>& g) {
+  out.put(g.particles);
+  out.put(g.ids);
+  out.put(g.box_start);
+}
+template <class P>
+void resume_grid(SnapshotReader& in, ParticleGrid<P>& g) {
+  in.get(g.particles);
+  get_sized(in, g.ids, g.particles.size(), "the grid's ids");
+  in.get(g.box_start);
+}
 
 /// The Boxes view of box_pairs.hpp over a ParticleGrid.
 template <class P>

@@ -51,6 +51,21 @@ class ListRung final : public Simulation<float> {
     untimed([&](PhaseStopwatch& watch) { rebuild(watch); });
   }
 
+  // The particles in memory order with their build positions, and the displacement the skin rule has seen: resuming
+  // rebuilds the lists from the build positions, which gives back the lists the uninterrupted run has.
+  void save(SnapshotWriter& out) const override {
+    out.put(mass_);
+    save_particles(out, current_);
+    out.put(largest_displacement2_);
+  }
+  void resume(SnapshotReader& in) override {
+    in.get(mass_);
+    resume_particles(in, current_, params_.rho0);
+    checked_ = false;
+    rebuild_as_last_built(current_, [&] { untimed([&](PhaseStopwatch& watch) { rebuild(watch); }); });
+    in.get(largest_displacement2_);
+  }
+
   void compute_forces(PhaseTimes& times) override {
     PhaseStopwatch watch(times);
     ++stats_.force_passes;

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "common/check.hpp"
+#include "common/snapshot.hpp"
 #include "common/state.hpp"
 #include "variants/lists/simd_kernels.hpp"
 
@@ -100,6 +101,46 @@ inline void store_particles(const SoaParticles& p, ParticleState<float>& out) {
     out.a[2 * i] = p.ax[s], out.a[2 * i + 1] = p.ay[s];
     out.rho[i] = p.rho[s];
   }
+}
+
+/// The owned particles as they lie in memory, with their positions at the last list build, for a checkpoint: what a
+/// list rung needs to rebuild the very lists it has (ResumedBuild) and go on in the same order.
+inline void save_particles(SnapshotWriter& out, const SoaParticles& p) {
+  out.put(static_cast<std::uint64_t>(p.n));
+  auto owned = [&](const std::vector<float>& f) { out.put(std::vector<float>(f.begin(), f.begin() + p.n)); };
+  for (const std::vector<float>* f : {&p.x, &p.y, &p.vx, &p.vy, &p.vxh, &p.vyh, &p.ax, &p.ay, &p.rho}) owned(*f);
+  out.put(std::vector<std::uint32_t>(p.ids.begin(), p.ids.begin() + p.n));
+  owned(p.x0);
+  owned(p.y0);
+}
+
+/// Reads save_particles' into p (resized to n, the padding inert), in the same slots.
+inline void resume_particles(SnapshotReader& in, SoaParticles& p, float rho0) {
+  std::uint64_t n = 0;
+  in.get(n);
+  p.resize(n, rho0);
+  std::vector<float> values;
+  auto owned = [&](std::vector<float>& f) {
+    get_sized(in, values, n, "a particle field");
+    std::copy(values.begin(), values.end(), f.begin());
+  };
+  for (std::vector<float>* f : {&p.x, &p.y, &p.vx, &p.vy, &p.vxh, &p.vyh, &p.ax, &p.ay, &p.rho}) owned(*f);
+  get_sized(in, p.ids, n, "the particles' ids");
+  owned(p.x0);
+  owned(p.y0);
+}
+
+/// Runs a list rung's rebuild with every particle back at its last build's position, then puts the positions back:
+/// the particles already lie in that build's box order, so its stable sort leaves them where they are and the lists
+/// come out as they were built (a restart).
+template <class Rebuild>
+void rebuild_as_last_built(SoaParticles& p, Rebuild&& rebuild) {
+  std::vector<float> x(p.x.begin(), p.x.begin() + p.n), y(p.y.begin(), p.y.begin() + p.n);
+  std::copy(p.x0.begin(), p.x0.end(), p.x.begin());
+  std::copy(p.y0.begin(), p.y0.end(), p.y.begin());
+  rebuild();
+  std::copy(x.begin(), x.end(), p.x.begin());
+  std::copy(y.begin(), y.end(), p.y.begin());
 }
 
 /// The owned particles' positions in original order (a frame of the output file).

@@ -95,13 +95,33 @@ class WcsphListRung final : public Simulation<float> {
     pressure_term_.assign(p.padded(), 0.0f);
     checked_ = false;
     untimed([&](PhaseStopwatch& watch) { rebuild(watch); });
-    // Headroom for the lists, touched now: a later rebuild whose lists are a little longer would otherwise
-    // reallocate, copy and fault in tens of MB inside a timed step (a development run at 270,400: the first rebuild
-    // after a load took 45 ms in the layout instead of 3).
-    // Growing and shrinking back keeps the lists as they are.
-    const std::size_t narrow = lists_.narrow.size(), wide = lists_.wide.size();
-    lists_.narrow.resize(narrow * 5 / 4 + 1024), lists_.narrow.resize(narrow);
-    lists_.wide.resize(wide * 5 / 4 + 1024), lists_.wide.resize(wide);
+    reserve_list_headroom();
+  }
+
+  // The particles in memory order with their build positions, the half-step densities and the density rates, and
+  // the displacement the skin rule has seen: resuming rebuilds the lists from the build positions (ListRung's way).
+  void save(SnapshotWriter& out) const override {
+    const SoaParticles& p = current_;
+    save_particles(out, p);
+    out.put(std::vector<float>(rho_half_.begin(), rho_half_.begin() + p.n));
+    out.put(std::vector<float>(drho_.begin(), drho_.begin() + p.n));
+    out.put(largest_displacement2_);
+  }
+  void resume(SnapshotReader& in) override {
+    SoaParticles& p = current_;
+    resume_particles(in, p, static_cast<float>(c_.rho0));
+    std::vector<float> values;
+    rho_half_.assign(p.rho.begin(), p.rho.end());
+    get_sized(in, values, p.n, "the half-step densities");
+    std::copy(values.begin(), values.end(), rho_half_.begin());
+    drho_.assign(p.padded(), 0.0f);
+    get_sized(in, values, p.n, "the density rates");
+    std::copy(values.begin(), values.end(), drho_.begin());
+    pressure_term_.assign(p.padded(), 0.0f);
+    checked_ = false;
+    rebuild_as_last_built(p, [&] { untimed([&](PhaseStopwatch& watch) { rebuild(watch); }); });
+    in.get(largest_displacement2_);
+    reserve_list_headroom();
   }
 
   void compute_forces(PhaseTimes& times) override {
@@ -312,6 +332,15 @@ class WcsphListRung final : public Simulation<float> {
     const auto threads = static_cast<std::size_t>(Exec::team());
     const std::size_t target = current_.padded() / (threads * 32);
     return std::clamp<std::size_t>(target / kSimdGroup * kSimdGroup, 16 * kSimdGroup, 256 * kSimdGroup);
+  }
+
+  // Headroom for the lists, touched now: a later rebuild whose lists are a little longer would otherwise reallocate,
+  // copy and fault in tens of MB inside a timed step (a development run at 270,400: the first rebuild after a load
+  // took 45 ms in the layout instead of 3). Growing and shrinking back keeps the lists as they are.
+  void reserve_list_headroom() {
+    const std::size_t narrow = lists_.narrow.size(), wide = lists_.wide.size();
+    lists_.narrow.resize(narrow * 5 / 4 + 1024), lists_.narrow.resize(narrow);
+    lists_.wide.resize(wide * 5 / 4 + 1024), lists_.wide.resize(wide);
   }
 
   // Sort by box (the density and its half-step value with the rest), the fluid's lists, then the walls'.
