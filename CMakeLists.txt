@@ -53,6 +53,7 @@ add_library(sph_core STATIC
   common/reference.cpp
   common/registry.cpp
   common/scene.cpp
+  common/sidecar.cpp
   common/sphview.cpp
   common/validate.cpp
   common/wcsph.cpp)
@@ -182,13 +183,13 @@ add_executable(sph-reference-f64 tools/reference_main.cpp)
 target_link_libraries(sph-reference-f64 PRIVATE sph_core)
 target_compile_definitions(sph-reference-f64 PRIVATE SPH_REFERENCE_REAL=double)
 # The tools' library (tools/lib/): the frame-by-frame comparison of two runs, shared by sph-compare and the tests.
-add_library(sph_tools STATIC tools/lib/compare.cpp)
+add_library(sph_tools STATIC tools/lib/compare.cpp tools/lib/run_parameters.cpp)
 target_link_libraries(sph_tools PUBLIC sph_core)
 add_executable(sph-compare tools/compare.cpp)
 target_link_libraries(sph-compare PRIVATE sph_tools sph_core)
 # sph-convert: a run as VTK XML PolyData frames and a .pvd collection, for ParaView (tools/convert.cpp).
 add_executable(sph-convert tools/convert.cpp)
-target_link_libraries(sph-convert PRIVATE sph_core)
+target_link_libraries(sph-convert PRIVATE sph_tools sph_core)
 
 # ---- benchmark ---------------------------------------------------------------------------------------
 find_package(benchmark REQUIRED)
@@ -211,6 +212,14 @@ file(CONFIGURE OUTPUT ${SPH_GENERATED}/build_info.hpp CONTENT [=[
 #define SPH_BUILD_FLAGS "@SPH_BUILD_FLAGS_TEXT@"
 ]=] @ONLY)
 target_include_directories(sph_core PRIVATE ${SPH_GENERATED})  # build_info.hpp: a checkpoint names its build
+# commit.hpp: the commit a run's sidecar names (common/sidecar.cpp), regenerated at every build, rewritten only when it
+# changes.
+add_custom_target(sph_commit
+  COMMAND ${CMAKE_COMMAND} -DSOURCE=${CMAKE_SOURCE_DIR} -DOUT=${SPH_GENERATED}/commit.hpp -P
+          ${CMAKE_SOURCE_DIR}/cmake/commit.cmake
+  BYPRODUCTS ${SPH_GENERATED}/commit.hpp
+  COMMENT "The commit for the run's sidecar")
+add_dependencies(sph_core sph_commit)
 target_include_directories(sph_bench PRIVATE ${SPH_GENERATED})
 target_include_directories(sph_bench_physics PRIVATE ${SPH_GENERATED})
 

@@ -4,7 +4,6 @@
 #include <unistd.h>
 
 #include <cerrno>
-#include <charconv>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -13,6 +12,7 @@
 #include <vector>
 
 #include "build_info.hpp"
+#include "json.hpp"
 #include "sphview.hpp"
 
 namespace sph {
@@ -46,39 +46,30 @@ std::string header_text(const CheckpointInfo& c) {
   return out.str();
 }
 
-// The shortest text that reads back as the same float (or double): two values print alike exactly when they are
-// equal, and a refusal shows "-s 0.05", not the float's widened digits.
-template <class T>
-std::string format_real(T value) {
-  char text[64];
-  const auto end = std::to_chars(text, text + sizeof text, value).ptr;
-  return std::string(text, end);
-}
-
 }  // namespace
 
 std::string checkpoint_parameters(const Params& p) {
   std::ostringstream out;
   auto line = [&](const char* flag, const std::string& value) { out << flag << " " << value << "\n"; };
   line("-f", std::to_string(p.steps_per_frame));
-  line("-t", format_real(p.dt));
-  line("-s", format_real(p.h));
-  line("-d", format_real(p.rho0));
-  line("-k", format_real(p.k));
-  line("-v", format_real(p.mu));
-  line("-g", format_real(p.g));
+  line("-t", shortest_text(p.dt));
+  line("-s", shortest_text(p.h));
+  line("-d", shortest_text(p.rho0));
+  line("-k", shortest_text(p.k));
+  line("-v", shortest_text(p.mu));
+  line("-g", shortest_text(p.g));
   line("--scene", scene_name(p.scene));
   line("--physics", model_name(p.model));
-  line("--alpha", format_real(p.alpha));
-  line("--delta", format_real(p.delta));
-  line("--skin", format_real(p.skin));
-  line("--box-scale", format_real(p.box_scale));
+  line("--alpha", shortest_text(p.alpha));
+  line("--delta", shortest_text(p.delta));
+  line("--skin", shortest_text(p.skin));
+  line("--box-scale", shortest_text(p.box_scale));
   line("--leaf-size", std::to_string(p.leaf_size));
   line("--evict-every", std::to_string(p.evict_every));
-  line("--evict-margin", format_real(p.evict_margin));
-  line("--perturb", format_real(p.perturb));
+  line("--evict-margin", shortest_text(p.evict_margin));
+  line("--perturb", shortest_text(p.perturb));
   line("--seed", std::to_string(p.seed));
-  line("--spacing-ratio", format_real(p.spacing_ratio));
+  line("--spacing-ratio", shortest_text(p.spacing_ratio));
   return out.str();
 }
 

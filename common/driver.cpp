@@ -15,6 +15,7 @@
 #include "json.hpp"
 #include "observables.hpp"
 #include "scene.hpp"
+#include "sidecar.hpp"
 #include "sphview.hpp"
 #include "wcsph.hpp"
 
@@ -217,6 +218,7 @@ RunSummary run_simulation(const Params& params, const RungInfo& info, RungFactor
   if (!params.observables.empty()) check_creatable(params.observables, "--observables");
   if (!params.final_state.empty()) check_creatable(params.final_state, "--final-state");
   if (params.write_output) check_creatable(params.output, "-o (output file)");
+  if (params.write_output) check_creatable(sidecar_path(params.output), "-o's sidecar");
   if (!params.checkpoint.empty()) check_creatable(params.checkpoint, "--checkpoint");
   std::unique_ptr<ObservablesWriter> observables;
   std::unique_ptr<SphViewWriter> writer;
@@ -323,6 +325,11 @@ RunSummary run_simulation(const Params& params, const RungInfo& info, RungFactor
   // Frame 0 is the initial state; frame f follows step 1 + f x steps_per_frame (the starter's start step, then
   // steps_per_frame steps a frame). A restart begins after the checkpoint's step, its frames already written.
   const long long total = params.total_steps();
+  if (writer)  // before frame 0: a killed run's frames are read with their h, dt and scene
+    write_sidecar(params.output,
+                  RunSidecar{"", info.ident, summary.precision, model_name(params.model), scene_name(params.scene),
+                             build_commit(), params.h, params.spacing_ratio, params.dt, params.steps_per_frame,
+                             params.frames, static_cast<long long>(state.n)});
   if (!restart) {
     if (writer) writer->write_header(n32);
     write_frame(params.frames == 1);

@@ -1,7 +1,8 @@
-// The two pieces of JSON that every JSON writer here needs (the driver's --json summary, sph-compare's
-// --json report): a quoted, escaped string and a number that is never NaN or Infinity.
+// The pieces of JSON that every JSON writer here needs (the driver's --json summary, sph-compare's --json report, the
+// run's sidecar): a quoted, escaped string, a number that is never NaN or Infinity, a value's shortest exact text.
 #pragma once
 
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -32,6 +33,15 @@ inline std::string json_number(double value) {
   char buffer[32];
   std::snprintf(buffer, sizeof buffer, "%.9g", value);
   return buffer;
+}
+
+/// The shortest text that reads back as the same value of its type (a float prints as "0.05", not its widened
+/// digits): two values print alike exactly when they are equal. Finite values only.
+template <class T>
+std::string shortest_text(T value) {
+  char text[64];
+  const auto end = std::to_chars(text, text + sizeof text, value).ptr;
+  return std::string(text, end);
 }
 
 }  // namespace sph

@@ -2,7 +2,8 @@
 # What `make` writes where, end to end at tiny sizes: a default `make sweep` and `make sweep SWEEP=large` write their
 # data, run page and figures under OUT and leave every curated file (README.md, docs/, results/, plots/) as it was;
 # `make plots` draws every figure from the committed results; plots/movie.py writes a GIF of several frames; and
-# plots/view.py and plots/movie.py refuse bad files with one line and exit 2.
+# plots/view.py and plots/movie.py refuse bad files with one line and exit 2, and take the run's h, dt and steps per
+# frame from its sidecar (RUN.out.json), a flag winning with a one-line warning.
 # Usage: make_outputs.sh BUILD_DIR SOURCE_DIR   (BUILD_DIR is passed to make as BUILD: nothing else is built)
 set -euo pipefail
 build=$1
@@ -93,6 +94,7 @@ for bad in truncated header huge short zero magic empty dir; do
 done
 # a run killed while writing a frame: its whole frames are drawn with one warning line; --strict refuses it
 head -c $((18 + 3 * 49 * 12 + 7)) "$work/tiny.out" > "$work/killed.out"                # 3 frames of 49 particles
+cp "$work/tiny.out.json" "$work/killed.out.json"  # written before frame 0, so a killed run has its sidecar
 for tool in view:png movie:gif; do
   ext=${tool#*:} tool=${tool%:*}
   $py "$src/plots/$tool.py" "$work/killed.out" -o "$work/killed.$ext" > /dev/null 2> "$work/err.txt" \
@@ -104,6 +106,53 @@ for tool in view:png movie:gif; do
   set -e
   [ "$rc" = 2 ] && grep -q "partial last frame: 3 whole frames" "$work/err.txt" \
     || { cat "$work/err.txt"; fail "$tool.py --strict: rc $rc on killed.out"; }
+done
+# the run's sidecar, RUN.out.json: view.py and movie.py take h, dt and steps per frame from it and say so in one line
+# on stdout; a flag wins, with one warning line where the sidecar says otherwise; no sidecar, no flag and n not the
+# default dam's 169: one warning line; a sidecar that is not one: one line naming it and exit 2
+"$build/bin/sph-naive" -s 0.02 -F 3 -f 10 -t 5e-5 -o "$work/fine.out" > /dev/null               # n = 1089
+[ -s "$work/fine.out.json" ] || fail "sph-naive wrote no sidecar fine.out.json"
+used="scene dam, h = 0.02, spacing ratio 1.3, dt = 5e-05, 10 steps per frame, 0.0005 s a frame"
+sidecar_run() {  # sidecar_run TOOL FILE ARGS...: TOOL.py on FILE, stdout in out.txt, stderr in err.txt, which must
+  local tool=$1 file=$2; shift 2  # succeed
+  local out=("$work/side.png"); [ "$tool" = movie ] && out=("$work/side.gif" --dpi 30)
+  $py "$src/plots/$tool.py" "$work/$file" -o "${out[@]}" "$@" > "$work/out.txt" 2> "$work/err.txt" \
+    || { cat "$work/err.txt"; fail "$tool.py $file $*"; }
+}
+for tool in view movie; do
+  sidecar_run "$tool" fine.out
+  grep -qF "$tool.py: $work/fine.out: $used ($work/fine.out.json)" "$work/out.txt" && [ ! -s "$work/err.txt" ] \
+    || { cat "$work/out.txt" "$work/err.txt"; fail "$tool.py did not take h, dt, steps per frame from fine.out.json"; }
+done
+sidecar_run view fine.out -s 0.02 --dt 2e-4  # -s agrees with the sidecar, --dt does not
+grep -qF "h = 0.02, spacing ratio 1.3, dt = 0.0002, 10 steps per frame, 0.002 s a frame ($work/fine.out.json; -s, \
+--dt given)" "$work/out.txt" && [ "$(wc -l < "$work/err.txt")" = 1 ] \
+  && grep -qF "view.py: warning: --dt 0.0002 was given, but $work/fine.out.json says 5e-05: using the flag" \
+  "$work/err.txt" \
+  || { cat "$work/out.txt" "$work/err.txt"; fail "view.py --dt against the sidecar"; }
+sidecar_run movie fine.out --every 2 --steps-per-frame 20 -s 0.03
+[ "$(wc -l < "$work/err.txt")" = 1 ] && grep -qF "movie.py: warning: -s 0.03 was given, but $work/fine.out.json says \
+0.02; --steps-per-frame 20 was given, but $work/fine.out.json says 10: using the flags" "$work/err.txt" \
+  && grep -qF "h = 0.03, spacing ratio 1.3, dt = 5e-05, 20 steps per frame" "$work/out.txt" \
+  || { cat "$work/out.txt" "$work/err.txt"; fail "movie.py's flags against the sidecar"; }
+cp "$work/fine.out" "$work/bare.out"  # the frames without their sidecar
+sidecar_run view bare.out
+[ "$(wc -l < "$work/err.txt")" = 1 ] && grep -qF "view.py: warning: no sidecar ($work/bare.out.json) and n = 1089 is \
+not the default dam's 169" "$work/err.txt" \
+  && grep -qF "dt = 1e-04, 100 steps per frame, 0.01 s a frame (the defaults: no " "$work/out.txt" \
+  || { cat "$work/out.txt" "$work/err.txt"; fail "view.py on a run of another n without a sidecar"; }
+sidecar_run movie bare.out --every 2 -s 0.02 --dt 5e-5 --steps-per-frame 10  # its parameters given: no warning
+grep -qF "$used (the defaults: no $work/bare.out.json; -s, --dt, --steps-per-frame given)" "$work/out.txt" \
+  && [ ! -s "$work/err.txt" ] || { cat "$work/out.txt" "$work/err.txt"; fail "movie.py with flags and no sidecar"; }
+for bad in 'json:{"format": "sph-run 1", "h": 0.02' 'format:{"format": "sph-run 2", "h": 0.02}'; do
+  printf '%s' "${bad#*:}" > "$work/bare.out.json"
+  for tool in view movie; do
+    set +e
+    $py "$src/plots/$tool.py" "$work/bare.out" -o "$work/bad.gif" > /dev/null 2> "$work/err.txt"; rc=$?
+    set -e
+    [ "$rc" = 2 ] && [ "$(wc -l < "$work/err.txt")" = 1 ] && grep -q "^$work/bare.out.json: not a run sidecar" \
+      "$work/err.txt" || { cat "$work/err.txt"; fail "$tool.py on a sidecar that is not one (${bad%%:*}): rc $rc"; }
+  done
 done
 # without numpy (python -S: no site packages) a plots script says so in one line, or reruns itself with /usr/bin/python3
 set +e

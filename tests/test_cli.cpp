@@ -212,7 +212,8 @@ TEST(CommandLine, AFileSystemThatFillsUpKeepsTheWholeFramesBeforeIt) {
   TempDir dir;
   const std::string mount_point = dir.file("small");
   std::filesystem::create_directory(mount_point);
-  const CommandResult mounted = run_command("mount -t tmpfs -o size=8k tmpfs " + mount_point);
+  // 12 KiB: one 4 KiB page for the run's sidecar (run.out.json, written first), two for its frames.
+  const CommandResult mounted = run_command("mount -t tmpfs -o size=12k tmpfs " + mount_point);
   if (mounted.exit_status != 0) GTEST_SKIP() << "cannot mount a tmpfs here: " << mounted.output;
   const std::string full_run = dir.file("full.out"), cut_run = mount_point + "/run.out";
   ASSERT_EQ(run_command(bin("sph-naive") + " -s 0.1 -F 40 -f 10 -o " + full_run).exit_status, 0);

@@ -3,10 +3,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <sstream>
 
+#include "common/sidecar.hpp"
 #include "common/sphview.hpp"
 #include "support.hpp"
 #include "tools/lib/compare.hpp"
@@ -359,7 +362,8 @@ TEST(Compare, ObservablesOfBothRunsAreComparedFrameByFrame) {
   EXPECT_NE(object.find("\"potential_energy_rel\":[0.166666667,0.166666667,0.166666667]"), std::string::npos) << object;
   EXPECT_NE(object.find("\"observables_b\":\"" + given_b + "\""), std::string::npos) << object;
 
-  const CommandResult text = compare("--observables-b " + quoted(given_b) + " " + quoted(a) + " " + quoted(b));
+  // Hand-built files have no sidecar: -s says their h (else a warning says the defaults may be wrong).
+  const CommandResult text = compare("-s 0.05 --observables-b " + quoted(given_b) + " " + quoted(a) + " " + quoted(b));
   ASSERT_EQ(text.exit_status, 0) << text.output;
   EXPECT_EQ(text.output.find("warning"), std::string::npos) << text.output;
   EXPECT_NE(text.output.find("kinetic energy: A 4, B 5, relative difference 0.2"), std::string::npos) << text.output;
@@ -392,7 +396,7 @@ TEST(Compare, JsonIsValidWithNullForNonFiniteValues) {
   const std::string pa = write_run(dir, "a.out", a);
   const std::string pb = write_run(dir, "b.out", b);
   const std::string json_path = dir.file("out.json");
-  const CommandResult r = compare("--json " + quoted(pa) + " " + quoted(pb) + " > " + quoted(json_path));
+  const CommandResult r = compare("--json -s 0.05 " + quoted(pa) + " " + quoted(pb) + " > " + quoted(json_path));
   ASSERT_EQ(r.exit_status, 0) << r.output;
   std::ifstream in(json_path);
   const std::string object((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -495,6 +499,106 @@ TEST(Compare, SimulatorRunsWithTheirObservablesFiles) {
     EXPECT_NEAR(fc.x_max_a, *obs.value(f, "x_max"), 1e-8) << "frame " << f;
     EXPECT_EQ(fc.rms, 0.0);
   }
+}
+
+// ---- the run's sidecar (common/sidecar.hpp): h, dt and the scene travel with the frames -------------------------
+
+std::string file_text(const std::string& path) {
+  std::ifstream in(path);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+std::size_t lines_with(const std::string& text, const std::string& what) {
+  std::size_t count = 0;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) count += line.find(what) != std::string::npos;
+  return count;
+}
+
+TEST(Sidecar, TheSimulatorWritesTheRunsParametersBesideItsFrames) {
+  TempDir dir;
+  const std::string out = dir.file("run.out");
+  ASSERT_EQ(run_command(bin("sph-nostate-f64") + " -s 0.04 -t 5e-5 -f 40 -F 3 --scene dam-mm -o " + out).exit_status,
+            0);
+  const std::optional<RunSidecar> s = read_sidecar(out);
+  ASSERT_TRUE(s.has_value()) << "no " << sidecar_path(out);
+  EXPECT_EQ(s->rung, "nostate");
+  EXPECT_EQ(s->precision, "double");
+  EXPECT_EQ(s->physics, "starter");
+  EXPECT_EQ(s->scene, "dam-mm");
+  EXPECT_EQ(static_cast<float>(s->h), 0.04f);
+  EXPECT_EQ(static_cast<float>(s->dt), 5e-5f);
+  EXPECT_EQ(s->spacing_ratio, 1.3);
+  EXPECT_EQ(s->steps_per_frame, 40);
+  EXPECT_EQ(s->frames, 3);
+  EXPECT_EQ(s->n, read_sphview(out).n);
+  EXPECT_FALSE(s->commit.empty());
+  EXPECT_NE(file_text(sidecar_path(out)).find("\"h\": 0.04,"), std::string::npos) << "h as the float was given";
+  // --no-output writes no frames, and so no sidecar.
+  const std::string none = dir.file("none.out");
+  ASSERT_EQ(run_command(bin("sph-naive") + " -F 2 --no-output -o " + none).exit_status, 0);
+  EXPECT_FALSE(std::filesystem::exists(sidecar_path(none)));
+}
+
+TEST(Sidecar, CompareTakesHAndTheFrameTimeFromItAndAGivenFlagWinsWithAWarning) {
+  TempDir dir;
+  const std::string a = dir.file("a.out"), b = dir.file("b.out");
+  for (const auto& [rung, out] : {std::pair{"sph-naive", a}, std::pair{"sph-nostate", b}})
+    ASSERT_EQ(run_command(bin(rung) + " -s 0.02 -t 5e-5 -f 40 -F 4 -o " + out).exit_status, 0);
+  const CommandResult plain = compare(quoted(a) + " " + quoted(b));
+  ASSERT_EQ(plain.exit_status, 0) << plain.output;
+  EXPECT_NE(plain.output.find("(h = 0.02)"), std::string::npos) << plain.output;
+  EXPECT_NE(plain.output.find("every 0.002 s"), std::string::npos) << plain.output;  // 40 x 5e-5
+  EXPECT_EQ(plain.output.find("warning"), std::string::npos) << plain.output;
+
+  const CommandResult given = compare("-s 0.05 " + quoted(a) + " " + quoted(b));
+  ASSERT_EQ(given.exit_status, 0) << given.output;
+  EXPECT_NE(given.output.find("(h = 0.05)"), std::string::npos) << given.output;
+  EXPECT_EQ(lines_with(given.output, "warning: -s 0.05 was given, but " + sidecar_path(a) + " says 0.02"), 1u)
+      << given.output;
+
+  // Two sidecars that disagree: A's is used, one line says so.
+  ASSERT_EQ(run_command(bin("sph-nostate") + " -s 0.02 -t 5e-5 -f 20 -F 4 -o " + b).exit_status, 0);
+  const CommandResult differ = compare(quoted(a) + " " + quoted(b));
+  EXPECT_EQ(differ.exit_status, 0) << differ.output;
+  EXPECT_EQ(lines_with(differ.output, "are not the same run settings (steps per frame 40 and 20)"), 1u)
+      << differ.output;
+
+  // No sidecar and n not the default dam's: the defaults are likely wrong, and one line says so.
+  std::filesystem::remove(sidecar_path(a));
+  std::filesystem::remove(sidecar_path(b));
+  const CommandResult bare = compare(quoted(a) + " " + quoted(b));
+  EXPECT_EQ(bare.exit_status, 0) << bare.output;
+  EXPECT_NE(bare.output.find("(h = 0.05)"), std::string::npos) << bare.output;
+  EXPECT_EQ(lines_with(bare.output, "warning: no sidecar (" + sidecar_path(a) + ") and n = "), 1u) << bare.output;
+  // ... but not when h is given.
+  EXPECT_EQ(compare("-s 0.02 " + quoted(a) + " " + quoted(b)).output.find("warning"), std::string::npos);
+
+  // A file where the sidecar should be that is not one: one line, exit 2.
+  for (const char* bad : {"{oops", "[1, 2]", "{\"format\": \"other\"}", "{\"format\": \"sph-run 1\", \"h\": 0.02}"}) {
+    std::ofstream(sidecar_path(a)) << bad;
+    const CommandResult refused = compare(quoted(a) + " " + quoted(b));
+    EXPECT_EQ(refused.exit_status, 2) << bad << ": " << refused.output;
+    EXPECT_EQ(lines_with(refused.output, "error: " + sidecar_path(a)), 1u) << refused.output;
+  }
+}
+
+TEST(Sidecar, ConvertTakesTheFrameTimesFromItAndAGivenFlagWinsWithAWarning) {
+  TempDir dir;
+  const std::string run = dir.file("r.out");
+  ASSERT_EQ(run_command(bin("sph-naive") + " -s 0.05 -t 5e-5 -f 40 -F 3 -o " + run).exit_status, 0);
+  auto times = [&](const std::string& args) {
+    const CommandResult r = run_command(bin("sph-convert") + " " + quoted(run) + " --vtk " + dir.file("v") + args);
+    EXPECT_EQ(r.exit_status, 0) << r.output;
+    return std::pair{file_text(dir.file("v") + "/r.pvd"), r.output};
+  };
+  const auto [pvd, said] = times("");
+  EXPECT_NE(pvd.find("timestep=\"0.002\""), std::string::npos) << pvd;  // frame 1 at 40 x 5e-5
+  EXPECT_EQ(said.find("warning"), std::string::npos) << said;
+  const auto [given_pvd, given_said] = times(" --dt 1e-4");
+  EXPECT_NE(given_pvd.find("timestep=\"0.004\""), std::string::npos) << given_pvd;
+  EXPECT_EQ(lines_with(given_said, "warning: --dt 1e-04 was given, but " + sidecar_path(run) + " says 5e-05"), 1u)
+      << given_said;
 }
 
 TEST(Compare, HelpSaysWhatEachMetricMeans) {

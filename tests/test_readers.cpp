@@ -498,7 +498,7 @@ VtkRun simulator_run(const TempDir& dir) {
   VtkRun run;
   run.path = dir.file("dam.out");
   run.final_state = dir.file("dam.final.csv");
-  const CommandResult r = run_command(bin("sph-naive") + " -s 0.1 -F 8 -o " + shell_quoted(run.path) +
+  const CommandResult r = run_command(bin("sph-naive") + " -s 0.1 -t 2e-4 -f 50 -F 8 -o " + shell_quoted(run.path) +
                                       " --final-state " + shell_quoted(run.final_state));
   EXPECT_EQ(r.exit_status, 0) << r.output;
   const SphViewFile file = read_sphview(run.path);
@@ -609,7 +609,9 @@ TEST(Convert, APartialLastFrameConvertsTheWholeFramesWithAWarning) {
   const VtkRun run = simulator_run(dir);
   const std::string cut = write_file(dir.file("cut.out"), read_file(run.path).substr(0, 18 + 3 * 49 * 12 + 100));
   const std::string out = dir.file("vtk");
-  const SplitResult r = run_split(bin("sph-convert") + " " + shell_quoted(cut) + " --vtk " + shell_quoted(out), dir);
+  // The cut copy has no sidecar: its parameters are given.
+  const SplitResult r = run_split(
+      bin("sph-convert") + " " + shell_quoted(cut) + " --dt 2e-4 --steps-per-frame 50 --vtk " + shell_quoted(out), dir);
   EXPECT_EQ(r.exit_status, 0) << r.err;
   EXPECT_TRUE(is_one_line(r.err)) << r.err;
   EXPECT_NE(r.err.find("sph-convert: warning: " + cut +

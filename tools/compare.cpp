@@ -16,6 +16,7 @@
 
 #include "common/params.hpp"
 #include "common/sphview.hpp"
+#include "tools/lib/run_parameters.hpp"
 
 namespace {
 
@@ -30,10 +31,13 @@ initial distance between neighbouring particles (h / R with --spacing-ratio R). 
 prefix is compared (with a warning).
 
 Options:
-  -s H, --h H              interaction radius the runs used (default 0.05, the simulator's -s; 0 < H <= 1)
-  --spacing-ratio R        h over the lattice spacing the runs used (default 1.3, the simulator's)
-  --dt-frame T             simulated seconds between frames, for the times printed
-                           (default 0.01 = the simulator's 100 steps x 1e-4; T > 0)
+  -s H, --h H              interaction radius the runs used (default: A.out.json's h, the run's sidecar,
+                           else 0.05, the simulator's -s; 0 < H <= 1)
+  --spacing-ratio R        h over the lattice spacing the runs used (default: the sidecar's, else 1.3)
+  --dt-frame T             simulated seconds between frames, for the times printed (default: the
+                           sidecar's dt x steps per frame, else 0.01 = 100 steps x 1e-4; T > 0)
+                           A flag that disagrees with a sidecar wins, with a one-line warning; so do
+                           two sidecars that disagree, and no sidecar with n not the default dam's.
   --horizon-threshold X    RMS difference, in spacings, past which the runs have diverged
                            (default 0.1; X >= 0)
   --observables-a FILE     A's observables CSV (written by the simulator's --observables FILE);
@@ -75,6 +79,7 @@ malformed observables file, a bad option value); 1 when the output cannot be wri
 
 struct Options {
   sph::CompareSettings settings;
+  sph::GivenRunParameters given;  // -s, --spacing-ratio, --dt-frame as given: they win over the runs' sidecars
   std::string path_a, path_b;
   std::optional<std::string> observables_a, observables_b;
   std::optional<std::string> csv;
@@ -132,14 +137,14 @@ Options parse_options(int argc, char** argv) {
       const double h = sph::parse_real(flag, v);
       // The simulator stores h as a float and refuses h outside (0, 1]; the spacing must stay positive.
       if (!(h > 0 && h <= 1) || !(sph::spacing_for(h) > 0)) sph::refuse(flag, v, "0 < h <= 1");
-      options.settings.h = h;
+      options.given.h = h;
     } else if (flag == "--spacing-ratio") {
-      options.settings.spacing_ratio = sph::parse_spacing_ratio(flag, value());
+      options.given.spacing_ratio = sph::parse_spacing_ratio(flag, value());
     } else if (flag == "--dt-frame") {
       const std::string v = value();
       const double dt = sph::parse_real(flag, v);
       if (!(dt > 0)) sph::refuse(flag, v, "seconds per frame > 0");
-      options.settings.dt_frame = dt;
+      options.given.dt_frame = dt;
     } else if (flag == "--horizon-threshold") {
       const std::string v = value();
       const double x = sph::parse_real(flag, v);
@@ -208,9 +213,17 @@ int run(int argc, char** argv) {
     sph::SphViewReader b(options.path_b, partial);
     for (const sph::SphViewReader* reader : {&a, &b})
       if (!reader->partial_frame_note().empty()) warn(reader->partial_frame_note());
+    // h, the spacing ratio and the time between frames: the flags, else the runs' sidecars, else the defaults.
+    std::vector<std::string> warnings;
+    const sph::RunParameters run =
+        sph::resolve_run_parameters({options.path_a, options.path_b}, a.n(), options.given, warnings);
+    options.settings.h = run.h;
+    options.settings.spacing_ratio = run.spacing_ratio;
+    options.settings.dt_frame = run.dt_frame;
     const std::optional<sph::ObservablesTable> obs_a = load_observables(options.observables_a, options.path_a);
     const std::optional<sph::ObservablesTable> obs_b = load_observables(options.observables_b, options.path_b);
     comparison = sph::compare_runs(a, b, options.settings, obs_a ? &*obs_a : nullptr, obs_b ? &*obs_b : nullptr);
+    for (const std::string& line : warnings) warn(line);  // once the files compare: a refusal stays one line
     comparison.path_a = options.path_a;
     comparison.path_b = options.path_b;
 
@@ -262,6 +275,9 @@ int run(int argc, char** argv) {
     // a machine short of memory for the frames (two of them) or the observables, not a hostile header.
     std::cerr << kProgram << ": error: out of memory comparing " << options.path_a << " and " << options.path_b << "\n";
     return 1;
+  } catch (const std::runtime_error& e) {  // a sidecar that is not one
+    std::cerr << kProgram << ": error: " << e.what() << "\n";
+    return 2;
   }
 
   if (csv.is_open()) {

@@ -20,6 +20,7 @@
 
 #include "common/params.hpp"
 #include "common/sphview.hpp"
+#include "tools/lib/run_parameters.hpp"
 
 namespace {
 
@@ -46,8 +47,11 @@ factor of 1 + 1 / steps-per-frame.) For the exact velocity of the last frame, gi
 
 Options:
   --vtk DIR                 the output directory (required)
-  --dt T                    the run's time step, the simulator's -t (default 1e-4; T > 0)
-  --steps-per-frame N       the run's steps between frames, the simulator's -f (default 100; N >= 1)
+  --dt T                    the run's time step, the simulator's -t (default: RUN.out.json's, the run's
+                            sidecar, else 1e-4; T > 0)
+  --steps-per-frame N       the run's steps between frames, the simulator's -f (default: the sidecar's,
+                            else 100; N >= 1). A flag that disagrees with the sidecar wins, with a
+                            one-line warning; so does no sidecar with n not the default dam's.
   --every K                 write every K-th frame: 0, K, 2K, ... and always the last one (default 1;
                             K >= 1); the velocity still comes from the run's own neighbouring frames
   --final-state FILE        the CSV the simulator wrote with --final-state FILE (id,x,y,vx,vy,rho,p, one
@@ -67,7 +71,8 @@ file that is malformed or has another particle count), before anything is writte
 struct Options {
   std::string run;
   std::string vtk_dir;
-  double dt = 1e-4;
+  sph::GivenRunParameters given;  // --dt, --steps-per-frame as given: they win over the run's sidecar
+  double dt = 1e-4;               // as resolved (tools/lib/run_parameters.hpp)
   long long steps_per_frame = 100;
   long long every = 1;
   std::optional<std::string> final_state;
@@ -115,10 +120,10 @@ Options parse_options(int argc, char** argv) {
       options.vtk_dir = path();
     } else if (flag == "--dt") {
       const std::string v = value();
-      options.dt = sph::parse_real(flag, v);
-      if (!(options.dt > 0)) sph::refuse(flag, v, "a time step > 0 (seconds)");
+      options.given.dt = sph::parse_real(flag, v);
+      if (!(*options.given.dt > 0)) sph::refuse(flag, v, "a time step > 0 (seconds)");
     } else if (flag == "--steps-per-frame") {
-      options.steps_per_frame = parse_count(flag, value(), "steps between frames");
+      options.given.steps_per_frame = parse_count(flag, value(), "steps between frames");
     } else if (flag == "--every") {
       options.every = parse_count(flag, value(), "a frame stride");
     } else if (flag == "--final-state") {
@@ -396,6 +401,16 @@ int run(int argc, char** argv) {
                             " is the state at the run's end, not at its last whole frame: drop --final-state");
       std::cerr << kProgram << ": warning: " << reader.partial_frame_note() << "\n";
     }
+    // dt and steps per frame: the flags, else the run's sidecar, else the defaults.
+    std::vector<std::string> warnings;
+    try {
+      const sph::RunParameters resolved =
+          sph::resolve_run_parameters({options.run}, reader.n(), options.given, warnings);
+      options.dt = resolved.dt;
+      options.steps_per_frame = resolved.steps_per_frame;
+    } catch (const std::runtime_error& e) {  // a sidecar that is not one
+      throw sph::BadInput(e.what());
+    }
     if (reader.frames() == 0)
       throw sph::BadInput(options.run + " has no frame to convert (n = " + std::to_string(reader.n()) +
                           ", the header and nothing after it)");
@@ -404,6 +419,8 @@ int run(int argc, char** argv) {
       throw sph::BadInput("--vtk " + options.vtk_dir + " exists and is not a directory");
     std::optional<FinalState> exact;
     if (options.final_state) exact = read_final_state(*options.final_state, reader.n());
+    for (const std::string& line : warnings)  // once every refusal is made: a refusal stays one line
+      std::cerr << kProgram << ": warning: " << line << "\n";
     return convert(options, reader, exact ? &*exact : nullptr);
   } catch (const sph::SphViewError& e) {
     std::cerr << kProgram << ": error: " << e.what() << "\n";
