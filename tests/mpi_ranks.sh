@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The MPI rung under mpirun (issue 12): the same bytes as its single-process twin, IdOrder, at 1-4 ranks and
+# The MPI rung under mpirun (issue 12): the same bytes as its single-process twin, IdOrder, at 1-8 ranks and
 # several thread counts; particles crossing slab edges, a rank with no particles, a particle carried past an
 # empty slab; a state check failing on one rank stops every rank with exit 3 and whole frames; bad input exits 2
 # on every rank before any work; a failure on one rank alone (an exception, out of memory, SIGTERM) ends every rank. Every mpirun is under a timeout, so a hung rank fails the test instead of CI.
@@ -49,7 +49,7 @@ same_bytes twin twin2 "IdOrder: the same bytes on 1 and 2 threads"
 # The comparison can fail: SimdPar, the same arithmetic with lists in memory order, differs from its twin.
 "$bin/sph-simdpar" -o "$work/simdpar.out" >/dev/null || fail "sph-simdpar failed"
 if cmp -s "$work/twin.out" "$work/simdpar.out"; then fail "SimdPar wrote IdOrder's bytes: the comparison tells nothing"; fi
-for spec in "1 2" "2 1" "2 2" "3 1" "4 1"; do
+for spec in "1 2" "2 1" "2 2" "3 1" "4 1" "6 1" "8 1"; do
   set -- $spec
   run "dam_r$1_t$2" "$1" "$2"
   [ "$rc" -eq 0 ] || fail "default dam at $1 ranks x $2 threads: exit $rc: $(tail -3 "$work/dam_r$1_t$2.err")"
@@ -60,7 +60,7 @@ done
 # --- a flow that crosses slab edges every few steps (h = 0.02, 1,900 particles, 2,000 steps) --------------------
 flow=(-s 0.02 -F 50 -f 40)
 OMP_NUM_THREADS=2 "$bin/sph-idorder" "${flow[@]}" -o "$work/flow.out" >/dev/null || fail "sph-idorder flow failed"
-for spec in "2 2" "3 1" "4 1"; do
+for spec in "2 2" "3 1" "4 1" "8 1"; do
   set -- $spec
   run "flow_r$1" "$1" "$2" "${flow[@]}"
   [ "$rc" -eq 0 ] || fail "flow at $1 ranks: exit $rc"
@@ -69,6 +69,12 @@ for spec in "2 2" "3 1" "4 1"; do
   rebuilds=$(json_field "$work/flow_r$1.json" 'd["counters"]["rebuilds_total"]')
   [ "$migrated" -gt 0 ] && [ "$rebuilds" -gt 20 ] ||
     fail "flow at $1 ranks: expected particles to migrate at many rebuilds, got $migrated over $rebuilds"
+  # Neighbours only, but for the migration after each re-planning of the slabs (and the first).
+  neighbour=$(json_field "$work/flow_r$1.json" 'int(d["counters"]["neighbour_exchanges_total"])')
+  global=$(json_field "$work/flow_r$1.json" 'int(d["counters"]["global_exchanges_total"])')
+  plans=$(json_field "$work/flow_r$1.json" 'int(d["counters"]["repartitions_total"])')
+  [ "$global" -le "$plans" ] && [ "$neighbour" -gt $((100 * global)) ] ||
+    fail "flow at $1 ranks: $global all-to-all exchanges for $plans slab plans, $neighbour among neighbours"
 done
 
 # --- fixed slabs: rank 1 owns no column at all, so particles leaving rank 0 go straight to rank 2 (past a slab);

@@ -9,12 +9,14 @@
 // is cut; and every step it refreshes the ghosts' positions and velocities before the density pass and
 // their densities before the force pass (the halo). At a list rebuild (the skin rule, decided on the largest
 // displacement over all ranks, so it fires at the same step as IdOrder's), each particle moves to the rank
-// that owns its column now, however many slabs away that is (one all-to-all), and the slabs are rebalanced
-// when one holds more than kSlabRebalanceImbalance times the mean. Between rebuilds a particle that crossed
+// that owns its column now, and the slabs are rebalanced when one holds more than kSlabRebalanceImbalance times
+// the mean. Every exchange is between neighbouring slabs only (point to point; the owners of the columns either
+// side of a slab, past any empty slab), except the migration right after the slabs were re-planned, which may send
+// a particle to any rank (one all-to-all): between rebuilds a particle moves less than a column. Between rebuilds a particle that crossed
 // a slab edge stays with its rank: its list was built with the skin, so it still finds every neighbour
 // within h. The state check agrees over the ranks on the failure with the smallest original index.
 //
-// So 1, 2, 3 or 4 ranks, with any thread count inside a rank, write the same bytes as IdOrder
+// So 1 to 8 ranks, with any thread count inside a rank, write the same bytes as IdOrder
 // (tests/mpi_ranks.sh). In-process (the registry, the ladder tests, the benchmark) it runs on one rank
 // with no MPI library (variants/mpi/ranks.hpp); sph-mpi is the same class over MPI_COMM_WORLD.
 //
@@ -206,6 +208,9 @@ class SlabRung final : public Simulation<float> {
     c["migrated_total"] = static_cast<double>(sums[3]);
     c["migrated_past_a_slab_total"] = static_cast<double>(sums[4]);
     c["repartitions_total"] = static_cast<double>(slabs_.repartitions());
+    // The same on every rank: each exchange is made by all of them, among neighbours or with every rank.
+    c["neighbour_exchanges_total"] = static_cast<double>(halo_.neighbour_exchanges());
+    c["global_exchanges_total"] = static_cast<double>(halo_.global_exchanges());
     c["imbalance"] = mean > 0 ? most[0] / mean : 1;
     const std::vector<int>& first_columns = slabs_.first_columns();
     for (std::size_t q = 0; q < first_columns.size(); ++q)
@@ -221,8 +226,9 @@ class SlabRung final : public Simulation<float> {
     std::vector<long long> counts(slabs_.columns(), 0);
     for (std::size_t s = 0; s < p.n; ++s) ++counts[slabs_.column_of(p.x[s])];
     ranks_.sum(counts);
+    const long long plans = slabs_.repartitions();
     slabs_.rebalance(counts);
-    halo_.migrate(p, slabs_, params_.rho0);
+    halo_.migrate(p, slabs_, params_.rho0, slabs_.repartitions() != plans || stats_.rebuilds == 0);
     watch.lap(Phase::migrate);
     share_.prepare(p.padded(), Threads::team());
     sort_.sort(p, boxes_, share_, outputs, kChunk);

@@ -71,6 +71,35 @@ class MpiRanks final : public Ranks {
     for (std::size_t q = 0; q < n; ++q)
       recv[q].assign(unpacked_.begin() + recv_at[q], unpacked_.begin() + recv_at[q] + recv_counts[q]);
   }
+  // Point to point with each peer: the byte counts first, then the bytes, every transfer posted before any wait.
+  void exchange_among(const std::vector<int>& peers, const std::vector<std::vector<std::byte>>& send,
+                      std::vector<std::vector<std::byte>>& recv) override {
+    constexpr int kCountTag = 1, kBytesTag = 2;
+    const std::size_t k = peers.size();
+    std::vector<unsigned long long> out(k), in(k);
+    std::vector<MPI_Request> requests(2 * k);
+    recv.resize(static_cast<std::size_t>(size_));
+    for (std::vector<std::byte>& r : recv) r.clear();
+    for (std::size_t i = 0; i < k; ++i) {
+      out[i] = send[static_cast<std::size_t>(peers[i])].size();
+      check(MPI_Irecv(&in[i], 1, MPI_UNSIGNED_LONG_LONG, peers[i], kCountTag, MPI_COMM_WORLD, &requests[i]),
+            "MPI_Irecv");
+      check(MPI_Isend(&out[i], 1, MPI_UNSIGNED_LONG_LONG, peers[i], kCountTag, MPI_COMM_WORLD, &requests[k + i]),
+            "MPI_Isend");
+    }
+    check(MPI_Waitall(as_count(requests.size()), requests.data(), MPI_STATUSES_IGNORE), "MPI_Waitall");
+    for (std::size_t i = 0; i < k; ++i) {
+      std::vector<std::byte>& into = recv[static_cast<std::size_t>(peers[i])];
+      into.resize(static_cast<std::size_t>(in[i]));
+      const std::vector<std::byte>& from = send[static_cast<std::size_t>(peers[i])];
+      check(MPI_Irecv(into.data(), as_count(into.size()), MPI_BYTE, peers[i], kBytesTag, MPI_COMM_WORLD, &requests[i]),
+            "MPI_Irecv");
+      check(MPI_Isend(from.data(), as_count(from.size()), MPI_BYTE, peers[i], kBytesTag, MPI_COMM_WORLD,
+                      &requests[k + i]),
+            "MPI_Isend");
+    }
+    check(MPI_Waitall(as_count(requests.size()), requests.data(), MPI_STATUSES_IGNORE), "MPI_Waitall");
+  }
   void max(std::vector<double>& values) override {
     inject_fault();
     check(MPI_Allreduce(MPI_IN_PLACE, values.data(), as_count(values.size()), MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD),

@@ -221,8 +221,8 @@ def tables(rows, model_rows, assumptions, stamp, machine, cores):
 
     c, band = assumptions["c_ns"] * 1e-9, assumptions["band_per_sqrt_n"]
     head = "| n per rank | " + " | ".join(f"{p} ranks" for p in MODEL_RANKS) + " |"
-    m = [f"Projected parallel efficiency (compute / step time) on a cluster, as built (all-to-all) / with "
-         f"neighbour-only exchanges:", "", head, "|---|" + "---|" * len(MODEL_RANKS)]
+    m = [f"Projected parallel efficiency (compute / step time) on a cluster, with all-to-all exchanges (the rung "
+         f"before 2026-12-24) / neighbour-only ones (as built now):", "", head, "|---|" + "---|" * len(MODEL_RANKS)]
     for n_rank in MODEL_N_PER_RANK:
         cells = []
         for p in MODEL_RANKS:
@@ -233,7 +233,7 @@ def tables(rows, model_rows, assumptions, stamp, machine, cores):
     m.append("")
     cross = ", ".join(f"{p} ranks: {crossover(c, band, p, False):,.0f} / {crossover(c, band, p, True):,.0f}"
                       for p in (8, 64, 256))
-    m.append(f"The halo exchange takes as long as the compute below these particles per rank (as built / "
+    m.append(f"The halo exchange takes as long as the compute below these particles per rank (all-to-all / "
              f"neighbour-only): {cross}.")
     m.append("")
     m.append(f"Measured here (h = {assumptions['h']:g}, n = {assumptions['n']:,}): compute c = "

@@ -21,6 +21,15 @@ class Ranks {
 
   /// All-to-all with a variable count per pair: send[q] goes to rank q, recv[q] arrives from rank q.
   virtual void exchange(const std::vector<std::vector<std::byte>>& send, std::vector<std::vector<std::byte>>& recv) = 0;
+  /// The same among neighbours only: send[q] goes to and recv[q] arrives from each rank q in `peers`, a set that is
+  /// the same on both sides of every pair (q is among r's peers exactly when r is among q's) and leaves this rank
+  /// out; the buffers of every other rank are sent nothing and receive nothing. No rank waits on one it does not
+  /// exchange with. The default (one rank, or a library with only the collective) is exchange().
+  virtual void exchange_among(const std::vector<int>& peers, const std::vector<std::vector<std::byte>>& send,
+                              std::vector<std::vector<std::byte>>& recv) {
+    (void)peers;
+    exchange(send, recv);
+  }
   /// Element-wise maximum over the ranks, in place (the same vector length on every rank).
   virtual void max(std::vector<double>& values) = 0;
   /// Element-wise sum over the ranks, in place.
