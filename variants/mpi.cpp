@@ -12,9 +12,9 @@
 // that owns its column now, and the slabs are rebalanced when one holds more than kSlabRebalanceImbalance times
 // the mean. Every exchange is between neighbouring slabs only (point to point; the owners of the columns either
 // side of a slab, past any empty slab), except the migration right after the slabs were re-planned, which may send
-// a particle to any rank (one all-to-all): between rebuilds a particle moves less than a column. Between rebuilds a particle that crossed
-// a slab edge stays with its rank: its list was built with the skin, so it still finds every neighbour
-// within h. The state check agrees over the ranks on the failure with the smallest original index.
+// a particle to any rank (one all-to-all): between rebuilds a particle moves less than a column. Between rebuilds a
+// particle that crossed a slab edge stays with its rank: its list was built with the skin, so it still finds every
+// neighbour within h. The state check agrees over the ranks on the failure with the smallest original index.
 //
 // So 1 to 8 ranks, with any thread count inside a rank, write the same bytes as IdOrder
 // (tests/mpi_ranks.sh). In-process (the registry, the ladder tests, the benchmark) it runs on one rank
@@ -25,6 +25,8 @@
 // as n grows); beyond the cores, oversubscribed.
 
 #include "variants/mpi.hpp"
+
+#include <sys/resource.h>
 
 #include <algorithm>
 #include <cmath>
@@ -196,6 +198,11 @@ class SlabRung final : public Simulation<float> {
     ranks_.sum(sums);
     std::vector<double> most{static_cast<double>(p.n)};
     ranks_.max(most);
+    // Each rank's peak resident memory so far (getrusage: the process's high-water mark), one slot per rank.
+    std::vector<long long> peak(static_cast<std::size_t>(ranks_.size()), 0);
+    struct rusage usage {};
+    if (getrusage(RUSAGE_SELF, &usage) == 0) peak[static_cast<std::size_t>(ranks_.rank())] = usage.ru_maxrss * 1024LL;
+    ranks_.sum(peak);
     stats.listed = static_cast<std::size_t>(sums[5]);
     stats.bytes = static_cast<std::size_t>(sums[6]);
     stats.list_bytes = static_cast<std::size_t>(sums[7]);
@@ -212,6 +219,8 @@ class SlabRung final : public Simulation<float> {
     c["neighbour_exchanges_total"] = static_cast<double>(halo_.neighbour_exchanges());
     c["global_exchanges_total"] = static_cast<double>(halo_.global_exchanges());
     c["imbalance"] = mean > 0 ? most[0] / mean : 1;
+    for (std::size_t q = 0; q < peak.size(); ++q)
+      c["peak_rss_bytes_rank_" + std::to_string(q)] = static_cast<double>(peak[q]);
     const std::vector<int>& first_columns = slabs_.first_columns();
     for (std::size_t q = 0; q < first_columns.size(); ++q)
       c["first_column_" + std::to_string(q)] = static_cast<double>(first_columns[q]);
