@@ -564,6 +564,13 @@ TEST(Sidecar, CompareTakesHAndTheFrameTimeFromItAndAGivenFlagWinsWithAWarning) {
   EXPECT_EQ(lines_with(differ.output, "are not the same run settings (steps per frame 40 and 20)"), 1u)
       << differ.output;
 
+  // A sidecar of another run (its n is not the file's): one line says so.
+  const std::string other = dir.file("other.out");
+  ASSERT_EQ(run_command(bin("sph-naive") + " -s 0.05 -F 2 -o " + other).exit_status, 0);
+  std::filesystem::copy_file(sidecar_path(other), sidecar_path(b), std::filesystem::copy_options::overwrite_existing);
+  const CommandResult foreign = compare(quoted(a) + " " + quoted(b));
+  EXPECT_EQ(lines_with(foreign.output, sidecar_path(b) + " says n = 169 but the file holds"), 1u) << foreign.output;
+
   // No sidecar and n not the default dam's: the defaults are likely wrong, and one line says so.
   std::filesystem::remove(sidecar_path(a));
   std::filesystem::remove(sidecar_path(b));

@@ -31,6 +31,10 @@ RunParameters resolve_run_parameters(const std::vector<std::string>& runs, std::
     r.h = s.h, r.spacing_ratio = s.spacing_ratio, r.dt = s.dt, r.steps_per_frame = s.steps_per_frame;
     r.scene = s.scene;
     r.from = s.path;
+    for (const RunSidecar& each : sidecars)
+      if (each.n != static_cast<long long>(n))
+        warnings.push_back(each.path + " says n = " + std::to_string(each.n) + " but the file holds " +
+                           std::to_string(n) + ": another run's sidecar? Its values are used");
     for (std::size_t k = 1; k < sidecars.size(); ++k) {
       const RunSidecar& o = sidecars[k];
       std::ostringstream differ;
