@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -23,19 +24,39 @@ constexpr char kMagic[] = "SPH-CHECKPOINT 1\n";  // the file's first line; the h
 constexpr std::size_t kMagicBytes = sizeof kMagic - 1;
 
 // FNV-1a over 8-byte words (the tail byte by byte): a checksum against a file cut or changed, not against an
-// adversary; a word at a time keeps a 100 MB checkpoint's check near memory speed.
-std::uint64_t checksum(const char* data, std::size_t size) {
-  constexpr std::uint64_t kPrime = 0x100000001b3ull;
-  std::uint64_t hash = 0xcbf29ce484222325ull;
-  std::size_t i = 0;
-  for (; i + 8 <= size; i += 8) {
-    std::uint64_t word;
-    std::memcpy(&word, data + i, 8);
-    hash = (hash ^ word) * kPrime;
+// adversary; a word at a time keeps a 100 MB checkpoint's check near memory speed. Fed in pieces (the header, then
+// the snapshot where it lies), it gives what one pass over the whole file would.
+class Checksum {
+ public:
+  void add(const char* data, std::size_t size) {
+    while (size > 0 && pending_ > 0) take_byte(*data++), --size;  // finish the word a previous piece began
+    for (; size >= 8; data += 8, size -= 8) {
+      std::uint64_t word;
+      std::memcpy(&word, data, 8);
+      hash_ = (hash_ ^ word) * kPrime;
+    }
+    while (size > 0) take_byte(*data++), --size;
   }
-  for (; i < size; ++i) hash = (hash ^ static_cast<unsigned char>(data[i])) * kPrime;
-  return hash;
-}
+  [[nodiscard]] std::uint64_t value() const {
+    std::uint64_t hash = hash_;
+    for (std::size_t i = 0; i < pending_; ++i) hash = (hash ^ static_cast<unsigned char>(word_[i])) * kPrime;
+    return hash;
+  }
+
+ private:
+  void take_byte(char c) {
+    word_[pending_++] = c;
+    if (pending_ < 8) return;
+    std::uint64_t word;
+    std::memcpy(&word, word_, 8);
+    hash_ = (hash_ ^ word) * kPrime;
+    pending_ = 0;
+  }
+  static constexpr std::uint64_t kPrime = 0x100000001b3ull;
+  std::uint64_t hash_ = 0xcbf29ce484222325ull;
+  char word_[8] = {};
+  std::size_t pending_ = 0;
+};
 
 std::string header_text(const CheckpointInfo& c) {
   std::ostringstream out;
@@ -75,13 +96,15 @@ std::string checkpoint_parameters(const Params& p) {
 
 std::string build_identity() { return std::string("g++ ") + __VERSION__ + ", " + SPH_BUILD_FLAGS; }
 
-void write_checkpoint(const std::string& path, const Checkpoint& checkpoint) {
-  std::string bytes = kMagic + header_text(checkpoint.info) + "\n";
-  const std::uint64_t body = checkpoint.snapshot.size();
-  bytes.append(reinterpret_cast<const char*>(&body), sizeof body);
-  bytes += checkpoint.snapshot;
-  const std::uint64_t sum = checksum(bytes.data(), bytes.size());
-  bytes.append(reinterpret_cast<const char*>(&sum), sizeof sum);
+void write_checkpoint(const std::string& path, const CheckpointInfo& info, const std::string& snapshot) {
+  // The header and the snapshot's length, the snapshot where it lies (not copied), the checksum of both.
+  std::string head = kMagic + header_text(info) + "\n";
+  const std::uint64_t body = snapshot.size();
+  head.append(reinterpret_cast<const char*>(&body), sizeof body);
+  Checksum sum;
+  sum.add(head.data(), head.size());
+  sum.add(snapshot.data(), snapshot.size());
+  const std::uint64_t tail = sum.value();
 
   const std::string temporary = path + ".partial";
   auto fail = [&](const std::string& what) {
@@ -92,14 +115,19 @@ void write_checkpoint(const std::string& path, const Checkpoint& checkpoint) {
   };
   const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   if (fd < 0) fail("create");
-  for (std::size_t at = 0; at < bytes.size();) {
-    const ssize_t wrote = ::write(fd, bytes.data() + at, bytes.size() - at);
-    if (wrote <= 0) {
-      ::close(fd);
-      fail("write");
+  auto write_all = [&](const char* data, std::size_t size) {
+    for (std::size_t at = 0; at < size;) {
+      const ssize_t wrote = ::write(fd, data + at, size - at);
+      if (wrote <= 0) {
+        ::close(fd);
+        fail("write");
+      }
+      at += static_cast<std::size_t>(wrote);
     }
-    at += static_cast<std::size_t>(wrote);
-  }
+  };
+  write_all(head.data(), head.size());
+  write_all(snapshot.data(), snapshot.size());
+  write_all(reinterpret_cast<const char*>(&tail), sizeof tail);
   // On disk before it replaces the old one: a crash now leaves one whole checkpoint, old or new.
   if (::fsync(fd) != 0) {
     ::close(fd);
@@ -111,9 +139,12 @@ void write_checkpoint(const std::string& path, const Checkpoint& checkpoint) {
 
 Checkpoint read_checkpoint(const std::string& path) {
   const std::string where = "--restart " + path + ": ";
-  std::ifstream in(path, std::ios::binary);
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
   if (!in) throw BadInput(where + "cannot open it: " + std::strerror(errno));
-  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::string bytes(static_cast<std::size_t>(std::max<std::streamoff>(0, in.tellg())), '\0');
+  in.seekg(0);
+  if (!in.read(bytes.data(), static_cast<std::streamsize>(bytes.size())))
+    throw BadInput(where + "cannot read it: " + std::strerror(errno));
   if (bytes.compare(0, kMagicBytes, kMagic) != 0)
     throw BadInput(where + "not a checkpoint (it does not start with '" + std::string(kMagic, kMagicBytes - 1) +
                    "'; checkpoints are written by --checkpoint FILE)");
@@ -129,8 +160,9 @@ Checkpoint read_checkpoint(const std::string& path) {
     throw BadInput(where + "cut short or padded: " + std::to_string(bytes.size()) + " bytes, its header says " +
                    std::to_string(body_at + body + kWord));
   std::memcpy(&sum, bytes.data() + body_at + body, kWord);
-  if (checksum(bytes.data(), body_at + body) != sum)
-    throw BadInput(where + "corrupted: its checksum does not match its contents");
+  Checksum computed;
+  computed.add(bytes.data(), body_at + body);
+  if (computed.value() != sum) throw BadInput(where + "corrupted: its checksum does not match its contents");
 
   Checkpoint c;
   std::istringstream header(bytes.substr(kMagicBytes, header_end + 1 - kMagicBytes));

@@ -39,7 +39,7 @@ std::string build_identity();
 
 /// Writes the checkpoint atomically (a temporary file in the same directory, flushed to disk, renamed over `path`).
 /// Throws OutputWriteError naming the file when it cannot be written; an earlier checkpoint there is then left whole.
-void write_checkpoint(const std::string& path, const Checkpoint& checkpoint);
+void write_checkpoint(const std::string& path, const CheckpointInfo& info, const std::string& snapshot);
 
 /// Reads and verifies a checkpoint: its magic, its checksum, its header. Throws BadInput in one line that names the
 /// file and what is wrong (missing, not a checkpoint, cut short, corrupted).

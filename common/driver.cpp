@@ -292,9 +292,10 @@ RunSummary run_simulation(const Params& params, const RungInfo& info, RungFactor
     times[Phase::output] += seconds_since(t0);
   };
   // Where the run stands after a step, for a restart; charged to the output phase.
+  SnapshotWriter snapshot;  // one buffer for every checkpoint of the run
   auto write_checkpoint_now = [&] {
     const auto t0 = WallClock::now();
-    SnapshotWriter snapshot;
+    snapshot.clear();
     sim->save(snapshot);  // every process (collective for the MPI rung); rank 0 writes it
     if (role.writes) {
       CheckpointInfo now = here;
@@ -302,7 +303,7 @@ RunSummary run_simulation(const Params& params, const RungInfo& info, RungFactor
       now.frames = summary.frames_written;
       now.output_bytes = writer ? writer->whole_bytes() : 0;
       now.observables_bytes = observables ? observables->whole_bytes() : 0;
-      write_checkpoint(params.checkpoint, Checkpoint{now, snapshot.bytes()});
+      write_checkpoint(params.checkpoint, now, snapshot.bytes());
       summary.checkpoint_bytes = std::filesystem::file_size(params.checkpoint);
     }
     ++summary.checkpoints_written;

@@ -31,11 +31,18 @@ class SnapshotWriter {
   }
   template <class T>
   void put(const std::vector<T>& values) {
+    put_span(values.data(), values.size());
+  }
+  /// The first `count` values of an array, read back as a vector of `count` (no copy of the array made first).
+  template <class T>
+  void put_span(const T* values, std::size_t count) {
     static_assert(std::is_trivially_copyable_v<T>);
-    put(static_cast<std::uint64_t>(values.size()));
-    bytes_.append(reinterpret_cast<const char*>(values.data()), values.size() * sizeof(T));
+    put(static_cast<std::uint64_t>(count));
+    bytes_.append(reinterpret_cast<const char*>(values), count * sizeof(T));
   }
   [[nodiscard]] const std::string& bytes() const { return bytes_; }
+  /// Empties it, keeping its memory: a run that checkpoints every N steps reuses one buffer, not fresh pages.
+  void clear() { bytes_.clear(); }
 
  private:
   std::string bytes_;

@@ -107,11 +107,9 @@ inline void store_particles(const SoaParticles& p, ParticleState<float>& out) {
 /// list rung needs to rebuild the very lists it has (ResumedBuild) and go on in the same order.
 inline void save_particles(SnapshotWriter& out, const SoaParticles& p) {
   out.put(static_cast<std::uint64_t>(p.n));
-  auto owned = [&](const std::vector<float>& f) { out.put(std::vector<float>(f.begin(), f.begin() + p.n)); };
-  for (const std::vector<float>* f : {&p.x, &p.y, &p.vx, &p.vy, &p.vxh, &p.vyh, &p.ax, &p.ay, &p.rho}) owned(*f);
-  out.put(std::vector<std::uint32_t>(p.ids.begin(), p.ids.begin() + p.n));
-  owned(p.x0);
-  owned(p.y0);
+  for (const std::vector<float>* f : {&p.x, &p.y, &p.vx, &p.vy, &p.vxh, &p.vyh, &p.ax, &p.ay, &p.rho, &p.x0, &p.y0})
+    out.put_span(f->data(), p.n);
+  out.put_span(p.ids.data(), p.n);
 }
 
 /// Reads save_particles' into p (resized to n, the padding inert), in the same slots.
@@ -124,10 +122,9 @@ inline void resume_particles(SnapshotReader& in, SoaParticles& p, float rho0) {
     get_sized(in, values, n, "a particle field");
     std::copy(values.begin(), values.end(), f.begin());
   };
-  for (std::vector<float>* f : {&p.x, &p.y, &p.vx, &p.vy, &p.vxh, &p.vyh, &p.ax, &p.ay, &p.rho}) owned(*f);
+  for (std::vector<float>* f : {&p.x, &p.y, &p.vx, &p.vy, &p.vxh, &p.vyh, &p.ax, &p.ay, &p.rho, &p.x0, &p.y0})
+    owned(*f);
   get_sized(in, p.ids, n, "the particles' ids");
-  owned(p.x0);
-  owned(p.y0);
 }
 
 /// Runs a list rung's rebuild with every particle back at its last build's position, then puts the positions back:

@@ -103,8 +103,8 @@ class WcsphListRung final : public Simulation<float> {
   void save(SnapshotWriter& out) const override {
     const SoaParticles& p = current_;
     save_particles(out, p);
-    out.put(std::vector<float>(rho_half_.begin(), rho_half_.begin() + p.n));
-    out.put(std::vector<float>(drho_.begin(), drho_.begin() + p.n));
+    out.put_span(rho_half_.data(), p.n);
+    out.put_span(drho_.data(), p.n);
     out.put(largest_displacement2_);
   }
   void resume(SnapshotReader& in) override {
