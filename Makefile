@@ -7,7 +7,7 @@ PYTHON     ?= /usr/bin/python3
 STUDY       = PYTHONPATH=$(CURDIR)/bench $(PYTHON) -m study
 VIEW_DIR   ?= $(BUILD)/view
 
-## Where a measuring target writes (view, sweep, bench, accuracy, validation, stability, bench-*, cachegrind*, movie):
+## Where a measuring target writes (view, sweep, bench, accuracy, validation, stability*, soak, bench-*, cachegrind*, movie):
 ##   default      data (JSON, CSV, registry.tsv) in OUT=$(BUILD)/results, figures in OUT/plots/, tables in the
 ##                run page OUT/README.md; README.md, docs/, results/ and plots/ are left untouched
 ##   CURATE=1     the curated files instead: data in results/, figures in plots/, tables spliced into the page
@@ -27,9 +27,9 @@ comma := ,
 prepare = @mkdir -p $(OUT) $(FIG) && $(BUILD)/bin/sph-naive --list > $(OUT)/registry.tsv
 tables = tables in $(PAGES)
 
-.PHONY: all configure deps deps-plots test view movie plots sweep sweep-mpi sweep-wcsph work-precision-models accuracy-wcsph headline spacing convergence bench accuracy validation validation-wcsph stability bench-physics \
+.PHONY: all configure deps deps-plots test view movie plots sweep sweep-mpi sweep-wcsph work-precision-models accuracy-wcsph headline spacing convergence bench accuracy validation validation-wcsph stability stability-seeds bench-physics \
         bench-bbox bench-kdtree bench-evict bench-skin bench-skin-wcsph bench-balance bench-curves cachegrind-curves bench-boxsize cachegrind cachegrind-all \
-        format clean help
+        soak format clean help
 
 all: configure
 	cmake --build $(BUILD) -j $(JOBS)
@@ -97,6 +97,8 @@ plots: deps-plots
 	$(call draw,$(FROM)/mpi.csv,plots/mpi.py $(FROM)/mpi.csv -o $(TO)/mpi.png)
 	$(call draw,$(FROM)/boxsize.csv,plots/boxsize.py $(FROM)/boxsize.csv -o $(TO)/boxsize.png)
 	$(call draw,$(FROM)/evict.csv,plots/evict.py $(FROM)/evict.csv -o $(TO)/evict.png)
+	$(call draw,$(FROM)/stability_seeds.csv,plots/stability_seeds.py $(FROM)/stability_seeds.csv \
+	  -o $(TO)/stability_seeds.png)
 	@echo "$@: figures in $(TO)/ from $(FROM)/"
 
 ## make sweep: validate then time every rung x size x threads: OUT/sweep.{json,csv}, OUT/registry.tsv, the ladder
@@ -322,6 +324,39 @@ stability: all deps-plots
 	$(prepare)
 	$(STUDY).stability $(BUILD) --registry $(OUT)/registry.tsv --csv $(OUT)/stability.csv --readme $(PAGES)
 	@echo "$@: $(tables), data in $(OUT)/stability.csv"
+
+## make stability-seeds: the stability matrix as a distribution: SEEDS_K perturbed runs per cell (--perturb
+##                  SEEDS_PERTURB lattice spacings) on a fine grid, the failing fraction, the c0*dt/h where half fail
+##                  and the spread; OUT/stability_seeds.csv, FIG/stability_seeds.png, the stability-seeds table
+##                  (SEEDS_SCENES, SEEDS_RUNGS, SEEDS_GRID; about 17,000 runs, up to 8 minutes on 2 cores)
+SEEDS_K       ?= 16
+SEEDS_PERTURB ?= 1e-6
+SEEDS_SCENES  ?= dam,drop,dam-mm
+SEEDS_RUNGS   ?= naive,nostate,morton,hilbert,static,verlet,rows,simd
+SEEDS_GRID    ?= 0.2:1.2:0.02
+stability-seeds: all deps-plots
+	$(prepare)
+	$(STUDY).stability $(BUILD) --seeds $(SEEDS_K) --perturb $(SEEDS_PERTURB) --sizes 0.05 --scenes $(SEEDS_SCENES) \
+	  --rungs $(SEEDS_RUNGS) --grid $(SEEDS_GRID) --csv $(OUT)/stability_seeds.csv --readme $(PAGES)
+	$(PYTHON) plots/stability_seeds.py $(OUT)/stability_seeds.csv -o $(FIG)/stability_seeds.png
+	@echo "$@: $(tables), figure $(FIG)/stability_seeds.png, data in $(OUT)/stability_seeds.csv"
+
+## make soak: checkpoint and restart under kills: a run of about 1e6 particles, killed and restarted SOAK_KILLS times
+##            (SIGKILL and SIGTERM in turn, at random steps), must end as the uninterrupted run's bytes; OUT/soak.{csv,json},
+##            the soak table (SOAK_RUNG, SOAK_H, SOAK_FRAMES, SOAK_STEPS_PER_FRAME, SOAK_SEED, SOAK_ARGS; a few minutes)
+SOAK_RUNG            ?= rows
+SOAK_H               ?= 0.00065
+SOAK_FRAMES          ?= 13
+SOAK_STEPS_PER_FRAME ?= 500
+SOAK_KILLS           ?= 4
+SOAK_SEED            ?= 1
+SOAK_ARGS            ?=
+soak: all
+	$(prepare)
+	$(STUDY).soak $(BUILD) --rung $(SOAK_RUNG) --size $(SOAK_H) --frames $(SOAK_FRAMES) \
+	  --steps-per-frame $(SOAK_STEPS_PER_FRAME) --kills $(SOAK_KILLS) --seed $(SOAK_SEED) $(SOAK_ARGS) \
+	  --csv $(OUT)/soak.csv --json $(OUT)/soak.json --readme $(PAGES)
+	@echo "$@: $(tables), data in $(OUT)/soak.{csv,json}"
 
 ## make bench-skin: the neighbour-list skin against time per step (Verlet and SIMD at 67,600 particles);
 ##                  OUT/skin_*.json, OUT/skin.csv, the skin table

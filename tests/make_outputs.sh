@@ -60,7 +60,7 @@ for f in fig2_serial_time fig3_speedup_naive fig4_speedup_singlealloc fig5_paral
          fig6_parallel_time fig7_speedup_static scaling phases limit work_precision work_precision_t0.03 \
          work_precision_limit_t0.03 validation_dam_mm validation_still cachegrind \
          validation_simdpar/validation_dam_mm validation_simdpar/validation_still \
-         validation_rows/validation_dam_mm validation_rows/validation_still; do
+         validation_rows/validation_dam_mm validation_rows/validation_still stability_seeds; do
   [ -s "$work/figs/$f.png" ] || fail "make plots drew no $f.png"
 done
 ! grep -q "not drawn" "$work/plots.log" || { grep "not drawn" "$work/plots.log"; fail "make plots skipped a figure"; }

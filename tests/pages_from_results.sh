@@ -46,9 +46,14 @@ regenerate() {
   study mpi - --from-csv "$r/mpi.csv" --readme "${pages[@]}"
   study balance - --from-csv "$r/balance.csv" --readme "${pages[@]}"
   study stability - --from-csv "$r/stability.csv" --readme "${pages[@]}"
+  study stability - --from-csv "$r/stability_seeds.csv" --readme "${pages[@]}"
   study validation - --from-csv "$r/validation_dam_mm.csv" --readme "${pages[@]}"
   study spacing - --from-csv "$r/spacing.csv" --readme "${pages[@]}"
   study wcsph --tables "$r" --readme "${pages[@]}"
+  # the soak: until its first curated run is committed, the block must say that none is recorded
+  if [ -e "$r/soak.json" ]; then study soak - --from-json "$r/soak.json" --readme "${pages[@]}"
+  else grep -q '^No soak is recorded in results/ yet' "$dir/docs/soak.md" \
+    || { echo "docs/soak.md: no results/soak.json, yet its soak block is not the placeholder"; return 1; }; fi
   study wcsph_limit "$r/wcsph_limit.json" --probe "$r/wcsph_limit_probe.json" --cores "$r/wcsph_limit_cores.json" \
     --csv "$tmp/wcsph_limit.csv" --readme "${pages[@]}"
   study skin "$r"/wcsph_skin_{0.15,0.3,0.5}.json --name wcsph-skin --csv "$tmp/wcsph_skin.csv" --readme "${pages[@]}"

@@ -17,7 +17,7 @@ mkdir -p "$work/plots" "$work/results"
 mv "$work/results.tsv" "$work/results/registry.tsv"
 reg=(--registry "$work/results/registry.tsv")
 # Only the generated sections: the scripts must find their markers and leave the rest alone.
-for m in accuracy accuracy-wcsph validation stability physics bbox spacing convergence convergence-errors convergence-orders; do
+for m in accuracy accuracy-wcsph validation stability stability-seeds physics bbox spacing convergence convergence-errors convergence-orders; do
   printf 'before %s\n<!-- %s-table:begin -->\n<!-- %s-table:end -->\nafter %s\n' "$m" "$m" "$m" "$m"
 done > "$work/README.md"
 
@@ -56,6 +56,22 @@ grep -q ',stable,' "$work/results/stability.csv" || fail "no stable trial"
 grep -q ',unstable,' "$work/results/stability.csv" || fail "no unstable trial at c0 dt/h = 2.7"
 grep -q '| nostate |' "$work/README.md" || fail "stability table not written"
 ! study stability "$build" --grid nonsense 2> /dev/null || fail "study.stability accepted --grid nonsense"
+# the seeded stability: two perturbed seeds and the unperturbed run per cell, the same grid; its table, its figure
+# from the CSV alone, and its table again from the CSV (told apart from the one-trial CSV by its seed column)
+study stability "$build" --seeds 2 --rungs naive --scenes dam --sizes 0.1 --seconds 0.2 --grid 0.3:2.7:0.8 \
+  --csv "$work/results/stability_seeds.csv" --readme "$work/README.md" 2> "$work/seeds.log" \
+  || { cat "$work/seeds.log"; fail "study.stability --seeds"; }
+[ "$(grep -c '^dam,naive,0.1,0.2,0.3,' "$work/results/stability_seeds.csv")" -eq 3 ] \
+  || fail "stability_seeds.csv has not 3 trials (seeds 0, 1, 2) at c0 dt/h = 0.3"
+grep -q '^dam,naive,0.1,0.2,0.3,2,1e-06,' "$work/results/stability_seeds.csv" || fail "no perturbed trial of seed 2"
+grep -q '| dam | naive | 0.1 |' "$work/README.md" || fail "stability-seeds table not written"
+grep -q '| nostate |' "$work/README.md" || fail "the seeded run damaged the one-trial stability table"
+$py "$src/plots/stability_seeds.py" "$work/results/stability_seeds.csv" "${reg[@]}" -o "$work/plots/seeds.png" \
+  > /dev/null && test -s "$work/plots/seeds.png" || fail "plots/stability_seeds.py"
+study stability "$build" --from-csv "$work/results/stability_seeds.csv" --readme "$work/run/README.md" 2> /dev/null \
+  || fail "study.stability --from-csv of a seeded CSV"
+grep -q '<!-- stability-seeds-table:begin' "$work/run/README.md" || fail "no seeded table in the run page from --from-csv"
+! study stability "$build" --seeds 2 --perturb 0 2> /dev/null || fail "study.stability accepted --perturb 0 with --seeds"
 
 # validation: coarse, short
 study validation "$build" --rung nostate --mm-sizes 0.05 --still-sizes 0.05 --still-seconds 0.3 \
@@ -90,7 +106,7 @@ study ab_tables physics "$work/physics.json" --csv "$work/results/physics.csv" \
   --readme "$work/README.md" > /dev/null 2>&1 || fail "study.ab_tables physics"
 grep -q 'viscous / inviscid' "$work/README.md" || fail "physics table not written"
 ! "$build/bin/sph_bench_physics" --sizes=abc > /dev/null 2>&1 || fail "sph_bench_physics accepted --sizes=abc"
-for m in accuracy accuracy-wcsph validation stability physics bbox spacing convergence convergence-errors convergence-orders; do
+for m in accuracy accuracy-wcsph validation stability stability-seeds physics bbox spacing convergence convergence-errors convergence-orders; do
   grep -q "^before $m" "$work/README.md" && grep -q "^after $m" "$work/README.md" || fail "the page around $m damaged"
 done
 
@@ -152,4 +168,33 @@ refused "a reference coarser than an h" --ref-h 0.04
 refused "one member" --members 1
 refused "an unknown option" --no-such-option
 refused "h = abc" --hs abc,0.04,0.03
+
+# the soak: a tiny run, checkpointed, killed twice (SIGKILL, then SIGTERM and the resume command it prints) and
+# restarted, must end with the uninterrupted run's bytes, and so must a read probe's restart over the finished file;
+# its table, the same again from its JSON and from its CSV; the negative control: one byte of the soaked output
+# flipped before the comparison (a test-only flag) must fail it with exit 1, the runs recorded and no table
+soak=(--size 0.01 --frames 6 --steps-per-frame 3000 --threads 1 --probes 1)
+study soak "$build" "${soak[@]}" --kills 2 --csv "$work/soak/soak.csv" --json "$work/soak/soak.json" \
+  --readme "$work/soak/README.md" 2> "$work/soak.log" || { cat "$work/soak.log"; fail "study.soak"; }
+page="$work/soak/README.md"
+grep -q '^| soak 1 | 0 | [0-9,]* | SIGKILL' "$page" && grep -q '^| soak 2 | [0-9,]* | [0-9,]* | SIGTERM' "$page" \
+  && grep -Eq '^\| soak 3 \|.*\| same bytes \|$' "$page" && grep -Eq '^\| probe 1 \|.*\| same bytes \|$' "$page" \
+  || { cat "$page"; fail "the soak table lacks its kills, its last segment or its probe"; }
+grep -q "Its output is byte for byte the uninterrupted run's" "$page" || fail "the soak table does not say the bytes matched"
+sed -n '/<!-- soak-table:begin/,/<!-- soak-table:end/p' "$page" | sed '1d;$d' > "$work/soak/run.md"
+study soak - --from-json "$work/soak/soak.json" > "$work/soak/json.md" 2> /dev/null || fail "study.soak --from-json"
+study soak - --from-csv "$work/soak/soak.csv" > "$work/soak/csv.md" 2> /dev/null || fail "study.soak --from-csv"
+cmp -s "$work/soak/run.md" "$work/soak/json.md" && cmp -s "$work/soak/run.md" "$work/soak/csv.md" \
+  || fail "the soak table from --from-json or --from-csv is not the run's"
+set +e
+study soak "$build" "${soak[@]}" --kills 1 --probes 0 --test-corrupt-output --csv "$work/soak/bad.csv" \
+  --json "$work/soak/bad.json" --readme "$work/soak/bad.md" 2> "$work/soak_bad.log"
+rc=$?
+set -e
+[ "$rc" -eq 1 ] || { cat "$work/soak_bad.log"; fail "study.soak passed a soaked output with a flipped byte (exit $rc)"; }
+grep -q "the soaked output differs from the uninterrupted run's: .*first difference at byte" "$work/soak_bad.log" \
+  || fail "study.soak's mismatch does not say where the files differ"
+grep -q '"matched": false' "$work/soak/bad.json" && [ ! -e "$work/soak/bad.md" ] \
+  || fail "study.soak's mismatch: not recorded as unmatched, or a table written"
+! study soak "$build" --kills 0 2> /dev/null || fail "study.soak accepted --kills 0"
 echo "study pipeline ok"

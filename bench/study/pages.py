@@ -100,14 +100,15 @@ def splice_or_print(pages, name, body, heading, by):
 
 TABLES = {"ladder": "study.summarise", "parallel": "study.summarise", "limit": "study.limit",
           "skin": "study.skin", "accuracy": "study.accuracy", "validation": "study.validation",
-          "stability": "study.stability", "physics": "study.ab_tables", "bbox": "study.ab_tables",
+          "stability": "study.stability", "stability-seeds": "study.stability", "physics": "study.ab_tables",
+          "bbox": "study.ab_tables",
           "cachegrind": "study.cachegrind", "headline": "study.headline", "findings": "study.findings", "curves": "study.curves",
           "boxsize": "study.boxsize", "evict": "study.evict", "kdtree": "study.ab_tables",
           "mpi": "study.mpi", "mpi-model": "study.mpi", "balance": "study.balance", "spacing": "study.spacing",
           "convergence": "study.convergence", "convergence-errors": "study.convergence",
           "convergence-orders": "study.convergence", "wcsph-still": "study.wcsph", "wcsph-front": "study.wcsph",
           "wcsph-buchner": "study.wcsph", "wcsph-convergence": "study.wcsph", "wcsph-energy": "study.wcsph",
-          "wcsph-stability": "study.wcsph"}  # every table a study writes
+          "wcsph-stability": "study.wcsph", "soak": "study.soak"}  # every table a study writes
 
 
 def check_pages(pages):
