@@ -185,6 +185,38 @@ TEST(CheckpointControl, ASnapshotCutShortOrWithBytesLeftOverIsRefused) {
   EXPECT_THROW(reader.finish(), SnapshotError);
 }
 
+// What the executables cannot be made to show without a second build: a checkpoint of another build, or of the
+// other model, is refused by name (the header is covered by the checksum, so it cannot be edited in a test).
+TEST(CheckpointControl, AnotherBuildOrModelIsRefusedByName) {
+  Params p;
+  const CheckpointInfo here{"rows", "float", build_identity(), checkpoint_parameters(p), 169};
+  auto refusal = [&](const CheckpointInfo& saved) {
+    try {
+      check_continues(saved, here, p, "x.ckpt");
+    } catch (const BadInput& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_EQ(refusal(here), "accepted");
+  CheckpointInfo other_build = here;
+  other_build.build = "g++ 11.4.0, Release: -O3";
+  EXPECT_NE(refusal(other_build).find("written by another build (g++ 11.4.0, Release: -O3"), std::string::npos)
+      << refusal(other_build);
+  Params wcsph = p;
+  wcsph.use_wcsph();
+  CheckpointInfo other_model = here;
+  other_model.parameters = checkpoint_parameters(wcsph);
+  EXPECT_NE(refusal(other_model).find("had -t "), std::string::npos) << refusal(other_model);  // the first to differ
+  other_model.parameters = checkpoint_parameters(p);
+  other_model.parameters.replace(other_model.parameters.find("--physics starter"), 17, "--physics wcsph");
+  EXPECT_NE(refusal(other_model).find("had --physics wcsph; this one has --physics starter"), std::string::npos)
+      << refusal(other_model);
+  CheckpointInfo other_n = here;
+  other_n.n = 170;
+  EXPECT_NE(refusal(other_n).find("holds 170 particles; this run places 169"), std::string::npos);
+}
+
 // ---- through the executables ------------------------------------------------------------------------
 
 std::string contents(const std::string& path) {
