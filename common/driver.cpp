@@ -218,7 +218,11 @@ RunSummary run_simulation(const Params& params, const RungInfo& info, RungFactor
   if (!params.observables.empty()) check_creatable(params.observables, "--observables");
   if (!params.final_state.empty()) check_creatable(params.final_state, "--final-state");
   if (params.write_output) check_creatable(params.output, "-o (output file)");
-  if (params.write_output) check_creatable(sidecar_path(params.output), "-o's sidecar");
+  // The sidecar goes beside a file, not beside a device or a pipe (-o /dev/full, -o /dev/stdout): none is written then.
+  std::error_code no_file;
+  const bool sidecar = params.write_output && (!std::filesystem::exists(params.output, no_file) ||
+                                               std::filesystem::is_regular_file(params.output, no_file));
+  if (sidecar) check_creatable(sidecar_path(params.output), "-o's sidecar");
   if (!params.checkpoint.empty()) check_creatable(params.checkpoint, "--checkpoint");
   std::unique_ptr<ObservablesWriter> observables;
   std::unique_ptr<SphViewWriter> writer;
@@ -326,7 +330,7 @@ RunSummary run_simulation(const Params& params, const RungInfo& info, RungFactor
   // Frame 0 is the initial state; frame f follows step 1 + f x steps_per_frame (the starter's start step, then
   // steps_per_frame steps a frame). A restart begins after the checkpoint's step, its frames already written.
   const long long total = params.total_steps();
-  if (writer)  // before frame 0: a killed run's frames are read with their h, dt and scene
+  if (writer && sidecar)  // before frame 0: a killed run's frames are read with their h, dt and scene
     write_sidecar(params.output,
                   RunSidecar{"", info.ident, summary.precision, model_name(params.model), scene_name(params.scene),
                              build_commit(), params.h, params.spacing_ratio, params.dt, params.steps_per_frame,

@@ -534,6 +534,12 @@ TEST(Sidecar, TheSimulatorWritesTheRunsParametersBesideItsFrames) {
   EXPECT_EQ(s->n, read_sphview(out).n);
   EXPECT_FALSE(s->commit.empty());
   EXPECT_NE(file_text(sidecar_path(out)).find("\"h\": 0.04,"), std::string::npos) << "h as the float was given";
+  // A device is no place for one: -o /dev/full (exit 4 for its first frame), here through a link so that a sidecar
+  // written by mistake would land in the test's directory, leaves none.
+  const std::string device = dir.file("device");
+  std::filesystem::create_symlink("/dev/full", device);
+  EXPECT_EQ(run_command(bin("sph-naive") + " -F 2 -o " + device).exit_status, 4);
+  EXPECT_FALSE(std::filesystem::exists(sidecar_path(device)));
   // --no-output writes no frames, and so no sidecar.
   const std::string none = dir.file("none.out");
   ASSERT_EQ(run_command(bin("sph-naive") + " -F 2 --no-output -o " + none).exit_status, 0);
