@@ -190,7 +190,7 @@ study mpi "$build" --sizes 0.05,0.04 --weak-h 0.05 --ranks 1,2 --reps 1 \
 grep -q "^strong,mpi,2,1," "$work/mpi.csv" && grep -q "^weak,mpi,2,1," "$work/mpi.csv" ||
   { echo "no 2-rank rows"; cat "$work/mpi.csv"; exit 1; }
 grep -q "^strong,twin,1,2," "$work/mpi.csv" || { echo "no twin row"; exit 1; }
-[ "$(wc -l < "$work/mpi_model.csv")" -eq 19 ] || { echo "model: expected 18 rows"; exit 1; }
+[ "$(wc -l < "$work/mpi_model.csv")" -eq 25 ] || { echo "model: expected 24 rows (3 particles-per-rank x 8 rank counts)"; exit 1; }
 grep -q "mpi-table:begin" "$work/README.md" && grep -q "mpi-model-table:begin" "$work/README.md" &&
   grep -q "| 2 ranks x 1 thread |" "$work/README.md" || { echo "no MPI tables"; exit 1; }
 /usr/bin/python3 "$src/plots/mpi.py" "$work/mpi.csv" -o "$work/plots/mpi.png" > /dev/null && [ -s "$work/plots/mpi.png" ]

@@ -36,7 +36,7 @@ GHOST_BYTES_PER_STEP = 20  # a ghost's x, y, vx, vy before the density pass and 
 # The cluster the model assumes (a typical InfiniBand HDR / 100 GbE fabric): per message, and per byte.
 LATENCY_S = 1.5e-6
 BANDWIDTH_B_PER_S = 12.5e9
-MODEL_RANKS = [8, 16, 32, 64, 128, 256]
+MODEL_RANKS = [8, 16, 32, 64, 128, 256, 1024, 4096]
 MODEL_N_PER_RANK = [1e4, 1e5, 1e6]
 log = cli.logger("mpi")
 die = cli.failer("mpi", 2)
@@ -133,10 +133,31 @@ def model(rows, h_model):
             allreduce = math.log2(p) * LATENCY_S
             as_built = compute + 2 * (2 * (p - 1) * LATENCY_S) + wire + allreduce  # all-to-all counts + data
             neighbours = compute + 2 * (2 * 2 * LATENCY_S) + wire + allreduce      # two neighbours only
+            # A slab is whole columns, at least one: the water spans n / band columns, so past that many ranks slabs
+            # cannot be cut at all, and close to it every rank's two ghost bands rival its own particles.
             out.append({"n_per_rank": n_rank, "ranks": p, "n": n, "ghosts_per_rank": 2 * band,
                         "compute_us": 1e6 * compute, "as_built_us": 1e6 * as_built, "neighbour_us": 1e6 * neighbours,
-                        "efficiency_as_built": compute / as_built, "efficiency_neighbour": compute / neighbours})
+                        "efficiency_as_built": compute / as_built, "efficiency_neighbour": compute / neighbours,
+                        "columns_per_rank": n / band / p})
     return out, {"c_ns": 1e9 * c, "band_per_sqrt_n": band_per_sqrt_n, "h": h_model, "n": one["n"]}
+
+
+def smallest_n_per_rank(c, band_per_sqrt_n, p, efficiency):
+    """The fewest particles per rank at which neighbour-only exchanges keep `efficiency` at p ranks (bisection on
+    log n; the model's efficiency rises with n per rank)."""
+    def eff(n_rank):
+        band = band_per_sqrt_n * math.sqrt(n_rank * p)
+        wire = 2 * 2 * band * (GHOST_BYTES_PER_STEP / 2) / BANDWIDTH_B_PER_S
+        compute = c * n_rank
+        return compute / (compute + 2 * (2 * 2 * LATENCY_S) + wire + math.log2(p) * LATENCY_S)
+    lo, hi = 1.0, 1e9
+    for _ in range(100):
+        mid = math.sqrt(lo * hi)
+        if eff(mid) >= efficiency:
+            hi = mid
+        else:
+            lo = mid
+    return hi
 
 
 def crossover(c, band_per_sqrt_n, p, neighbour_only):
@@ -227,7 +248,10 @@ def tables(rows, model_rows, assumptions, stamp, machine, cores):
         cells = []
         for p in MODEL_RANKS:
             r = next(x for x in model_rows if x["n_per_rank"] == n_rank and x["ranks"] == p)
-            cells.append(f"{100 * r['efficiency_as_built']:.0f}% / {100 * r['efficiency_neighbour']:.0f}%")
+            if r["columns_per_rank"] < 1:
+                cells.append("no slab")
+            else:
+                cells.append(f"{100 * r['efficiency_as_built']:.0f}% / {100 * r['efficiency_neighbour']:.0f}%")
         lines_ = f"| {n_rank:,.0f} | " + " | ".join(cells) + " |"
         m.append(lines_)
     m.append("")
@@ -235,6 +259,21 @@ def tables(rows, model_rows, assumptions, stamp, machine, cores):
                       for p in (8, 64, 256))
     m.append(f"The halo exchange takes as long as the compute below these particles per rank (all-to-all / "
              f"neighbour-only): {cross}.")
+    m.append("")
+    def cell(n_rank, p):
+        return next(x for x in model_rows if x["n_per_rank"] == n_rank and x["ranks"] == p)
+    def slab(n_rank, p):
+        r = cell(n_rank, p)
+        return f"{r['columns_per_rank']:.1f} columns a slab, {r['ghosts_per_rank'] / n_rank:.2f} ghosts per own particle"
+    # A slab of whole columns needs columns / P = sqrt(n_rank) / (band sqrt(P)) >= 1: P <= n_rank / band^2.
+    last = ", ".join(f"{n_rank / band ** 2:,.0f} ranks at {n_rank:,.0f} per rank" for n_rank in (1e4, 1e5))
+    least = ", ".join(f"{p:,} ranks: {smallest_n_per_rank(c, band, p, 0.9):,.0f}" for p in (256, 1024, 4096))
+    m.append(f"What limits slabs is their width, not the exchanges. At 4,096 ranks: {slab(1e5, 4096)} at 100,000 "
+             f"particles per rank, {slab(1e4, 4096)} at 10,000. Slabs run out (fewer columns of water than ranks; "
+             f"\"no slab\" in the table) past {last}. The fewest particles per rank that keep 90% with neighbour-only "
+             f"exchanges: {least}. So slabs suffice up to {1e4 / band ** 2:,.0f} ranks at 10,000 particles per rank, and "
+             f"past that need a 2-D cut (blocks of columns and rows), whose ghosts per rank fall as the square root of "
+             f"its particles.")
     m.append("")
     m.append(f"Measured here (h = {assumptions['h']:g}, n = {assumptions['n']:,}): compute c = "
              f"{assumptions['c_ns']:.1f} ns per particle-step on one core (one rank); a slab edge's band holds "
